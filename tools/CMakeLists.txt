@@ -1,2 +1,6 @@
-add_subdirectory(wtim)
-add_subdirectory(wtim-vehicle)
+# One thin main per program; each wires libraries together and nothing more.
+foreach(program wtim wtim-vehicle wtim-node wtim-plant)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${program}/CMakeLists.txt")
+    add_subdirectory(${program})
+  endif()
+endforeach()
