@@ -20,6 +20,22 @@ TEST(SlipRatio, DrivingSkidLockedAndAtRest) {
   EXPECT_EQ(slip_ratio(s, r, SlipDefinition::kLongitudinal), 0.0);
 }
 
+// The measured-speed forms invert single_wheel_state: the node and the CSV
+// reader derive slip and slip angle from them, the model is driven by the state.
+TEST(SlipFromSpeeds, InvertsTheSingleWheelState) {
+  constexpr double kTol = 1e-14;
+  const double r = 0.092;
+  for (double slip : {-0.9, -0.4, 0.0, 0.2, 0.6, 0.95}) {
+    for (double beta : {-0.6, 0.0, 0.3}) {
+      const ContactState<double> s = single_wheel_state(r, 0.01, slip, beta, SlipDefinition::kLongitudinal);
+      EXPECT_NEAR(slip_from_speeds(s.angular_velocity_rad_s.y(), s.velocity_m_s.x(), r), slip, kTol);
+      EXPECT_NEAR(slip_angle_from_velocity(s.velocity_m_s.x(), s.velocity_m_s.y()), beta, kTol);
+    }
+  }
+  EXPECT_EQ(slip_from_speeds(0.0, 0.0, r), 0.0);
+  EXPECT_EQ(slip_angle_from_velocity(0.0, 0.0), 0.0);
+}
+
 TEST(SlipRatio, TotalSpeedUsesTheSpeedMagnitude) {
   const double r = 0.1;
   ContactState<double> s;

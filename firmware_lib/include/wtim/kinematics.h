@@ -101,15 +101,34 @@ T radial_displacement(const SectionMotion<T>& m, const T& radius_m, const Angle<
 /// Eq 20, for driving and skid.  `radius_m` is the shear (grouser-tip) radius.
 /// With SlipDefinition::kTotalSpeed the translation speed is |(v_x, v_y)|, as
 /// some test rigs report slip.  A wheel at rest has slip 0.
+/// Eq 20 from measured speeds: the rim speed omega r against the speed over
+/// ground.  Driving (|r omega| >= |v|) divides by the rim speed, skid by the
+/// ground speed, so the result stays in [-1, 1] for speeds of one sign.
+template <typename T>
+T slip_from_speeds(const T& omega_rad_s, const T& ground_speed_m_s, const T& radius_m) {
+  using std::abs;
+  const T rim = omega_rad_s * radius_m;
+  if (abs(rim) >= abs(ground_speed_m_s) && abs(rim) > 0.0) return (rim - ground_speed_m_s) / rim;
+  if (abs(ground_speed_m_s) > 0.0) return (rim - ground_speed_m_s) / ground_speed_m_s;
+  return T(0);
+}
+
+/// The slip angle beta of a wheel whose centre moves at (v_x, v_y) in its own
+/// heading frame (x forward, y left): v_y = -v_x tan(beta), as in
+/// single_wheel_state.  Zero for a wheel at rest.
+template <typename T>
+T slip_angle_from_velocity(const T& v_x_m_s, const T& v_y_m_s) {
+  using std::abs;
+  using std::atan2;
+  if (abs(v_x_m_s) + abs(v_y_m_s) == 0.0) return T(0);
+  return atan2(-v_y_m_s, abs(v_x_m_s));
+}
+
 template <typename T>
 T slip_ratio(const ContactState<T>& s, const T& radius_m, SlipDefinition definition) {
-  using std::abs;
-  const T rim = s.angular_velocity_rad_s.y() * radius_m;
   const T speed = definition == SlipDefinition::kTotalSpeed ? safe_hypot(s.velocity_m_s.x(), s.velocity_m_s.y())
                                                             : s.velocity_m_s.x();
-  if (abs(rim) >= abs(speed) && abs(rim) > 0.0) return (rim - speed) / rim;
-  if (abs(speed) > 0.0) return (rim - speed) / speed;
-  return T(0);
+  return slip_from_speeds(s.angular_velocity_rad_s.y(), speed, radius_m);
 }
 
 /// Nominal translation speed of the single-wheel cases [m/s].  The quasi-static
