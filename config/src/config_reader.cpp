@@ -135,8 +135,9 @@ std::vector<double> ConfigReader::number_array(const std::string& key, std::size
   const toml::node* node = find(key);
   if (node == nullptr) return {};
   const toml::array* arr = node->as_array();
-  if (arr == nullptr || arr->size() != n) {
-    fail(key, "must be an array of " + std::to_string(n) + " numbers, got " + format_value(*node));
+  if (arr == nullptr || (n != kAnyLength && arr->size() != n)) {
+    const std::string what = n == kAnyLength ? "an array of" : "an array of " + std::to_string(n);
+    fail(key, "must be " + what + " numbers, got " + format_value(*node));
   }
   std::vector<double> out;
   for (const toml::node& e : *arr) {
@@ -147,6 +148,11 @@ std::vector<double> ConfigReader::number_array(const std::string& key, std::size
     out.push_back(*v);
   }
   return out;
+}
+
+std::optional<std::vector<double>> ConfigReader::optional_number_list(const std::string& key) const {
+  if (find(key) == nullptr) return std::nullopt;
+  return number_array(key, kAnyLength);
 }
 
 std::vector<std::string> ConfigReader::table_keys(const std::string& table) const {

@@ -140,3 +140,24 @@ TEST(ModelConfig, MissingFileIsNamed) {
 
 }  // namespace
 }  // namespace wtim
+
+namespace wtim {
+namespace {
+
+TEST(ConfigReaderList, ReadsAnyLengthAndNamesABadEntry) {
+  const ConfigReader r = ConfigReader::from_string("[w]\nloads = [1, 2.5, 3]\nbad = [1, \"x\"]\nnot = 4\n", "l.toml");
+  const auto loads = r.optional_number_list("w.loads");
+  ASSERT_TRUE(loads.has_value());
+  EXPECT_EQ(*loads, (std::vector<double>{1.0, 2.5, 3.0}));
+  EXPECT_FALSE(r.optional_number_list("w.absent").has_value());
+  try {
+    (void)r.optional_number_list("w.bad");
+    ADD_FAILURE() << "a string in a number list must be refused";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("w.bad"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)r.optional_number_list("w.not"), ConfigError);
+}
+
+}  // namespace
+}  // namespace wtim

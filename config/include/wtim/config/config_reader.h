@@ -50,6 +50,8 @@ class ConfigReader {
     return out;
   }
   /// The keys (not sub-tables' keys) of a table, e.g. the names under [effects].
+  /// An array of finite numbers of any length (e.g. one per wheel).
+  std::optional<std::vector<double>> optional_number_list(const std::string& key) const;
   std::vector<std::string> table_keys(const std::string& table) const;
 
   /// Throws ConfigError naming the first key that was never read.
@@ -58,6 +60,7 @@ class ConfigReader {
  private:
   ConfigReader(toml::table table, std::string source);
   const toml::node* find(const std::string& key) const;
+  static constexpr std::size_t kAnyLength = static_cast<std::size_t>(-1);
   std::vector<double> number_array(const std::string& key, std::size_t n) const;
   [[noreturn]] void fail(const std::string& key, const std::string& reason) const;
   std::string near_miss_hint(const std::string& key) const;
