@@ -19,15 +19,6 @@ int positive_int(const ConfigReader& r, const std::string& key, int fallback) {
   return static_cast<int>(v);
 }
 
-void apply_class(const SoilClass& c, const FreeParameters& free, Prior* prior) {
-  for (int i = 0; i < free.size(); ++i) {
-    if (const SoilValue* v = c.find(free.id(i))) {
-      prior->mean_si[static_cast<std::size_t>(i)] = v->value_si;
-      prior->std_si[static_cast<std::size_t>(i)] = v->std_si;
-    }
-  }
-  prior->source = "soils.toml class '" + c.id + "'";
-}
 
 bool apply_overrides(const ConfigReader& r, const FreeParameters& free, Prior* prior) {
   bool any = false;
@@ -57,13 +48,24 @@ std::optional<std::string> read_prior_class(const ConfigReader& reader) {
   return reader.optional_string("priors.class");
 }
 
+Prior class_prior(const SoilClass& c, const FreeParameters& free, Prior prior) {
+  for (int i = 0; i < free.size(); ++i) {
+    if (const SoilValue* v = c.find(free.id(i))) {
+      prior.mean_si[static_cast<std::size_t>(i)] = v->value_si;
+      prior.std_si[static_cast<std::size_t>(i)] = v->std_si;
+    }
+  }
+  prior.source = "soils.toml class '" + c.id + "'";
+  return prior;
+}
+
 Prior read_prior(const ConfigReader& reader, const FreeParameters& free, const Params<double>& params,
                  const SoilLibrary* library) {
   Prior prior = weak_prior(free, params);
   if (const auto id = read_prior_class(reader)) {
     const SoilClass* c = library != nullptr ? library->find(*id) : nullptr;
     if (c == nullptr) throw ConfigError(reader.source() + ": key 'priors.class' = '" + *id + "' is not in soils.toml");
-    apply_class(*c, free, &prior);
+    prior = class_prior(*c, free, prior);
   }
   if (apply_overrides(reader, free, &prior)) prior.source += " + config [priors]";
   return prior;

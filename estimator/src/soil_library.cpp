@@ -1,5 +1,9 @@
 #include "wtim/estimator/soil_library.h"
 
+#include <climits>
+#include <cstdint>
+#include <optional>
+
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -51,10 +55,16 @@ double spread_of(const toml::table* range, const std::string& key, double value,
 }
 
 SoilClass parse_class(const toml::table& t, const std::string& where) {
-  static const std::set<std::string> kMeta = {"id", "name", "source", "spread_source", "cv", "range", "notes"};
+  static const std::set<std::string> kMeta = {"id",  "number", "name",  "source",
+                                              "spread_source", "cv", "range", "notes"};
   SoilClass c;
   c.id = required_string(t, "id", where);
   const std::string at = where + " (id '" + c.id + "')";
+  const std::optional<std::int64_t> lcm_number = t["number"].value<std::int64_t>();
+  if (!lcm_number || !t["number"].is_integer() || *lcm_number < 0 || *lcm_number > INT32_MAX) {
+    fail(at, "needs 'number', a stable integer id >= 0 (the terrain class id on LCM)");
+  }
+  c.number = static_cast<std::int32_t>(*lcm_number);
   c.name = required_string(t, "name", at);
   c.source = required_string(t, "source", at);
   c.spread_source = required_string(t, "spread_source", at);
@@ -105,12 +115,14 @@ SoilLibrary SoilLibrary::parse(const std::string& text, const std::string& sourc
   if (list == nullptr || list->empty()) fail(source_name, "needs [[soil]] entries");
   SoilLibrary lib;
   std::set<std::string> ids;
+  std::set<std::int32_t> numbers;
   for (std::size_t i = 0; i < list->size(); ++i) {
     const toml::table* t = list->get(i)->as_table();
     const std::string where = source_name + ": [[soil]] #" + std::to_string(i + 1);
     if (t == nullptr) fail(where, "must be a table");
     SoilClass c = parse_class(*t, where);
     if (!ids.insert(c.id).second) fail(where, "id '" + c.id + "' is used twice");
+    if (!numbers.insert(c.number).second) fail(where, "number " + std::to_string(c.number) + " is used twice");
     lib.classes_.push_back(std::move(c));
   }
   return lib;

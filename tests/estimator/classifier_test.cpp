@@ -45,10 +45,16 @@ TEST(SoilLibrary, EveryClassHasAStableIdASourceAndASpread) {
 
 TEST(SoilLibrary, RejectsDuplicateIdsMissingSourcesAndUnknownKeys) {
   const std::string entry =
-      "[[soil]]\nid = \"a\"\nname = \"A\"\nsource = \"s\"\nspread_source = \"cv\"\ncv = 0.3\n"
+      "[[soil]]\nid = \"a\"\nnumber = 1\nname = \"A\"\nsource = \"s\"\nspread_source = \"cv\"\ncv = 0.3\n"
       "cohesion = 100.0\n";
   EXPECT_NO_THROW(SoilLibrary::parse(entry, "ok.toml"));
   EXPECT_THROW(SoilLibrary::parse(entry + entry, "dup.toml"), ConfigError);
+  std::string other_id = entry;
+  other_id.replace(other_id.find("\"a\""), 3, "\"b\"");
+  EXPECT_THROW(SoilLibrary::parse(entry + other_id, "dup_number.toml"), ConfigError);  // same number
+  std::string no_number = entry;
+  no_number.erase(no_number.find("number = 1\n"), 11);
+  EXPECT_THROW(SoilLibrary::parse(no_number, "no_number.toml"), ConfigError);
   EXPECT_THROW(SoilLibrary::parse("[[soil]]\nid = \"a\"\nname = \"A\"\nspread_source = \"cv\"\ncv = 0.3\n"
                                   "cohesion = 100.0\n",
                                   "nosource.toml"),

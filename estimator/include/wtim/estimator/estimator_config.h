@@ -23,6 +23,9 @@
 
 namespace wtim::estimator {
 
+/// `base` with the entries of `free` that class `c` gives replaced by the
+/// class's values and spreads (the others keep their base prior).
+Prior class_prior(const SoilClass& c, const FreeParameters& free, Prior base);
 /// Priors for `free` around the start values in `params`: weak defaults,
 /// then a soils.toml class if [priors] class names one, then per-parameter
 /// overrides.  `library` may be null unless [priors] class is set.

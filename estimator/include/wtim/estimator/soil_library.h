@@ -3,6 +3,7 @@
 // range, taken as +-2 sigma, or a stated coefficient of variation).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@ struct SoilValue {
 
 struct SoilClass {
   std::string id;  ///< stable; never the position in the file
+  std::int32_t number = -1;  ///< stable integer id: soil_estimate_t.terrain_class_id, command_t.prior_class_id
   std::string name;
   std::string source;  ///< where the values come from
   std::string spread_source;
