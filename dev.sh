@@ -18,6 +18,8 @@ PACKAGES=(
   # build and core libraries
   cmake g++ make pkg-config libeigen3-dev libceres-dev libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libfmt-dev
+  # node: boost.lockfree for the bounded queues between its threads
+  libboost-dev
   # plots
   python3 python3-matplotlib python3-numpy
   # drivers: can-utils for candump-log interoperability tests
