@@ -6,3 +6,10 @@ add_test(NAME lab_report_screenshot_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_screenshot_test.py $<TARGET_FILE:wtim>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_screenshot)
 set_tests_properties(lab_report_screenshot_test PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEOUT 300)
+wtim_add_gtest(NAME lab_trench_bulldozing_test SOURCES trench_bulldozing_test.cpp LIBS wtim::estimator LABELS unit)
+# ASan owns malloc, so the allocation test is left out of sanitizer builds.
+if(NOT WTIM_SANITIZE)
+  wtim_add_gtest(NAME lab_trench_bulldozing_alloc_test SOURCES trench_bulldozing_alloc_test.cpp
+                 LIBS wtim::config wtim_test_allocation_hook LABELS unit alloc)
+  target_include_directories(lab_trench_bulldozing_alloc_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+endif()

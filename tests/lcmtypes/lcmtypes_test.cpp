@@ -69,7 +69,9 @@ static_assert(wtim::soil_estimate_t::PARAM_DRIVETRAIN_VISCOUS ==
               static_cast<int>(wtim::effect_param<wtim::DrivetrainFriction>(1)));
 static_assert(wtim::soil_estimate_t::PARAM_FRONT_BULLDOZING_SCALE ==
               static_cast<int>(wtim::effect_param<wtim::FrontBulldozing>(0)));
-static_assert(wtim::kNumParams == 29, "a new wtim::Param or effect parameter needs its PARAM_* id in soil_estimate_t.lcm");
+static_assert(wtim::soil_estimate_t::PARAM_TRENCH_BULLDOZING_SCALE ==
+              static_cast<int>(wtim::effect_param<wtim::TrenchBulldozing>(0)));
+static_assert(wtim::kNumParams == 30, "a new wtim::Param or effect parameter needs its PARAM_* id in soil_estimate_t.lcm");
 static_assert(wtim::soil_estimate_t::STATE_SIZE == 3 + wtim::soil_estimate_t::MAX_EXTRA_PARAMS);
 
 static_assert(wtim::health_t::NUM_REJECT_REASONS >= static_cast<int>(wtim::drivers::kNumRejectReasons));

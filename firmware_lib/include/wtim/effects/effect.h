@@ -52,6 +52,8 @@ struct WrenchContext {
   T radius_m, width_m;
   T cohesion_Pa, friction_angle_rad, unit_weight_N_m3;
   T slip;
+  Vec3<T> velocity_m_s;  ///< v of the wheel centre in Sigma_2 (its direction gives the slip angle)
+  T theta_r_rad;         ///< exit angle of the centre section
 };
 
 /// The channels a sensor sees, by wtim's measurement CSV names.

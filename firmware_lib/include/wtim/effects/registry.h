@@ -9,6 +9,7 @@
 #include "wtim/effects/drivetrain_friction.h"
 #include "wtim/effects/front_bulldozing.h"
 #include "wtim/effects/slip_sinkage.h"
+#include "wtim/effects/trench_bulldozing.h"
 
 namespace wtim {
 
@@ -34,6 +35,6 @@ struct EffectList {
   }
 };
 
-using RegisteredEffects = EffectList<SlipSinkage, DrivetrainFriction, FrontBulldozing>;
+using RegisteredEffects = EffectList<SlipSinkage, DrivetrainFriction, FrontBulldozing, TrenchBulldozing>;
 
 }  // namespace wtim
