@@ -21,14 +21,14 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 estimator::FitResult fit(const ModelConfig& model, const FreeParameters& free, const estimator::NoiseConfig& noise,
-                         const std::vector<FitSample>& samples, const estimator::BatchFitSettings& settings) {
+                         const std::vector<FitSample>& samples, const DiagnoseSettings& settings) {
   estimator::FitInput in;
   in.model = model;
   in.free = free;
-  in.prior = estimator::weak_prior(free, model.params);
+  in.prior = settings.prior ? settings.prior(free, model.params) : estimator::weak_prior(free, model.params);
   in.noise = noise;
   in.samples = samples;
-  return estimator::fit_batch(in, settings);
+  return estimator::fit_batch(in, settings.fit);
 }
 
 /// Fits on the full data (for AIC/BIC and the reported parameters) and on
@@ -43,7 +43,7 @@ ModelScore score(const std::string& name, const ModelConfig& start, const FreePa
   const estimator::NoiseConfig fixed_noise{};  // every sample carries its sigma here
   try {
     if (st.progress) st.progress("fitting " + name + " on all " + std::to_string(samples.size()) + " samples");
-    s.model.params = fit(start, free, fixed_noise, samples, st.fit).params;
+    s.model.params = fit(start, free, fixed_noise, samples, st).params;
     const std::vector<SampleEvaluation> full = evaluate_samples(s.model, samples);
     const double rms = normalised_rms(samples, full, &s.measurements);
     s.chi2 = rms * rms * s.measurements;
@@ -63,7 +63,7 @@ ModelScore score(const std::string& name, const ModelConfig& start, const FreePa
         st.progress("fitting " + name + ", fold " + std::to_string(f + 1) + "/" + std::to_string(st.folds));
       }
       ModelConfig m = start;
-      m.params = fit(start, free, fixed_noise, train, st.fit).params;
+      m.params = fit(start, free, fixed_noise, train, st).params;
       const std::vector<SampleEvaluation> e = evaluate_samples(m, test);
       for (std::size_t i = 0; i < test.size(); ++i) {
         if (!e[i].ok()) {
@@ -112,7 +112,7 @@ DiagnoseResult diagnose(const ModelConfig& model, const estimator::NoiseConfig& 
   // 1. The baseline, as `wtim fit` fits it; its noise sigmas (per sample,
   // [noise], or robust from its residuals) then weight every other fit.
   if (settings.progress) settings.progress("fitting the baseline");
-  const estimator::FitResult base = fit(model, base_free, noise, samples, settings.fit);
+  const estimator::FitResult base = fit(model, base_free, noise, samples, settings);
   for (int c = 0; c < kNumChannels; ++c) {
     const double sigma = base.channels[static_cast<std::size_t>(c)].sigma;
     if (sigma > 0.0) estimator::assign_sigma(c, sigma, &samples);
@@ -167,7 +167,7 @@ DiagnoseResult diagnose(const ModelConfig& model, const estimator::NoiseConfig& 
       try {
         if (settings.progress) settings.progress("start " + std::to_string(a + 1) + " of " + e.name);
         ModelConfig fitted = trial;
-        fitted.params = fit(trial, free, {}, samples, settings.fit).params;
+        fitted.params = fit(trial, free, {}, samples, settings).params;
         int n = 0;
         const double z = normalised_rms(samples, evaluate_samples(fitted, samples), &n);
         if (std::isfinite(z) && z * z * n < best_chi2) {

@@ -7,6 +7,7 @@
 
 #include "synthetic.h"
 #include "wtim/lab/catalogue.h"
+#include "wtim/lab/diagnose.h"
 #include "wtim/lab/report_json.h"
 #include "wtim/lab/residuals.h"
 
@@ -112,6 +113,29 @@ TEST(Compare, SinkageBeyondTheRadiusGetsAStatusNotANaN) {
   EXPECT_EQ(a.statuses.at("cannot_carry_load"), 1);
   EXPECT_EQ(a.evaluated, a.samples - 1);
   for (const ChannelStats& c : a.overall) EXPECT_TRUE(std::isfinite(c.rms));
+}
+
+/// A config's [priors] (here a tight prior on c, far from the truth) reach
+/// every fit of diagnose: the baseline's c follows the prior, not the data.
+TEST(Diagnose, PriorsReachEveryFit) {
+  const ModelConfig m = paper_wheel_a();
+  const std::vector<estimator::FitSample> s = test::synthesize(m, {}, {0.4, 0.4, 0.02, 4e-4}, 2);
+  DiagnoseSettings st;
+  st.folds = 2;
+  st.candidates = {"slip_sinkage"};
+  const double prior_c_Pa = 3.0 * m.params[Param::kCohesion], prior_std_Pa = 1.0;
+  int calls = 0;
+  st.prior = [&](const estimator::FreeParameters& free, const Params<double>& start) {
+    ++calls;
+    estimator::Prior p = estimator::weak_prior(free, start);
+    const int i = free.index_of(Param::kCohesion);
+    p.mean_si[static_cast<std::size_t>(i)] = prior_c_Pa;
+    p.std_si[static_cast<std::size_t>(i)] = prior_std_Pa;
+    return p;
+  };
+  const DiagnoseResult r = diagnose(m, {}, s, st);
+  EXPECT_NEAR(r.baseline.model.params[Param::kCohesion], prior_c_Pa, 10.0 * prior_std_Pa);
+  EXPECT_GE(calls, 1 + 2 * (1 + st.folds));  // baseline: full + folds; the candidate: starts, full + folds
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "config_priors.h"
 #include "wtim/config/model_config.h"
 #include "wtim/estimator/estimator_config.h"
 #include "wtim/io/measurement_csv.h"
@@ -23,7 +24,9 @@ int run_compare(const CompareFlags& f) {
   const ConfigReader reader = ConfigReader::from_file(f.config);
   const ModelConfig model = read_model_config(reader);
   const estimator::NoiseConfig noise = estimator::read_noise_config(reader);
-  estimator::read_fit_settings(reader);  // [fit] and [online] may share the file
+  std::vector<std::string> notes;
+  read_config_priors(reader, model.params, &notes);  // [priors], [fit] and [online] may share the file: checked
+  estimator::read_fit_settings(reader);
   estimator::read_online_settings(reader);
   reader.reject_unknown();
 
@@ -52,7 +55,7 @@ int run_compare(const CompareFlags& f) {
 void add_compare_command(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand("compare", "Model at the config's parameters vs a measurement CSV: error table");
   auto f = std::make_shared<CompareFlags>();
-  cmd->add_option("--config", f->config, "model config (TOML), optional [noise]")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--config", f->config, "model config (TOML), optional [noise] [priors] [fit]")->required()->check(CLI::ExistingFile);
   cmd->add_option("--data", f->data, "measurement CSV")->required()->check(CLI::ExistingFile);
   cmd->add_flag("--json", f->json, "print the report as JSON instead of the table");
   cmd->callback([f, exit_code] { *exit_code = run_compare(*f); });

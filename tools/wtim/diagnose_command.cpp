@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "config_priors.h"
 #include "wtim/config/model_config.h"
 #include "wtim/estimator/estimator_config.h"
 #include "wtim/io/measurement_csv.h"
@@ -58,6 +59,8 @@ int run_diagnose(const DiagnoseFlags& f) {
   const ModelConfig model = read_model_config(reader);
   const estimator::NoiseConfig noise = estimator::read_noise_config(reader);
   lab::DiagnoseSettings settings;
+  std::vector<std::string> notes;
+  settings.prior = read_config_priors(reader, model.params, &notes);  // as wtim fit reads [priors]
   settings.fit = estimator::read_fit_settings(reader);
   estimator::read_online_settings(reader);
   reader.reject_unknown();
@@ -89,6 +92,7 @@ int run_diagnose(const DiagnoseFlags& f) {
     result = lab::diagnose(model, noise, samples, settings);
     out = lab::diagnose_json(result);
     out["rejected_rows"] = table.rejected.size();
+    out["notes"] = notes;
   } catch (const estimator::FitError& e) {
     out = {{"error", e.what()}, {"rows_read", table.rows.size()}, {"rejected_rows", table.rejected.size()}};
     std::cerr << "wtim diagnose: " << e.what() << "\n";
@@ -110,7 +114,7 @@ int run_diagnose(const DiagnoseFlags& f) {
 void add_diagnose_command(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand("diagnose", "Fit, find where the model fails, rank candidate effects (JSON)");
   auto f = std::make_shared<DiagnoseFlags>();
-  cmd->add_option("--config", f->config, "model config (TOML), optional [noise] [fit]")
+  cmd->add_option("--config", f->config, "model config (TOML), optional [noise] [priors] [fit]")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--data", f->data, "measurement CSV")->required()->check(CLI::ExistingFile);

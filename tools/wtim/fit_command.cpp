@@ -7,6 +7,7 @@
 
 #include "cli_values.h"
 #include "commands.h"
+#include "config_priors.h"
 #include "wtim/config/model_config.h"
 #include "wtim/estimator/batch_fit.h"
 #include "wtim/estimator/classifier.h"
@@ -40,16 +41,6 @@ void apply_start(const std::string& text, Params<double>* p) {
   }
 }
 
-std::unique_ptr<SoilLibrary> load_library_if_present(const std::string& path, bool required,
-                                                     std::vector<std::string>* notes) {
-  if (!std::ifstream(path).good()) {
-    if (required) throw ConfigError("soil library '" + path + "' cannot be opened");
-    notes->push_back("no soil library at '" + path + "': no classification");
-    return nullptr;
-  }
-  return std::make_unique<SoilLibrary>(SoilLibrary::load(path));
-}
-
 int run_fit(const FitFlags& f) {
   const ConfigReader reader = ConfigReader::from_file(f.config);
   FitInput input;
@@ -57,8 +48,7 @@ int run_fit(const FitFlags& f) {
   input.noise = read_noise_config(reader);
   const BatchFitSettings settings = read_fit_settings(reader);
   FitReportInputs report{f.config, f.data, 0, {}, {}, nullptr};
-  const std::unique_ptr<SoilLibrary> library =
-      load_library_if_present(read_library_path(reader), read_prior_class(reader).has_value(), &report.notes);
+  const std::shared_ptr<const SoilLibrary> library = load_prior_library(reader, &report.notes);
   input.free = FreeParameters::parse(f.free);
   if (!f.start.empty()) apply_start(f.start, &input.model.params);
   input.prior = read_prior(reader, input.free, input.model.params, library.get());

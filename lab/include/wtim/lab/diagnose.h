@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "wtim/estimator/batch_fit.h"
+#include "wtim/estimator/prior.h"
 #include "wtim/lab/catalogue.h"
 #include "wtim/lab/residuals.h"
 
@@ -25,6 +26,9 @@ struct DiagnoseSettings {
   double min_bic_drop = 10.0;
   std::vector<std::string> candidates;  ///< names to try; empty = every catalogue effect not enabled
   std::function<void(const std::string&)> progress;  ///< called before each fit
+  /// Priors of a fit's free parameters at its start (a config's [priors], as
+  /// `wtim fit` reads them); empty: estimator::weak_prior.
+  std::function<estimator::Prior(const estimator::FreeParameters&, const Params<double>&)> prior;
 };
 
 /// One model (the baseline or the baseline plus one effect), fitted and scored.

@@ -1,0 +1,39 @@
+#include "config_priors.h"
+
+#include <algorithm>
+#include <fstream>
+
+#include "wtim/estimator/estimator_config.h"
+
+namespace wtim::cli {
+
+std::shared_ptr<const estimator::SoilLibrary> load_prior_library(const ConfigReader& reader,
+                                                                 std::vector<std::string>* notes) {
+  const std::string path = estimator::read_library_path(reader);
+  if (!std::ifstream(path).good()) {
+    if (estimator::read_prior_class(reader)) throw ConfigError("soil library '" + path + "' cannot be opened");
+    notes->push_back("no soil library at '" + path + "': no classification");
+    return nullptr;
+  }
+  return std::make_shared<const estimator::SoilLibrary>(estimator::SoilLibrary::load(path));
+}
+
+PriorFunction read_config_priors(const ConfigReader& reader, const Params<double>& params,
+                                 std::vector<std::string>* notes) {
+  std::shared_ptr<const estimator::SoilLibrary> library = load_prior_library(reader, notes);
+  // Every parameter, in groups of at most kMaxFreeParams (one fit's limit).
+  for (int first = 0; first < kNumParams; first += estimator::kMaxFreeParams) {
+    std::vector<Param> group;
+    for (int i = first; i < std::min(kNumParams, first + estimator::kMaxFreeParams); ++i) {
+      group.push_back(static_cast<Param>(i));
+    }
+    estimator::read_prior(reader, estimator::FreeParameters::of(group), params, library.get());
+  }
+  // The copy outlives the caller's reader; its keys were all marked above.
+  auto keep = std::make_shared<const ConfigReader>(reader);
+  return [keep, library](const estimator::FreeParameters& free, const Params<double>& start) {
+    return estimator::read_prior(*keep, free, start, library.get());
+  };
+}
+
+}  // namespace wtim::cli

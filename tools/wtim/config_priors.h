@@ -1,0 +1,30 @@
+// The [priors] table of a config for the commands that fit (`wtim fit`,
+// `wtim diagnose`) and for `wtim compare`, which fits nothing but accepts the
+// same file: every prior is read (and checked) once, so that reject_unknown()
+// passes, and a fit then asks for the priors of its own free parameters.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "wtim/config/config_reader.h"
+#include "wtim/estimator/prior.h"
+#include "wtim/estimator/soil_library.h"
+
+namespace wtim::cli {
+
+/// The soils.toml of [priors] library (default data/soils.toml), or null with
+/// a note when it is absent and no [priors] class needs it.
+std::shared_ptr<const estimator::SoilLibrary> load_prior_library(const ConfigReader& reader,
+                                                                 std::vector<std::string>* notes);
+
+/// Priors of any free-parameter set at any start, as `wtim fit` reads them
+/// (estimator::read_prior).  Checks the priors of every parameter now, so
+/// that a bad [priors] key fails before any fitting.
+using PriorFunction = std::function<estimator::Prior(const estimator::FreeParameters&, const Params<double>&)>;
+PriorFunction read_config_priors(const ConfigReader& reader, const Params<double>& params,
+                                 std::vector<std::string>* notes);
+
+}  // namespace wtim::cli
