@@ -12,5 +12,6 @@ void add_bench_command(CLI::App& app, int* exit_code);
 void add_fit_command(CLI::App& app, int* exit_code);
 void add_compare_command(CLI::App& app, int* exit_code);
 void add_diagnose_command(CLI::App& app, int* exit_code);
+void add_soil_tests_command(CLI::App& app, int* exit_code);
 
 }  // namespace wtim::cli

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   wtim::cli::add_fit_command(app, &exit_code);
   wtim::cli::add_compare_command(app, &exit_code);
   wtim::cli::add_diagnose_command(app, &exit_code);
+  wtim::cli::add_soil_tests_command(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
