@@ -8,7 +8,8 @@
 # or WTIM_HIL_KERNEL_PACKAGE (e.g. linux-image-6.1.0-58-amd64).  The generic
 # flavour is required: linux-image-cloud-amd64 is built without CAN.
 # A package already unpacked in the cache is reused; without apt's lists
-# (offline, no `apt-get update`) the newest unpacked kernel in the cache is.
+# the newest unpacked kernel in the cache is, and with neither (a fresh
+# machine, as root) `apt-get update` runs once.
 set -euo pipefail
 cache=${1:?usage: fetch_kernel.sh CACHE_DIR}
 mkdir -p "$cache"
@@ -29,6 +30,12 @@ choose_package() {
 }
 
 pkg=$(choose_package)
+if [[ -z "$pkg" && -z "$(newest_cached)" && "$(id -u)" == 0 ]]; then
+  # A fresh machine may have no package lists yet (apt-cache needs them).
+  echo "fetch_kernel: apt-cache knows no linux-image-amd64; apt-get update" >&2
+  apt-get update -qq >&2 || true
+  pkg=$(choose_package)
+fi
 if [[ -z "$pkg" ]]; then
   if dir=$(newest_cached); then
     echo "fetch_kernel: apt-cache names no linux-image-amd64 kernel; reusing $dir" >&2
@@ -67,5 +74,12 @@ if [[ ! -f "$dir/.unpacked" ]]; then
   mv "$work/root"/* "$dir"/
   # the .deb itself is not kept: the unpacked tree is the cache
   touch "$dir/.unpacked"
+  # Older kernels (Debian moved on) are 470 MB each: keep only this one.
+  for old in "$cache"/linux-image-*-amd64; do
+    if [[ "$old" != "$dir" && -d "$old" ]]; then
+      rm -rf "$old"
+      echo "fetch_kernel: removed the older $old" >&2
+    fi
+  done
 fi
 echo "$dir"
