@@ -5,6 +5,7 @@
 // WTIM_REQUIRE_SHARED_DATA=1.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -62,11 +63,23 @@ TEST(CmuData, DiagnoseRunsEndToEnd) {
   SKIP_WITHOUT_DATA();
   DiagnoseSettings st;
   st.folds = 3;
-  st.candidates = {"slip_sinkage", "sidewalls", "front_bulldozing"};
+  st.candidates = {"slip_sinkage", "sidewalls", "front_bulldozing", "trench_bulldozing"};
   const DiagnoseResult r = diagnose(load_model_config(kConfig), {}, load_samples(), st);
   const nlohmann::json j = diagnose_json(r);
   EXPECT_TRUE(j["baseline"]["rms"]["drawbar_N"].is_number());
-  EXPECT_EQ(j["candidates"].size(), 3u);
+  EXPECT_EQ(j["candidates"].size(), 4u);
+  // The soil-flow term is what the high slip angles lack: its fit lowers the
+  // lateral error there (the last slip-angle bin, 47.5-90 deg) below the baseline's.
+  const auto trench = std::find_if(r.candidates.begin(), r.candidates.end(),
+                                   [](const ModelScore& c) { return c.effect == "trench_bulldozing"; });
+  ASSERT_TRUE(trench != r.candidates.end() && trench->ok);
+  const auto lateral_at_high_angle = [&](const ModelConfig& m) {
+    const ResidualAnalysis a = analyse_residuals(r.samples_used, evaluate_samples(m, r.samples_used));
+    return a.by_slip_angle.back().channels[static_cast<std::size_t>(Channel::kLateral)].rms;
+  };
+  const double before = lateral_at_high_angle(r.baseline.model), after = lateral_at_high_angle(trench->model);
+  EXPECT_LT(after, 0.9 * before) << "lateral RMS at 47.5-90 deg: baseline " << before << " N, trench " << after << " N";
+  std::cout << "lateral RMS at 47.5-90 deg: baseline " << before << " N, with trench_bulldozing " << after << " N\n";
   for (const auto& c : j["candidates"]) EXPECT_TRUE(c.contains("cv_rms") && c.contains("cv_score")) << c.dump();
   EXPECT_TRUE(j["after"]["rms"]["lateral_N"].is_number());
   std::cout << "verdict: " << r.verdict << "\nbaseline rms " << j["baseline"]["rms"].dump() << "\nafter rms "
