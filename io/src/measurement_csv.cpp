@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -99,6 +100,17 @@ void check_sample(const Measurement& m) {
   }
 }
 
+/// The wheel column holds a whole number.  Checked before the cast: casting
+/// an out-of-range double such as 4e10 to int is undefined behaviour (found
+/// by fuzz_measurement_csv).
+int wheel_index(const std::optional<double>& cell) {
+  if (!cell) return 0;
+  if (!(*cell == std::trunc(*cell) && std::fabs(*cell) <= std::numeric_limits<int>::max())) {
+    throw std::invalid_argument(fmt::format("column 'wheel' has {}, not a whole number within int", *cell));
+  }
+  return static_cast<int>(*cell);
+}
+
 Measurement parse_row(const std::vector<std::string>& header, const std::vector<std::string>& cells, int line) {
   if (cells.size() != header.size()) {
     throw std::invalid_argument(fmt::format("has {} cells, the header has {}", cells.size(), header.size()));
@@ -110,7 +122,7 @@ Measurement parse_row(const std::vector<std::string>& header, const std::vector<
   m.slip_angle_rad = row.get("slip_angle_deg").value_or(0.0) * kDegToRad;
   m.load_N = row.required("load_N");
   m.time_s = row.get("time_s");
-  m.wheel = static_cast<int>(row.get("wheel").value_or(0.0));
+  m.wheel = wheel_index(row.get("wheel"));
   m.omega_rad_s = row.get("omega_rad_s");
   m.ground_speed_m_s = row.get("ground_speed_m_s");
   for (int c = 0; c < kNumChannels; ++c) {

@@ -1,0 +1,31 @@
+# The onboard node (issue 4): CAN -> decoder -> wheel sample -> estimator ->
+# LCM.  Wiring only: the physics is firmware_lib's, the estimation
+# estimator's, the protocols drivers'.  Needs LCM (lcmtypes) and, for --sim,
+# the plant library.
+if(NOT TARGET wtim_lcmtypes)
+  message(STATUS "node: LCM not found; wtim::node and wtim-node skipped")
+  return()
+endif()
+find_package(Boost 1.65 REQUIRED)  # header-only: boost.lockfree
+find_package(Threads REQUIRED)
+
+set(WTIM_NODE_SOURCES
+  src/node_config.cpp
+  src/robot_inputs.cpp
+  src/sample_builder.cpp
+  src/sample_averager.cpp
+  src/can_front_end.cpp
+  src/messages.cpp
+  src/estimation_loop.cpp
+  src/lcm_bus.cpp
+  src/can_reader.cpp
+  src/sim_plant.cpp
+  src/node.cpp)
+wtim_add_library(node
+  SOURCES ${WTIM_NODE_SOURCES}
+  PUBLIC wtim::firmware wtim::config wtim::estimator wtim::drivers wtim::lcmtypes wtim::plant Boost::headers
+         Threads::Threads
+  PACKAGES Boost Threads)
+target_compile_definitions(wtim_node PRIVATE
+  WTIM_NODE_SOURCE_CONFIG="${PROJECT_SOURCE_DIR}/data/node/sim.toml"
+  WTIM_NODE_INSTALL_CONFIG="${CMAKE_INSTALL_FULL_DATADIR}/wtim/node/sim.toml")

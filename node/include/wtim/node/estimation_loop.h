@@ -1,0 +1,111 @@
+// The estimation side of the node: wheel measurements and robot inputs in,
+// LCM messages out.  One thread owns it (the node's main loop or a replay);
+// it never touches CAN.  Time comes from the caller (`now_s`), so a replay
+// runs the same logic at recorded time.
+//
+//   measurement -> sample (slip, load, channels) -> OnlineEstimator::push
+//   tick: watchdog, solve when due, classify, publish at the configured rates
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "wtim/equilibrium.h"
+#include "wtim/estimator/classifier.h"
+#include "wtim/estimator/online_estimator.h"
+#include "wtim/estimator/soil_library.h"
+#include "wtim/node/can_front_end.h"
+#include "wtim/node/messages.h"
+#include "wtim/node/node_config.h"
+#include "wtim/node/robot_inputs.h"
+#include "wtim/node/sample_averager.h"
+#include "wtim/command_t.hpp"
+
+namespace wtim::node {
+
+/// Where the loop's messages go: LCM in the node, a recorder in tests.
+class MessageSink {
+ public:
+  virtual ~MessageSink() = default;
+  virtual void publish(const wheel_state_t& m) = 0;
+  virtual void publish(const soil_estimate_t& m) = 0;
+  virtual void publish(const traction_ff_t& m) = 0;
+  virtual void publish(const health_t& m) = 0;
+};
+
+/// Per-wheel running statistics of the torque residual, for
+/// QUALITY_WHEEL_DISAGREES and residual_rms_Nm.
+struct ResidualTracker {
+  static constexpr double kSamples = 50.0;  ///< effective memory of the running means
+  std::array<double, drivers::kMaxWheels> mean_Nm{};
+  std::array<double, drivers::kMaxWheels> mean_sq_Nm2{};
+  std::array<bool, drivers::kMaxWheels> seen{};
+  void add(std::size_t wheel, double residual_Nm);
+  double rms_Nm(std::size_t num_wheels) const;
+  /// One wheel's mean residual stands out from the fleet's by more than
+  /// kSigmas standard errors of a mean over kSamples.
+  bool wheel_disagrees(std::size_t num_wheels) const;
+  void reset() { *this = ResidualTracker{}; }
+};
+
+class EstimationLoop {
+ public:
+  /// Sets up the estimator and loads the soil library.  False with `error`.
+  bool init(const NodeConfig& config, MessageSink* sink, std::string* error);
+
+  RobotInputs& inputs() { return *inputs_; }
+  void on_command(const command_t& c);
+  /// One wheel measurement from the CAN side.
+  void on_measurement(const drivers::WheelMeasurement& m);
+  /// Watchdog, a solve when due, and the periodic messages.
+  void tick(double now_s, const CanStats& can);
+  /// Publishes what is pending (an estimate, the health) at shutdown.
+  void flush(double now_s, const CanStats& can);
+
+  NodeCounters& counters() { return counters_; }
+  const estimator::OnlineEstimator& estimator() const { return estimator_; }
+  std::int64_t soil_estimates_published() const { return soil_sequence_; }
+  void set_cpu_load(double load) { cpu_load_ = load; }
+  void set_bus_open(bool open) { bus_open_ = open; }
+
+ private:
+  void update_watchdog(double now_s, const CanStats& can);
+  void solve(double now_s);
+  void publish_estimate(double now_s);
+  void publish_feed_forward(double now_s);
+  void publish_health(double now_s, const CanStats& can);
+  SamplePrediction predict(const WheelSample& s);
+  Params<double> current_params() const;
+  std::int8_t estimator_status() const;
+  std::int32_t terrain_class_number(const std::string& id) const;
+  bool restart_from_class(std::int32_t class_number, double confidence);
+
+  const NodeConfig* config_ = nullptr;
+  MessageSink* sink_ = nullptr;
+  estimator::OnlineEstimator estimator_;
+  std::unique_ptr<RobotInputs> inputs_;
+  std::optional<estimator::SoilLibrary> library_;
+  estimator::Classification terrain_;
+  NodeCounters counters_;
+  ResidualTracker residuals_;
+  std::array<SampleAverager, drivers::kMaxWheels> averagers_{};
+  std::array<bool, drivers::kMaxWheels> stale_{};
+  std::array<double, drivers::kMaxWheels> healthy_since_s_{};
+  std::array<double, drivers::kMaxWheels> warm_sinkage_m_{};
+  std::array<std::int64_t, drivers::kMaxWheels> wheel_sequence_{};
+  std::int64_t soil_sequence_ = 0, ff_sequence_ = 0, health_sequence_ = 0;
+  double last_estimate_pub_s_ = -1e300, last_ff_pub_s_ = -1e300, last_health_pub_s_ = -1e300;
+  double newest_sample_s_ = 0.0;
+  bool estimate_pending_ = false;
+  bool reset_flag_ = false;
+  std::int32_t last_error_ = 0;
+  double step_time_s_ = 0.0;
+  double cpu_load_ = 0.0;
+  bool bus_open_ = true;
+  std::uint64_t solves_seen_ = 0;
+};
+
+}  // namespace wtim::node

@@ -1,0 +1,60 @@
+// The node's LCM side: publishes the four output channels and feeds the
+// input channels into an EstimationLoop.  handle() runs in the estimation
+// thread, so inputs and estimation share one thread and need no locks.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "wtim/node/channels.h"
+#include "wtim/node/estimation_loop.h"
+
+namespace wtim::node {
+
+/// LCM's default URL, written out so that messages can name it.
+inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
+
+class LcmBus : public MessageSink {
+ public:
+  LcmBus();
+  ~LcmBus() override;
+  /// Opens `url` (empty: LCM's default).  False with a message that says
+  /// why and how to fix it (e.g. no multicast route).
+  bool open(const std::string& url, std::string* error);
+  /// Routes the input channels to `loop`.
+  void subscribe_inputs(EstimationLoop* loop);
+  /// Dispatches pending input messages, waiting at most `timeout_ms`.
+  /// Returns false on an LCM error.
+  bool handle(int timeout_ms);
+
+  void publish(const wheel_state_t& m) override { send(channel::kWheelState, m); }
+  void publish(const soil_estimate_t& m) override { send(channel::kSoilEstimate, m); }
+  void publish(const traction_ff_t& m) override { send(channel::kTractionFf, m); }
+  void publish(const health_t& m) override { send(channel::kHealth, m); }
+
+  std::uint64_t published() const { return published_; }
+  std::uint64_t publish_failures() const { return publish_failures_; }
+  /// Any message: raw publish for tools (e.g. the replay of non-CAN inputs).
+  lcm::LCM& lcm() { return *lcm_; }
+
+ private:
+  template <typename Message>
+  void send(const char* channel, const Message& m) {
+    if (lcm_->publish(channel, &m) == 0) {
+      ++published_;
+    } else {
+      ++publish_failures_;
+    }
+  }
+
+  struct InputHandlers;
+  std::unique_ptr<lcm::LCM> lcm_;
+  std::unique_ptr<InputHandlers> handlers_;  ///< lcm-cpp keeps it by pointer
+  std::uint64_t published_ = 0;
+  std::uint64_t publish_failures_ = 0;
+};
+
+}  // namespace wtim::node

@@ -1,0 +1,50 @@
+// wtim-node's run loop: wires a CAN source (a SocketCAN interface, or the
+// simulated plant over a socketpair), the CAN reader thread, the estimation
+// loop and LCM together, until the duration ends or a signal arrives.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "wtim/node/node_config.h"
+
+namespace wtim::node {
+
+enum class CanSource { kInterface, kSim };
+
+struct RunOptions {
+  CanSource source = CanSource::kInterface;
+  double duration_s = 0.0;          ///< 0: until stopped
+  std::string lcm_url;              ///< overrides [node] lcm_url when not empty
+  bool print_estimates = true;      ///< one line per published soil estimate
+  const std::atomic<bool>* stop = nullptr;  ///< set by SIGINT/SIGTERM
+};
+
+/// What a run did, for the exit summary and tests.
+struct RunSummary {
+  double wall_s = 0.0;
+  double cpu_s = 0.0;  ///< user + system time of the process
+  std::uint64_t frames_received = 0;
+  std::uint64_t measurements = 0;
+  std::uint64_t samples_used = 0;
+  std::uint64_t soil_estimates = 0;
+  std::uint64_t messages_published = 0;
+  std::uint64_t publish_failures = 0;
+  std::uint64_t queue_overflows = 0;
+  /// Newest sample in an estimate to its publication [s], every estimate.
+  std::vector<double> estimate_latency_s;
+  double latency_percentile_s(double p) const;
+};
+
+/// Runs the node.  Returns the process exit code (0 ok, 1 runtime failure);
+/// messages for the user go to `err`, estimates to `out`.
+int run_node(const NodeConfig& config, const RunOptions& options, std::ostream& out, std::ostream& err,
+             RunSummary* summary = nullptr);
+
+/// The exit summary: counters, latency p50/p99, CPU use.
+void print_summary(const RunSummary& s, std::ostream& out);
+
+}  // namespace wtim::node

@@ -1,0 +1,100 @@
+// The onboard node's config: one TOML file holds the model ([soil] [wheel]
+// [model] [effects.*]: the estimator's start values), the estimator's tables
+// ([noise] [priors] [fit] [online]) and the node's own:
+//
+//   [node]       free = "c,phi,K", lcm_url, sample_rate_hz, publish rates [Hz], timeouts [s]
+//   [can]        interface, protocol = "odrive" | "cia402", request_iq_hz
+//   [cia402]     rated_current_A, rated_torque_Nm, velocity_rad_s_per_unit, position_rad_per_unit
+//   [drivetrain] torque_constant_Nm_per_A, gear_ratio, efficiency, torque_source
+//   [wheels]     node_ids, static_load_N, position_x_m, position_y_m (arrays, one entry per wheel)
+//   [sim]        plant = "<path of a [plant] config>" (for --sim)
+//
+// Everything is read with the strict ConfigReader: unknown keys, wrong types
+// and out-of-range values throw ConfigError naming the key and the value.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "wtim/config/config_reader.h"
+#include "wtim/config/model_config.h"
+#include "wtim/drivers/cia402_tpdo.hpp"
+#include "wtim/drivers/wheel_measurement.hpp"
+#include "wtim/estimator/free_parameters.h"
+#include "wtim/estimator/noise_model.h"
+#include "wtim/estimator/online_estimator.h"
+#include "wtim/estimator/prior.h"
+
+namespace wtim::node {
+
+enum class Protocol { kOdrive, kCia402 };
+
+struct CanSettings {
+  std::string interface = "can0";
+  Protocol protocol = Protocol::kOdrive;
+  /// ODrive: send RTR Get_Iq to every wheel at this rate [Hz]; 0 when the
+  /// drives send Iq cyclically (ODrive iq_msg_rate_ms).
+  double request_iq_hz = 0.0;
+  drivers::cia402::DecoderConfig cia402;
+};
+
+/// Where each wheel sits in the body frame B (x forward, y left) [m]: turns a
+/// vehicle velocity and yaw rate into wheel-centre velocities.
+struct WheelPlacement {
+  double x_m = 0.0;
+  double y_m = 0.0;
+};
+
+struct PublishRates {
+  double soil_estimate_hz = 10.0;  ///< at most; a new estimate comes with each solve
+  double traction_ff_hz = 5.0;
+  double health_hz = 2.0;
+};
+
+struct Timeouts {
+  double wheel_stale_s = 0.25;     ///< watchdog: no frame of a wheel for this long
+  double input_stale_s = 0.5;      ///< an LCM input channel is stale after this long
+  double align_tolerance_s = 0.05; ///< a sample needs a ground speed this close in time
+};
+
+struct FeedForwardSettings {
+  double target_slip = 0.2;  ///< the slip whose torque WTIM_TRACTION_FF carries
+  double slip_from = 0.02;   ///< search range of the maximum drawbar pull
+  double slip_to = 0.9;
+};
+
+struct NodeConfig {
+  std::string source;    ///< the file it came from
+  std::string base_dir;  ///< relative paths in it are relative to this
+  ModelConfig model;     ///< start values of the free parameters, fixed values of the rest
+  estimator::FreeParameters free;
+  estimator::Prior prior;
+  estimator::NoiseConfig noise;
+  estimator::OnlineSettings online;
+  std::string soil_library_path;
+  drivers::WheelConfig wheels;
+  std::array<double, drivers::kMaxWheels> static_load_N{};  ///< [N] per wheel, level ground
+  std::array<WheelPlacement, drivers::kMaxWheels> placement{};
+  CanSettings can;
+  std::string lcm_url;  ///< empty: LCM's default (udpm://239.255.76.67:7667?ttl=0)
+  /// Per wheel, samples enter the estimator as block means at this rate
+  /// [Hz] (see sample_averager.h); 0 pushes every sample.
+  double sample_rate_hz = 10.0;
+  PublishRates rates;
+  Timeouts timeouts;
+  FeedForwardSettings feed_forward;
+  std::string sim_plant_path;  ///< [sim] plant, resolved against base_dir; empty if absent
+};
+
+/// Reads every table above from `reader` and rejects unknown keys.
+NodeConfig read_node_config(const ConfigReader& reader, const std::string& base_dir);
+NodeConfig load_node_config(const std::string& path);
+
+/// The node config `--sim` uses when no --config is given: data/node/sim.toml
+/// of the source tree, else of the install.
+std::string default_sim_config_path();
+
+/// `path` relative to `base_dir` unless it is absolute.
+std::string resolve_path(const std::string& base_dir, const std::string& path);
+
+}  // namespace wtim::node

@@ -1,0 +1,292 @@
+#include "wtim/node/estimation_loop.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+
+#include "wtim/estimator/estimator_config.h"
+#include "wtim/measurement.h"
+
+namespace wtim::node {
+
+namespace {
+
+/// Disagreement gate of ResidualTracker, in standard errors of the mean.
+constexpr double kDisagreeSigmas = 4.0;
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+bool due(double last_s, double now_s, double rate_hz) { return now_s - last_s >= 1.0 / rate_hz; }
+
+}  // namespace
+
+void ResidualTracker::add(std::size_t wheel, double residual_Nm) {
+  const double a = seen[wheel] ? 1.0 / kSamples : 1.0;
+  mean_Nm[wheel] += a * (residual_Nm - mean_Nm[wheel]);
+  mean_sq_Nm2[wheel] += a * (residual_Nm * residual_Nm - mean_sq_Nm2[wheel]);
+  seen[wheel] = true;
+}
+
+double ResidualTracker::rms_Nm(std::size_t num_wheels) const {
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t w = 0; w < num_wheels; ++w) {
+    if (seen[w]) sum += mean_sq_Nm2[w], ++n;
+  }
+  return n > 0 ? std::sqrt(sum / n) : 0.0;
+}
+
+bool ResidualTracker::wheel_disagrees(std::size_t num_wheels) const {
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t w = 0; w < num_wheels; ++w) {
+    if (seen[w]) sum += mean_Nm[w], ++n;
+  }
+  if (n < 2) return false;
+  const double fleet = sum / n;
+  const double standard_error = rms_Nm(num_wheels) / std::sqrt(kSamples);
+  for (std::size_t w = 0; w < num_wheels; ++w) {
+    if (seen[w] && std::abs(mean_Nm[w] - fleet) > kDisagreeSigmas * standard_error) return true;
+  }
+  return false;
+}
+
+bool EstimationLoop::init(const NodeConfig& config, MessageSink* sink, std::string* error) {
+  config_ = &config;
+  sink_ = sink;
+  inputs_ = std::make_unique<RobotInputs>(&config);
+  try {
+    library_ = estimator::SoilLibrary::load(config.soil_library_path);
+  } catch (const std::exception& e) {
+    *error = std::string("soil library: ") + e.what();
+    return false;
+  }
+  averagers_.fill(SampleAverager(config.sample_rate_hz > 0.0 ? 1.0 / config.sample_rate_hz : 0.0));
+  if (!estimator_.init(config.model, config.free, config.prior, config.noise, config.online)) {
+    *error = "estimator: " + estimator_.error();
+    return false;
+  }
+  return true;
+}
+
+Params<double> EstimationLoop::current_params() const {
+  const estimator::OnlineEstimate& e = estimator_.estimate();
+  return e.valid ? estimator_.model().with(e.value_si.data()) : config_->model.params;
+}
+
+SamplePrediction EstimationLoop::predict(const WheelSample& s) {
+  SamplePrediction p;
+  const std::size_t w = s.measurement.wheel_index;
+  EquilibriumSettings settings;
+  settings.initial_sinkage_m = warm_sinkage_m_[w];
+  EquilibriumResult r;
+  const Params<double> params = current_params();
+  const Status st = solve_equilibrium(params, config_->model.options, s.fit.load_N, s.fit.slip, s.fit.slip_angle_rad,
+                                      settings, &r);
+  if (!st.ok()) {
+    last_error_ = static_cast<std::int32_t>(st.code);
+    return p;
+  }
+  warm_sinkage_m_[w] = r.output.sinkage_m;
+  p.valid = true;
+  p.channels = predict_channels(params, config_->model.options, r.output, s.measurement.wheel_speed_rad_s);
+  p.entry_angle_rad = r.output.theta_f_rad;
+  p.exit_angle_rad = r.output.theta_r_rad;
+  return p;
+}
+
+void EstimationLoop::on_measurement(const drivers::WheelMeasurement& m) {
+  const std::size_t w = m.wheel_index;
+  WheelSample s = build_sample(m, *inputs_, *config_, stale_[w]);
+  newest_sample_s_ = std::max(newest_sample_s_, m.time_s);
+  if (s.flags & kFlagMisaligned) ++counters_.misaligned_samples;
+  if (s.flags & kFlagStale) ++counters_.stale_samples;
+  estimator::FitSample block;
+  if (s.usable() && averagers_[w].add(s.fit, &block)) {
+    if (estimator_.push(block) == estimator::PushResult::kAccepted) {
+      ++counters_.samples_used;
+    } else {
+      ++counters_.gate_rejects;
+    }
+  }
+  const SamplePrediction p = predict(s);
+  if (p.valid && s.usable()) residuals_.add(w, s.measurement.wheel_torque_Nm - p.channels.torque_Nm);
+  sink_->publish(make_wheel_state(s, p, wheel_sequence_[w]++, m.time_s));
+}
+
+void EstimationLoop::update_watchdog(double now_s, const CanStats& can) {
+  // A wheel is stale while its frames are missing, or its drive is out of
+  // closed-loop control (ODrive heartbeat), and for one more timeout after it
+  // recovers: the first samples after a reboot are not trusted.
+  for (std::size_t w = 0; w < config_->wheels.num_wheels; ++w) {
+    const bool out_of_control = can.axis_state[w] != 0 && can.axis_state[w] != 8;
+    const bool silent = wheel_is_stale(can, w, now_s, config_->timeouts.wheel_stale_s);
+    if (silent || out_of_control) {
+      stale_[w] = true;
+      healthy_since_s_[w] = now_s;
+    } else if (stale_[w] && now_s - healthy_since_s_[w] >= config_->timeouts.wheel_stale_s) {
+      stale_[w] = false;
+    }
+  }
+}
+
+void EstimationLoop::tick(double now_s, const CanStats& can) {
+  update_watchdog(now_s, can);
+  counters_.input_rejects = inputs_->rejected();
+  if (estimator_.solve_due()) solve(now_s);
+  if (estimate_pending_ && due(last_estimate_pub_s_, now_s, config_->rates.soil_estimate_hz)) {
+    publish_estimate(now_s);
+  }
+  if (estimator_.estimate().valid && due(last_ff_pub_s_, now_s, config_->rates.traction_ff_hz)) {
+    publish_feed_forward(now_s);
+  }
+  if (due(last_health_pub_s_, now_s, config_->rates.health_hz)) publish_health(now_s, can);
+}
+
+void EstimationLoop::flush(double now_s, const CanStats& can) {
+  counters_.input_rejects = inputs_->rejected();
+  if (estimate_pending_) publish_estimate(now_s);
+  publish_health(now_s, can);
+}
+
+void EstimationLoop::solve(double now_s) {
+  (void)now_s;
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::uint64_t changes_before = estimator_.changes_detected();
+  const bool solved = estimator_.update();
+  step_time_s_ = seconds_since(t0);
+  counters_.changes_detected = estimator_.changes_detected();
+  if (estimator_.changes_detected() != changes_before) residuals_.reset();
+  if (!solved) return;
+  ++counters_.estimator_solves;
+  const estimator::OnlineEstimate& e = estimator_.estimate();
+  if (e.valid && library_) {
+    const int n = e.size;
+    Eigen::VectorXd v(n);
+    for (int i = 0; i < n; ++i) v[i] = e.value_si[static_cast<std::size_t>(i)];
+    terrain_ = estimator::classify(*library_, estimator_.free(), v, e.covariance_si.topLeftCorner(n, n));
+  }
+  estimate_pending_ = e.valid;
+}
+
+std::int32_t EstimationLoop::terrain_class_number(const std::string& id) const {
+  if (!library_) return -1;
+  const auto& classes = library_->classes();
+  for (std::size_t i = 0; i < classes.size(); ++i) {
+    if (classes[i].id == id) return classes[i].number;
+  }
+  return -1;
+}
+
+void EstimationLoop::publish_estimate(double now_s) {
+  EstimateContext c;
+  c.estimate = &estimator_.estimate();
+  c.free = &estimator_.free();
+  c.terrain = &terrain_;
+  c.terrain_class_id = terrain_class_number(terrain_.id);
+  std::int32_t q = 0;
+  if (inputs_->stale_inputs(now_s) != 0) q |= soil_estimate_t::QUALITY_STALE_INPUT;
+  if (reset_flag_) q |= soil_estimate_t::QUALITY_RESET;
+  if (residuals_.wheel_disagrees(config_->wheels.num_wheels)) q |= soil_estimate_t::QUALITY_WHEEL_DISAGREES;
+  c.extra_quality_flags = q;
+  int used = 0;
+  for (std::size_t w = 0; w < config_->wheels.num_wheels; ++w) used += residuals_.seen[w] && !stale_[w] ? 1 : 0;
+  c.wheels_used = used;
+  c.residual_rms_Nm = residuals_.rms_Nm(config_->wheels.num_wheels);
+  c.newest_sample_s = newest_sample_s_;
+  sink_->publish(make_soil_estimate(c, soil_sequence_++, now_s));
+  last_estimate_pub_s_ = now_s;
+  estimate_pending_ = false;
+  reset_flag_ = false;
+}
+
+void EstimationLoop::publish_feed_forward(double now_s) {
+  const estimator::OnlineEstimate& e = estimator_.estimate();
+  estimator::EstimateView view;
+  view.model = &estimator_.model();
+  view.theta_si = e.value_si.data();
+  view.covariance_si = e.covariance_si.topLeftCorner(e.size, e.size);
+  view.range = {e.slip_min, e.slip_max, e.load_min_N, e.load_max_N};
+  traction_ff_t m{};
+  m.utime = s_to_utime(now_s);
+  m.sequence = ff_sequence_++;
+  m.soil_estimate_sequence = soil_sequence_ - 1;
+  m.num_wheels = static_cast<std::int8_t>(config_->wheels.num_wheels);
+  const FeedForwardSettings& ff = config_->feed_forward;
+  for (std::size_t w = 0; w < config_->wheels.num_wheels; ++w) {
+    bool from_config = false;
+    const double load = inputs_->wheel_load_N(w, now_s, &from_config);
+    estimator::MaxDrawbar best;
+    estimator::Uncertain torque;
+    const bool ok = estimator::max_drawbar(view, load, ff.slip_from, ff.slip_to, 0.0, &best).ok() &&
+                    estimator::torque_for_slip(view, load, ff.target_slip, 0.0, &torque).ok();
+    m.valid[w] = ok;
+    m.target_slip[w] = ff.target_slip;
+    if (!ok) continue;
+    m.optimal_slip[w] = best.slip.value;
+    m.max_drawbar_pull_N[w] = best.drawbar_N.value;
+    m.torque_for_target_slip_Nm[w] = torque.value;
+  }
+  sink_->publish(m);
+  last_ff_pub_s_ = now_s;
+}
+
+std::int8_t EstimationLoop::estimator_status() const {
+  const estimator::OnlineEstimate& e = estimator_.estimate();
+  if (!e.valid) return health_t::ESTIMATOR_IDLE;
+  if (e.trusted()) return health_t::ESTIMATOR_CONVERGED;
+  if (e.converged && !e.residual_consistent) return health_t::ESTIMATOR_DIVERGED;
+  return health_t::ESTIMATOR_RUNNING;
+}
+
+void EstimationLoop::publish_health(double now_s, const CanStats& can) {
+  HealthContext c;
+  c.can = &can;
+  c.counters = &counters_;
+  c.num_wheels = config_->wheels.num_wheels;
+  c.now_s = now_s;
+  c.wheel_stale_s = config_->timeouts.wheel_stale_s;
+  c.stale_inputs = inputs_->stale_inputs(now_s);
+  c.estimator_status = estimator_status();
+  c.estimator_last_error = last_error_;
+  c.estimator_step_time_s = step_time_s_;
+  c.cpu_load = cpu_load_;
+  c.bus_open = bus_open_;
+  sink_->publish(make_health(c, health_sequence_++));
+  last_health_pub_s_ = now_s;
+}
+
+bool EstimationLoop::restart_from_class(std::int32_t class_number, double confidence) {
+  if (!library_ || !(confidence > 0.0 && confidence <= 1.0)) return false;
+  for (const estimator::SoilClass& c : library_->classes()) {
+    if (c.number != class_number) continue;
+    estimator::Prior prior = estimator::class_prior(c, config_->free, config_->prior);
+    // Confidence scales the prior's information: sigma / sqrt(confidence).
+    for (double& s : prior.std_si) s /= std::sqrt(confidence);
+    return estimator_.init(config_->model, config_->free, prior, config_->noise, config_->online);
+  }
+  return false;
+}
+
+void EstimationLoop::on_command(const command_t& c) {
+  bool ok = false;
+  if (c.command == command_t::COMMAND_RESET) {
+    estimator_.reset();
+    ok = true;
+  } else if (c.command == command_t::COMMAND_SET_PRIOR_CLASS) {
+    ok = restart_from_class(c.prior_class_id, c.prior_confidence);
+  }
+  if (!ok) {
+    ++counters_.input_rejects;
+    return;
+  }
+  residuals_.reset();
+  for (SampleAverager& a : averagers_) a.clear();
+  terrain_ = estimator::Classification{};
+  reset_flag_ = true;
+}
+
+}  // namespace wtim::node

@@ -1,0 +1,190 @@
+#include "wtim/node/node.h"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <memory>
+#include <optional>
+#include <ostream>
+
+#include "wtim/drivers/can_socket.hpp"
+#include "wtim/node/can_reader.h"
+#include "wtim/node/estimation_loop.h"
+#include "wtim/node/lcm_bus.h"
+#include "wtim/node/sim_plant.h"
+
+namespace wtim::node {
+
+namespace {
+
+constexpr int kLcmWait_ms = 2;  ///< the estimation loop's idle wait for LCM input
+
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+double now_s() { return static_cast<double>(realtime_ns()) * 1e-9; }
+
+/// Forwards to LCM, prints soil estimates, and records their latency.
+class MonitoredSink : public MessageSink {
+ public:
+  MonitoredSink(LcmBus* bus, const NodeConfig& config, bool print, std::ostream& out, RunSummary* s)
+      : bus_(bus), config_(config), print_(print), out_(out), summary_(s) {}
+  void publish(const wheel_state_t& m) override { bus_->publish(m); }
+  void publish(const traction_ff_t& m) override { bus_->publish(m); }
+  void publish(const health_t& m) override { bus_->publish(m); }
+  void publish(const soil_estimate_t& m) override {
+    bus_->publish(m);
+    summary_->estimate_latency_s.push_back(utime_to_s(m.utime) - utime_to_s(m.estimate_utime));
+    if (print_) print(m);
+  }
+
+ private:
+  void print(const soil_estimate_t& m) {
+    constexpr double kDeg = 180.0 / 3.14159265358979323846;
+    const bool converged = (m.quality_flags & soil_estimate_t::QUALITY_CONVERGED) != 0;
+    out_ << std::fixed << std::setprecision(1) << "estimate " << m.sequence << ": c = " << m.cohesion_Pa << " +- "
+         << m.cohesion_sigma_Pa << " Pa, phi = " << std::setprecision(2) << m.friction_angle_rad * kDeg << " +- "
+         << m.friction_angle_sigma_rad * kDeg << " deg, K = " << std::setprecision(2) << m.shear_modulus_m * 1e3
+         << " +- " << m.shear_modulus_sigma_m * 1e3 << " mm; class " << m.terrain_class_id << " ("
+         << std::setprecision(2) << m.terrain_class_confidence << "), " << (converged ? "converged" : "settling")
+         << ", flags 0x" << std::hex << m.quality_flags << std::dec << "\n";
+    (void)config_;
+  }
+  LcmBus* bus_;
+  const NodeConfig& config_;
+  bool print_;
+  std::ostream& out_;
+  RunSummary* summary_;
+};
+
+/// The CAN side: a real interface or the simulated plant's socketpair.
+struct CanSide {
+  std::optional<drivers::CanSocket> socket;
+  std::unique_ptr<SimPlant> sim;
+  drivers::FdTransport* transport = nullptr;
+};
+
+bool open_can(const NodeConfig& config, const RunOptions& options, CanSide* can, std::ostream& err) {
+  if (options.source == CanSource::kSim) {
+    can->sim = std::make_unique<SimPlant>();
+    std::string error;
+    if (!can->sim->init(config, &error)) {
+      err << "wtim-node: --sim: " << error << "\n";
+      return false;
+    }
+    can->transport = &can->sim->node_transport();
+    return true;
+  }
+  drivers::CanSocketOptions o;
+  o.interface_name = config.can.interface;
+  drivers::CanOpenError e;
+  can->socket = drivers::CanSocket::open(o, e);
+  if (!can->socket) {
+    err << "wtim-node: " << e.message() << "\n";
+    return false;
+  }
+  can->transport = &can->socket->transport();
+  return true;
+}
+
+}  // namespace
+
+double RunSummary::latency_percentile_s(double p) const {
+  if (estimate_latency_s.empty()) return 0.0;
+  std::vector<double> v = estimate_latency_s;
+  const auto k = static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(p * (v.size() - 1) + 0.5)));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+int run_node(const NodeConfig& config, const RunOptions& options, std::ostream& out, std::ostream& err,
+             RunSummary* summary_out) {
+  RunSummary local;
+  RunSummary& summary = summary_out != nullptr ? *summary_out : local;
+  LcmBus bus;
+  std::string error;
+  if (!bus.open(options.lcm_url.empty() ? config.lcm_url : options.lcm_url, &error)) {
+    err << "wtim-node: " << error << "\n";
+    return 1;
+  }
+  CanSide can;
+  if (!open_can(config, options, &can, err)) return 1;
+  MonitoredSink sink(&bus, config, options.print_estimates, out, &summary);
+  EstimationLoop loop;
+  if (!loop.init(config, &sink, &error)) {
+    err << "wtim-node: " << error << "\n";
+    return 1;
+  }
+  bus.subscribe_inputs(&loop);
+  CanReader reader(config, can.transport);
+  if (!reader.start()) {
+    err << "wtim-node: cannot start the CAN reader thread\n";
+    return 1;
+  }
+  if (can.sim) can.sim->start();
+
+  const double t0 = now_s(), cpu0 = cpu_seconds();
+  double cpu_mark = cpu0, wall_mark = t0;
+  drivers::WheelMeasurement m;
+  plant::RobotInputs sim_inputs;
+  for (;;) {
+    const double t = now_s();
+    if (options.stop != nullptr && options.stop->load()) break;
+    if (options.duration_s > 0.0 && t - t0 >= options.duration_s) break;
+    if (!bus.handle(kLcmWait_ms)) {
+      err << "wtim-node: LCM receive failed; stopping\n";
+      break;
+    }
+    if (can.sim) {
+      while (can.sim->pop_inputs(sim_inputs)) feed(sim_inputs, can.sim->plant_config(), &loop.inputs());
+    }
+    while (reader.pop(m)) loop.on_measurement(m);
+    const ReaderCounters rc = reader.counters();
+    NodeCounters& nc = loop.counters();
+    nc.queue_overflows = rc.queue_overflows;
+    nc.transport_errors = rc.transport.bad_size + rc.transport.truncated + rc.transport.malformed +
+                          rc.transport.read_errors;
+    if (t - wall_mark >= 1.0) {
+      const double cpu = cpu_seconds();
+      loop.set_cpu_load((cpu - cpu_mark) / (t - wall_mark));
+      cpu_mark = cpu, wall_mark = t;
+    }
+    loop.tick(now_s(), reader.stats());
+  }
+  // Shutdown: stop the sources, take what is queued, publish what is pending.
+  if (can.sim) can.sim->stop();
+  reader.stop();
+  while (reader.pop(m)) loop.on_measurement(m);
+  const CanStats stats = reader.stats();
+  loop.flush(now_s(), stats);
+
+  summary.wall_s = now_s() - t0;
+  summary.cpu_s = cpu_seconds() - cpu0;
+  summary.frames_received = stats.frames_received;
+  summary.measurements = stats.measurements;
+  summary.samples_used = loop.counters().samples_used;
+  summary.soil_estimates = static_cast<std::uint64_t>(loop.soil_estimates_published());
+  summary.messages_published = bus.published();
+  summary.publish_failures = bus.publish_failures();
+  summary.queue_overflows = reader.counters().queue_overflows;
+  return 0;
+}
+
+void print_summary(const RunSummary& s, std::ostream& out) {
+  out << std::fixed << std::setprecision(3) << "summary: " << s.wall_s << " s, CPU " << s.cpu_s << " s ("
+      << std::setprecision(1) << 100.0 * s.cpu_s / std::max(s.wall_s, 1e-9) << " % of one core); "
+      << s.frames_received << " CAN frames, " << s.measurements << " wheel samples, " << s.samples_used
+      << " used; " << s.soil_estimates << " soil estimates, " << s.messages_published << " LCM messages ("
+      << s.publish_failures << " failed); " << s.queue_overflows << " queue overflows\n"
+      << std::setprecision(2) << "latency newest sample -> estimate published: p50 "
+      << 1e3 * s.latency_percentile_s(0.5) << " ms, p99 " << 1e3 * s.latency_percentile_s(0.99) << " ms\n";
+}
+
+}  // namespace wtim::node

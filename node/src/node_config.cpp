@@ -1,0 +1,179 @@
+#include "wtim/node/node_config.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "wtim/estimator/estimator_config.h"
+#include "wtim/estimator/soil_library.h"
+
+namespace wtim::node {
+
+namespace {
+
+[[noreturn]] void fail(const ConfigReader& r, const std::string& key, const std::string& reason) {
+  throw ConfigError(r.source() + ": key '" + key + "' " + reason);
+}
+
+std::string format_number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+double positive(const ConfigReader& r, const std::string& key, double fallback) {
+  const double v = r.number_or(key, fallback);
+  if (!(v > 0.0)) fail(r, key, "must be > 0, got " + format_number(v));
+  return v;
+}
+
+double non_negative(const ConfigReader& r, const std::string& key, double fallback) {
+  const double v = r.number_or(key, fallback);
+  if (!(v >= 0.0)) fail(r, key, "must be >= 0, got " + format_number(v));
+  return v;
+}
+
+void read_can(const ConfigReader& r, CanSettings* can) {
+  can->interface = r.optional_string("can.interface").value_or(can->interface);
+  if (can->interface.empty()) fail(r, "can.interface", "must name a CAN interface, got \"\"");
+  const std::string protocol = r.choice_or("can.protocol", {"odrive", "cia402"}, "odrive");
+  can->protocol = protocol == "odrive" ? Protocol::kOdrive : Protocol::kCia402;
+  can->request_iq_hz = non_negative(r, "can.request_iq_hz", can->request_iq_hz);
+  if (can->protocol != Protocol::kCia402) return;
+  drivers::cia402::Scaling s;
+  s.rated_current_A = positive(r, "cia402.rated_current_A", 0.0);
+  s.rated_torque_Nm = positive(r, "cia402.rated_torque_Nm", 0.0);
+  s.velocity_rad_s_per_unit = positive(r, "cia402.velocity_rad_s_per_unit", 0.0);
+  s.position_rad_per_unit = positive(r, "cia402.position_rad_per_unit", 0.0);
+  can->cia402 = drivers::cia402::default_config(s);
+}
+
+/// One entry per wheel; `count` is 0 until the first list fixes it.
+std::vector<double> wheel_list(const ConfigReader& r, const std::string& key, std::size_t* count, bool required) {
+  const std::optional<std::vector<double>> v = r.optional_number_list(key);
+  if (!v) {
+    if (required) fail(r, key, "is required: one value per wheel");
+    return {};
+  }
+  if (v->empty() || v->size() > drivers::kMaxWheels) {
+    fail(r, key, "must list 1.." + std::to_string(drivers::kMaxWheels) + " wheels, got " + std::to_string(v->size()));
+  }
+  if (*count != 0 && v->size() != *count) {
+    fail(r, key, "must have one entry per wheel (" + std::to_string(*count) + "), got " + std::to_string(v->size()));
+  }
+  *count = v->size();
+  return *v;
+}
+
+drivers::DrivetrainConfig read_drivetrain(const ConfigReader& r) {
+  drivers::DrivetrainConfig d;
+  d.torque_constant_Nm_per_A = positive(r, "drivetrain.torque_constant_Nm_per_A", 0.0);
+  d.gear_ratio = positive(r, "drivetrain.gear_ratio", d.gear_ratio);
+  d.efficiency = positive(r, "drivetrain.efficiency", d.efficiency);
+  return d;
+}
+
+void read_wheels(const ConfigReader& r, NodeConfig* c) {
+  std::size_t n = 0;
+  const std::vector<double> ids = wheel_list(r, "wheels.node_ids", &n, true);
+  const std::vector<double> loads = wheel_list(r, "wheels.static_load_N", &n, true);
+  const std::vector<double> xs = wheel_list(r, "wheels.position_x_m", &n, false);
+  const std::vector<double> ys = wheel_list(r, "wheels.position_y_m", &n, false);
+  const drivers::DrivetrainConfig drivetrain = read_drivetrain(r);
+  c->wheels.num_wheels = n;
+  c->wheels.torque_source = r.choice_or("drivetrain.torque_source", {"current", "drive_estimate"}, "current") ==
+                                    "current"
+                                ? drivers::TorqueSource::kFromCurrent
+                                : drivers::TorqueSource::kFromDriveEstimate;
+  c->wheels.max_pair_skew_s = positive(r, "drivetrain.max_pair_skew_s", c->wheels.max_pair_skew_s);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ids[i] < 0.0 || ids[i] > 127.0 || ids[i] != std::floor(ids[i])) {
+      fail(r, "wheels.node_ids", "entry " + std::to_string(i) + " must be a node id 0..127, got " +
+                                     format_number(ids[i]));
+    }
+    if (!(loads[i] > 0.0)) {
+      fail(r, "wheels.static_load_N", "entry " + std::to_string(i) + " must be > 0, got " + format_number(loads[i]));
+    }
+    c->wheels.wheels[i] = {static_cast<std::uint8_t>(ids[i]), static_cast<std::uint8_t>(i), drivetrain};
+    c->static_load_N[i] = loads[i];
+    c->placement[i] = {xs.empty() ? 0.0 : xs[i], ys.empty() ? 0.0 : ys[i]};
+  }
+  drivers::WheelConfigError e;
+  if (!drivers::validate(c->wheels, e)) {
+    fail(r, std::string("wheels.") + e.field, std::string(e.reason) + ", got " + format_number(e.value));
+  }
+}
+
+void read_node_table(const ConfigReader& r, NodeConfig* c) {
+  c->lcm_url = r.optional_string("node.lcm_url").value_or("");
+  c->sample_rate_hz = non_negative(r, "node.sample_rate_hz", c->sample_rate_hz);
+  c->rates.soil_estimate_hz = positive(r, "node.soil_estimate_hz", c->rates.soil_estimate_hz);
+  c->rates.traction_ff_hz = positive(r, "node.traction_ff_hz", c->rates.traction_ff_hz);
+  c->rates.health_hz = positive(r, "node.health_hz", c->rates.health_hz);
+  c->timeouts.wheel_stale_s = positive(r, "node.wheel_stale_s", c->timeouts.wheel_stale_s);
+  c->timeouts.input_stale_s = positive(r, "node.input_stale_s", c->timeouts.input_stale_s);
+  c->timeouts.align_tolerance_s = positive(r, "node.align_tolerance_s", c->timeouts.align_tolerance_s);
+  FeedForwardSettings& ff = c->feed_forward;
+  ff.target_slip = r.number_or("node.target_slip", ff.target_slip);
+  ff.slip_from = r.number_or("node.ff_slip_from", ff.slip_from);
+  ff.slip_to = r.number_or("node.ff_slip_to", ff.slip_to);
+  if (!(ff.slip_from > -1.0 && ff.slip_from < ff.slip_to && ff.slip_to < 1.0)) {
+    fail(r, "node.ff_slip_to", "must satisfy -1 < ff_slip_from < ff_slip_to < 1, got " + format_number(ff.slip_from) +
+                                   " .. " + format_number(ff.slip_to));
+  }
+  if (!(ff.target_slip > -1.0 && ff.target_slip < 1.0)) {
+    fail(r, "node.target_slip", "must lie in (-1, 1), got " + format_number(ff.target_slip));
+  }
+}
+
+void read_estimator(const ConfigReader& r, NodeConfig* c) {
+  const std::string free_list = r.optional_string("node.free").value_or(estimator::kDefaultFreeList);
+  try {
+    c->free = estimator::FreeParameters::parse(free_list);
+  } catch (const std::invalid_argument& e) {
+    fail(r, "node.free", std::string("= \"") + free_list + "\": " + e.what());
+  }
+  c->soil_library_path = estimator::read_library_path(r);
+  std::optional<estimator::SoilLibrary> library;
+  if (estimator::read_prior_class(r)) library = estimator::SoilLibrary::load(c->soil_library_path);
+  c->prior = estimator::read_prior(r, c->free, c->model.params, library ? &*library : nullptr);
+  c->noise = estimator::read_noise_config(r);
+  c->online = estimator::read_online_settings(r);
+}
+
+}  // namespace
+
+std::string resolve_path(const std::string& base_dir, const std::string& path) {
+  if (path.empty() || path.front() == '/' || base_dir.empty()) return path;
+  return base_dir + "/" + path;
+}
+
+NodeConfig read_node_config(const ConfigReader& r, const std::string& base_dir) {
+  NodeConfig c;
+  c.source = r.source();
+  c.base_dir = base_dir;
+  c.model = read_model_config(r);
+  read_estimator(r, &c);
+  read_node_table(r, &c);
+  read_can(r, &c.can);
+  read_wheels(r, &c);
+  if (const auto plant = r.optional_string("sim.plant")) c.sim_plant_path = resolve_path(base_dir, *plant);
+  r.reject_unknown();
+  return c;
+}
+
+NodeConfig load_node_config(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash);
+  return read_node_config(ConfigReader::from_file(path), dir);
+}
+
+std::string default_sim_config_path() {
+  for (const char* p : {WTIM_NODE_SOURCE_CONFIG, WTIM_NODE_INSTALL_CONFIG}) {
+    if (std::ifstream(p).good()) return p;
+  }
+  return WTIM_NODE_INSTALL_CONFIG;
+}
+
+}  // namespace wtim::node

@@ -1,0 +1,46 @@
+#include "wtim/node/sample_builder.h"
+
+#include "wtim/kinematics.h"
+
+namespace wtim::node {
+
+namespace {
+
+using wtim::Channel;
+
+void add_channel(estimator::FitSample* s, Channel c, const TimedValue* v) {
+  if (v == nullptr) return;
+  s->set(static_cast<int>(c), v->value);
+  if (v->sigma > 0.0) {
+    s->sigma[static_cast<std::size_t>(c)] = v->sigma;
+    s->has_sigma[static_cast<std::size_t>(c)] = true;
+  }
+}
+
+}  // namespace
+
+WheelSample build_sample(const drivers::WheelMeasurement& m, const RobotInputs& inputs, const NodeConfig& config,
+                         bool wheel_stale) {
+  WheelSample out;
+  out.measurement = m;
+  const std::size_t wheel = m.wheel_index;
+  estimator::FitSample& s = out.fit;
+  s.time_s = m.time_s;
+  s.omega_rad_s = m.wheel_speed_rad_s;
+  s.has_omega = true;
+  if (wheel_stale) out.flags |= kFlagStale;
+  if (!inputs.wheel_velocity(wheel, m.time_s, &out.velocity)) out.flags |= kFlagMisaligned;
+  const double radius_m = config.model.params.radius_m();
+  s.slip = slip_from_speeds(m.wheel_speed_rad_s, out.velocity.v_x_m_s, radius_m);
+  s.slip_angle_rad = slip_angle_from_velocity(out.velocity.v_x_m_s, out.velocity.v_y_m_s);
+  bool load_from_config = false;
+  s.load_N = inputs.wheel_load_N(wheel, m.time_s, &load_from_config);
+  if (load_from_config) out.flags |= kFlagLoadFromConfig;
+  s.set(static_cast<int>(Channel::kTorque), m.wheel_torque_Nm);
+  add_channel(&s, Channel::kDrawbar, inputs.drawbar_N(wheel, m.time_s));
+  add_channel(&s, Channel::kLateral, inputs.lateral_N(wheel, m.time_s));
+  add_channel(&s, Channel::kSinkage, inputs.sinkage_m(wheel, m.time_s));
+  return out;
+}
+
+}  // namespace wtim::node

@@ -1,0 +1,123 @@
+#include "wtim/node/sim_plant.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+
+#include "wtim/node/can_reader.h"
+
+namespace wtim::node {
+
+namespace {
+
+/// The plant's step: 1 kHz, so frames leave within 1 ms of their due time.
+constexpr auto kStep = std::chrono::milliseconds(1);
+
+class TransportSink : public plant::FrameSink {
+ public:
+  explicit TransportSink(drivers::FdTransport* t) : transport_(t) {}
+  void send(const drivers::CanFrame& frame) override { (void)transport_->write(frame); }
+
+ private:
+  drivers::FdTransport* transport_;
+};
+
+}  // namespace
+
+bool SimPlant::init(const NodeConfig& node, std::string* error) {
+  if (node.sim_plant_path.empty()) {
+    *error = node.source + ": --sim needs key 'sim.plant', the path of a [plant] config";
+    return false;
+  }
+  try {
+    plant_config_ = plant::load_plant_config(node.sim_plant_path);
+  } catch (const std::exception& e) {
+    *error = e.what();
+    return false;
+  }
+  if (!plant_.init(plant_config_, error)) return false;
+  drivers::UniqueFd a, b;
+  int err = 0;
+  if (!drivers::make_seqpacket_pair(a, b, err)) {
+    *error = std::string("socketpair(AF_UNIX, SOCK_SEQPACKET): ") + std::strerror(err);
+    return false;
+  }
+  node_end_ = std::make_unique<drivers::FdTransport>(std::move(a));
+  node_end_->enable_kernel_timestamps();
+  plant_end_ = std::make_unique<drivers::FdTransport>(std::move(b));
+  return true;
+}
+
+bool SimPlant::start() {
+  running_ = true;
+  thread_ = std::thread([this] { run(); });
+  return true;
+}
+
+void SimPlant::stop() {
+  if (!running_.exchange(false)) return;
+  if (thread_.joinable()) thread_.join();
+}
+
+void SimPlant::run() {
+  TransportSink sink(plant_end_.get());
+  double next_input_s = 0.0;
+  auto wake = std::chrono::steady_clock::now();
+  while (running_.load(std::memory_order_relaxed)) {
+    const double now_s = static_cast<double>(realtime_ns()) * 1e-9;
+    plant_.step(now_s, sink);
+    drivers::CanFrame request;
+    while (plant_end_->read(request).status == drivers::ReadStatus::kFrame) plant_.on_frame(request, now_s, sink);
+    if (now_s >= next_input_s) {
+      next_input_s = now_s + 1.0 / kInputRate_hz;
+      if (!inputs_.push(plant_.inputs())) ++input_overflows_;
+    }
+    wake += kStep;
+    std::this_thread::sleep_until(wake);
+  }
+}
+
+ground_speed_t to_ground_speed(const plant::RobotInputs& in, const plant::PlantConfig& config, std::int64_t utime) {
+  ground_speed_t m{};
+  m.utime = utime;
+  m.source = ground_speed_t::SOURCE_PER_WHEEL;
+  m.v_x_m_s = in.v_x_m_s;
+  m.v_y_m_s = in.v_y_m_s;
+  m.sigma_m_s = in.speed_sigma_m_s;
+  m.num_wheels = 0;
+  for (std::size_t i = 0; i < in.num_wheels; ++i) {
+    const std::size_t w = config.wheels[i].wheel_index;  // the arrays are by the robot's wheel numbering
+    m.wheel_v_x_m_s[w] = in.wheels[i].v_x_m_s;
+    m.wheel_v_y_m_s[w] = in.wheels[i].v_y_m_s;
+    m.wheel_valid[w] = in.wheels[i].speed_valid;
+    m.num_wheels = static_cast<std::int8_t>(std::max<std::size_t>(static_cast<std::size_t>(m.num_wheels), w + 1));
+  }
+  return m;
+}
+
+void feed(const plant::RobotInputs& in, const plant::PlantConfig& config, RobotInputs* inputs) {
+  const std::int64_t utime = s_to_utime(in.time_s);
+  inputs->on_ground_speed(to_ground_speed(in, config, utime));
+  for (std::size_t i = 0; i < in.num_wheels; ++i) {
+    const plant::WheelInputs& w = in.wheels[i];
+    if (w.drawbar_valid) {
+      drawbar_t d{};
+      d.utime = utime;
+      d.wheel_index = static_cast<std::int8_t>(config.wheels[i].wheel_index);
+      d.drawbar_pull_N = w.drawbar_N;
+      d.lateral_force_N = w.lateral_N;
+      d.sigma_N = in.drawbar_sigma_N;
+      inputs->on_drawbar(d);
+    }
+    if (w.sinkage_valid) {
+      sinkage_t s{};
+      s.utime = utime;
+      s.wheel_index = static_cast<std::int8_t>(config.wheels[i].wheel_index);
+      s.sinkage_m = w.sinkage_m;
+      s.sigma_m = in.sinkage_sigma_m;
+      inputs->on_sinkage(s);
+    }
+  }
+}
+
+}  // namespace wtim::node

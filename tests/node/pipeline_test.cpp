@@ -1,0 +1,96 @@
+// The pipeline's bookkeeping: every frame and sample accounted for, publish
+// rates, and the watchdog.  See pipeline.h.
+#include "pipeline.h"
+
+#include <map>
+
+namespace wtim::node {
+namespace {
+
+using test::Pipeline;
+
+TEST(Pipeline, EveryFrameAndSampleIsAccountedFor) {
+  Pipeline p(test::sim_config(), /*noise=*/true);
+  p.run(5.0);
+  const CanStats& s = p.front_end->stats();
+  EXPECT_EQ(s.frames_received, p.plant.counters().frames_sent);
+  EXPECT_EQ(s.frames_received, s.frames_accepted + s.rejected.total() + s.error_frames);
+  EXPECT_EQ(s.rejected.total(), 0u);
+  // Wheel states: one per measurement, sequence numbers without gaps per wheel.
+  EXPECT_EQ(p.out.wheel_states.size(), s.measurements);
+  std::map<int, std::int64_t> next;
+  for (const wheel_state_t& w : p.out.wheel_states) EXPECT_EQ(w.sequence, next[w.wheel_index]++);
+  const NodeCounters& c = p.loop.counters();
+  const std::uint64_t usable = s.measurements - c.misaligned_samples - c.stale_samples;
+  EXPECT_GT(usable, 0u);
+  // Each usable sample went into a block of 100 Hz / sample_rate_hz; each
+  // block was used or gated.  Only the open block of each wheel is pending.
+  const double per_block = p.plant_config.rates.encoder_hz / p.config.sample_rate_hz;
+  EXPECT_NEAR(static_cast<double>(c.samples_used + c.gate_rejects), static_cast<double>(usable) / per_block,
+              static_cast<double>(p.config.wheels.num_wheels));
+  for (std::size_t i = 1; i < p.out.estimates.size(); ++i) {
+    EXPECT_EQ(p.out.estimates[i].sequence, p.out.estimates[i - 1].sequence + 1);
+  }
+  p.loop.flush(p.now_s(), s);
+  const health_t& h = p.out.healths.back();
+  EXPECT_EQ(h.can_frames_received, static_cast<std::int64_t>(s.frames_received));
+  EXPECT_EQ(h.can_measurements, static_cast<std::int64_t>(s.measurements));
+  EXPECT_EQ(h.samples_used, static_cast<std::int64_t>(c.samples_used));
+}
+
+TEST(Pipeline, PublishRatesFollowTheConfig) {
+  Pipeline p(test::sim_config(), /*noise=*/true);
+  constexpr double kDuration_s = 20.0;
+  p.run(kDuration_s);
+  const auto at_most = [&](std::size_t n, double hz) { EXPECT_LE(n, static_cast<std::size_t>(hz * kDuration_s) + 1); };
+  at_most(p.out.estimates.size(), p.config.rates.soil_estimate_hz);
+  at_most(p.out.feed_forwards.size(), p.config.rates.traction_ff_hz);
+  EXPECT_NEAR(static_cast<double>(p.out.healths.size()), p.config.rates.health_hz * kDuration_s, 1.0);
+  ASSERT_FALSE(p.out.feed_forwards.empty());
+  const traction_ff_t& ff = p.out.feed_forwards.back();
+  for (int w = 0; w < ff.num_wheels; ++w) {
+    EXPECT_TRUE(ff.valid[w]);
+    EXPECT_GT(ff.optimal_slip[w], p.config.feed_forward.slip_from);
+    EXPECT_GT(ff.max_drawbar_pull_N[w], 0.0);
+    EXPECT_GT(ff.torque_for_target_slip_Nm[w], 0.0);
+  }
+  // The heavier rear wheels pull harder at their optimum.
+  EXPECT_GT(ff.max_drawbar_pull_N[2], ff.max_drawbar_pull_N[0]);
+}
+
+TEST(Pipeline, ASilentWheelIsFlaggedAndItsReturnIsHeldOff) {
+  // Health at 20 Hz, so that one falls inside the outage.
+  Pipeline p(test::config_from_text(test::sim_config_text_with("health_hz = 2.0", "health_hz = 20.0")), false);
+  p.run(2.0);
+  const double reboot_s = p.now_s() + 0.5, down_s = 0.5;
+  p.plant.reboot(1, reboot_s, down_s);
+  const std::size_t states_before = p.out.wheel_states.size(), health_before = p.out.healths.size();
+  p.run(3.0);
+  const double stale_s = p.config.timeouts.wheel_stale_s;
+  bool flagged_in_health = false;
+  for (std::size_t i = health_before; i < p.out.healths.size(); ++i) {
+    const health_t& h = p.out.healths[i];
+    const double t = utime_to_s(h.utime);
+    if (t > reboot_s + stale_s && t < reboot_s + down_s) flagged_in_health |= h.wheel_stale[1] != 0;
+    EXPECT_FALSE(h.wheel_stale[0]) << "a healthy wheel is never flagged";
+  }
+  EXPECT_TRUE(flagged_in_health);
+  // After the drive returns (and reports closed loop again), its samples stay
+  // unused for one more timeout, then are used again.
+  int held_off = 0, used_after = 0;
+  for (std::size_t i = states_before; i < p.out.wheel_states.size(); ++i) {
+    const wheel_state_t& w = p.out.wheel_states[i];
+    if (w.wheel_index != 1 || utime_to_s(w.sample_utime) < reboot_s + down_s) continue;
+    if (w.flags & wheel_state_t::FLAG_STALE) {
+      ++held_off;
+    } else {
+      ++used_after;
+    }
+  }
+  EXPECT_GT(held_off, 0);
+  EXPECT_GT(used_after, 0);
+  EXPECT_GT(p.loop.counters().stale_samples, 0u);
+}
+
+}  // namespace
+}  // namespace wtim::node

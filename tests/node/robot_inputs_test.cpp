@@ -1,0 +1,145 @@
+// Time alignment of the non-CAN inputs, and the samples built from them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "node_test_support.h"
+#include "wtim/node/robot_inputs.h"
+#include "wtim/node/sample_averager.h"
+#include "wtim/node/sample_builder.h"
+
+namespace wtim::node {
+namespace {
+
+constexpr double kTol = 1e-12;
+
+ground_speed_t vehicle_speed(double t_s, double v_x, double yaw_rate = 0.0) {
+  ground_speed_t m{};
+  m.utime = s_to_utime(t_s);
+  m.source = ground_speed_t::SOURCE_VEHICLE;
+  m.v_x_m_s = v_x;
+  m.yaw_rate_rad_s = yaw_rate;
+  return m;
+}
+
+class RobotInputsTest : public ::testing::Test {
+ protected:
+  NodeConfig config = test::sim_config();
+  RobotInputs inputs{&config};
+};
+
+TEST_F(RobotInputsTest, InterpolatesBetweenMessagesAndHoldsOnlyWithinTheTolerance) {
+  ASSERT_EQ(inputs.on_ground_speed(vehicle_speed(100.00, 0.10)), InputReject::kNone);
+  ASSERT_EQ(inputs.on_ground_speed(vehicle_speed(100.02, 0.12)), InputReject::kNone);
+  WheelVelocity v;
+  ASSERT_TRUE(inputs.wheel_velocity(0, 100.01, &v));
+  EXPECT_NEAR(v.v_x_m_s, 0.11, kTol);
+  const double tol = config.timeouts.align_tolerance_s;
+  ASSERT_TRUE(inputs.wheel_velocity(0, 100.02 + 0.9 * tol, &v));
+  EXPECT_NEAR(v.v_x_m_s, 0.12, kTol);
+  EXPECT_FALSE(inputs.wheel_velocity(0, 100.02 + 1.1 * tol, &v));
+  EXPECT_FALSE(inputs.wheel_velocity(0, 100.0 - 1.1 * tol, &v));
+}
+
+TEST_F(RobotInputsTest, YawRateMovesEachWheelByItsPlacement) {
+  const double yaw = 0.5;
+  inputs.on_ground_speed(vehicle_speed(1.0, 0.2, yaw));
+  for (std::size_t w = 0; w < config.wheels.num_wheels; ++w) {
+    WheelVelocity v;
+    ASSERT_TRUE(inputs.wheel_velocity(w, 1.0, &v));
+    EXPECT_NEAR(v.v_x_m_s, 0.2 - yaw * config.placement[w].y_m, kTol) << w;
+    EXPECT_NEAR(v.v_y_m_s, yaw * config.placement[w].x_m, kTol) << w;
+  }
+}
+
+TEST_F(RobotInputsTest, BadMessagesAreCountedNotUsed) {
+  ground_speed_t nan = vehicle_speed(1.0, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(inputs.on_ground_speed(nan), InputReject::kNotFinite);
+  inputs.on_ground_speed(vehicle_speed(2.0, 0.1));
+  EXPECT_EQ(inputs.on_ground_speed(vehicle_speed(1.5, 0.1)), InputReject::kOutOfOrder);
+  drawbar_t d{};
+  d.wheel_index = 7;  // the config has four wheels
+  EXPECT_EQ(inputs.on_drawbar(d), InputReject::kBadWheel);
+  EXPECT_EQ(inputs.rejected(), 3u);
+  WheelVelocity v;
+  ASSERT_TRUE(inputs.wheel_velocity(0, 2.0, &v));
+  EXPECT_EQ(v.v_x_m_s, 0.1);
+}
+
+TEST_F(RobotInputsTest, StaticLoadsFollowTheAttitudeAndMeasuredLoadsWin) {
+  bool from_config = false;
+  EXPECT_DOUBLE_EQ(inputs.wheel_load_N(0, 5.0, &from_config), config.static_load_N[0]);
+  EXPECT_TRUE(from_config);
+  attitude_t a{};
+  a.utime = s_to_utime(5.0);
+  a.pitch_rad = 0.3;
+  inputs.on_attitude(a);
+  EXPECT_NEAR(inputs.wheel_load_N(0, 5.0, &from_config), config.static_load_N[0] * std::cos(0.3), kTol);
+  wheel_load_t l{};
+  l.utime = s_to_utime(5.0);
+  l.num_wheels = 4;
+  l.valid[2] = true;
+  l.normal_load_N[2] = 80.0;
+  inputs.on_wheel_load(l);
+  EXPECT_DOUBLE_EQ(inputs.wheel_load_N(2, 5.1, &from_config), 80.0);
+  EXPECT_FALSE(from_config);
+  EXPECT_TRUE(inputs.wheel_load_N(1, 5.1, &from_config) > 0.0 && from_config);  // not valid for wheel 1
+}
+
+TEST_F(RobotInputsTest, StaleBitsAppearOnlyForChannelsThatWentQuiet) {
+  EXPECT_EQ(inputs.stale_inputs(10.0), kInputGroundSpeed);  // never heard: the one required input
+  inputs.on_ground_speed(vehicle_speed(10.0, 0.1));
+  EXPECT_EQ(inputs.stale_inputs(10.1), 0);
+  EXPECT_EQ(inputs.stale_inputs(10.0 + 2 * config.timeouts.input_stale_s), kInputGroundSpeed);
+}
+
+TEST_F(RobotInputsTest, TheSampleCarriesSlipFromTheSpeedsAndTheMeasuredTorque) {
+  inputs.on_ground_speed(vehicle_speed(3.0, 0.1));
+  drivers::WheelMeasurement m;
+  m.wheel_index = 1;
+  m.time_s = 3.0;
+  const double r = config.model.params.radius_m();
+  m.wheel_speed_rad_s = 0.1 / (r * (1.0 - 0.3));  // slip 0.3 by eq 20
+  m.wheel_torque_Nm = 1.5;
+  const WheelSample s = build_sample(m, inputs, config, false);
+  EXPECT_TRUE(s.usable());
+  EXPECT_NEAR(s.fit.slip, 0.3, kTol);
+  EXPECT_NEAR(s.fit.slip_angle_rad, -config.placement[1].x_m * 0.0, kTol);
+  EXPECT_EQ(s.fit.value[static_cast<std::size_t>(Channel::kTorque)], 1.5);
+  EXPECT_TRUE(s.fit.has(Channel::kTorque));
+  EXPECT_FALSE(s.fit.has(Channel::kDrawbar));
+  EXPECT_TRUE(s.flags & kFlagLoadFromConfig);
+  m.time_s = 3.0 + 2 * config.timeouts.align_tolerance_s;
+  EXPECT_FALSE(build_sample(m, inputs, config, false).usable());
+  m.time_s = 3.0;
+  EXPECT_FALSE(build_sample(m, inputs, config, true).usable());
+}
+
+TEST(SampleAverager, MeansTheBlockAndShrinksStatedSigmaBySqrtN) {
+  SampleAverager avg(0.1);
+  estimator::FitSample s, out;
+  constexpr int kSamples = 10;  // t = 0.00 .. 0.09: the block [0, 0.1); the sample at 0.1 closes it
+  int emitted = 0;
+  for (int i = 0; i <= kSamples; ++i) {
+    s = estimator::FitSample{};
+    s.time_s = 0.01 * i;
+    s.slip = 0.1 + 0.01 * i;
+    s.load_N = 60.0;
+    s.set(static_cast<int>(Channel::kTorque), 1.0 + 0.1 * i);
+    s.sigma[static_cast<std::size_t>(Channel::kTorque)] = 0.3;
+    s.has_sigma[static_cast<std::size_t>(Channel::kTorque)] = true;
+    emitted += avg.add(s, &out) ? 1 : 0;
+  }
+  ASSERT_EQ(emitted, 1);
+  EXPECT_NEAR(out.slip, 0.145, kTol);
+  EXPECT_NEAR(out.value[static_cast<std::size_t>(Channel::kTorque)], 1.45, kTol);
+  EXPECT_NEAR(out.sigma[static_cast<std::size_t>(Channel::kTorque)], 0.3 / std::sqrt(kSamples), kTol);
+  EXPECT_DOUBLE_EQ(out.time_s, 0.09);
+  SampleAverager passthrough;
+  EXPECT_TRUE(passthrough.add(s, &out));
+  EXPECT_EQ(out.slip, s.slip);
+}
+
+}  // namespace
+}  // namespace wtim::node

@@ -1,0 +1,78 @@
+// wtim-node: CAN -> decoder -> wheel sample -> online estimator -> LCM.
+//   wtim-node --sim --duration 30            the built-in simulated rover
+//   wtim-node --config robot.toml            on the robot's CAN interface
+// See --help and node/README.md.
+#include <csignal>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "wtim/config/config_reader.h"
+#include "wtim/node/node.h"
+#include "wtim/node/node_config.h"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+void on_signal(int) { g_stop = true; }
+
+void install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "wtim-node: the onboard soil estimator.  Reads motor telemetry from SocketCAN (ODrive CAN Simple or "
+      "CANopen CiA 402), the robot's ground speed and optional loads, drawbar pull and sinkage from LCM, fits "
+      "the soil online, and publishes WTIM_WHEEL_STATE, WTIM_SOIL_ESTIMATE, WTIM_TRACTION_FF and WTIM_HEALTH "
+      "on LCM.  SIGINT/SIGTERM stop it cleanly."};
+  std::string config_path;
+  wtim::node::RunOptions options;
+  bool sim = false, quiet = false;
+  app.add_option("--config", config_path,
+                 "node config (TOML: model, [node], [can], [drivetrain], [wheels], ...); default with --sim: " +
+                     wtim::node::default_sim_config_path())
+      ->check(CLI::ExistingFile);
+  app.add_flag("--sim", sim,
+               "replace the CAN bus by the built-in plant (plant/: simulated ODrive wheels on the soil of the "
+               "config's [sim] plant) over an in-process socketpair");
+  app.add_option("--duration", options.duration_s, "stop after this many seconds [s]; 0 runs until SIGINT")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--lcm-url", options.lcm_url,
+                 "LCM provider URL; default [node] lcm_url, else udpm://239.255.76.67:7667?ttl=0");
+  app.add_flag("--quiet", quiet, "do not print each soil estimate");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (config_path.empty()) {
+    if (!sim) {
+      std::cerr << "wtim-node: --config FILE is required unless --sim is given (see --help)\n";
+      return 2;
+    }
+    config_path = wtim::node::default_sim_config_path();
+  }
+  wtim::node::NodeConfig config;
+  try {
+    config = wtim::node::load_node_config(config_path);
+  } catch (const std::exception& e) {
+    std::cerr << "wtim-node: " << e.what() << "\n";
+    return 3;
+  }
+  options.source = sim ? wtim::node::CanSource::kSim : wtim::node::CanSource::kInterface;
+  options.print_estimates = !quiet;
+  options.stop = &g_stop;
+  install_signal_handlers();
+  wtim::node::RunSummary summary;
+  const int code = wtim::node::run_node(config, options, std::cout, std::cerr, &summary);
+  if (code == 0) wtim::node::print_summary(summary, std::cout);
+  return code;
+}
