@@ -4,6 +4,9 @@
 #   ./dev.sh test   set everything up, build, run every test (ctest, all labels)
 # and, for CI and developers:
 #   ./dev.sh sanitize   build the unit tests with -fsanitize=address,undefined and run them
+#   ./dev.sh hil        only the HIL tests (ctest -L hil): on vcan0, natively or in a QEMU guest
+#   ./dev.sh fuzz       build the libFuzzer targets with clang (build-fuzz) and run each for a
+#                       bounded time (WTIM_FUZZ_SECONDS, default 45 s each)
 #   ./dev.sh deps       only install the Debian packages
 # Running any of them twice is harmless: packages already present are not
 # reinstalled, and builds are incremental.
@@ -32,6 +35,10 @@ PACKAGES=(
   libmujoco-dev
   # model lab: the HTML report's screenshot test
   chromium
+  # hil: a real vcan0 in a QEMU guest (hil/vcan_guest.sh fetches Debian's kernel itself)
+  qemu-system-x86 busybox-static
+  # fuzzing: clang and its libFuzzer runtime (./dev.sh fuzz)
+  clang libclang-rt-14-dev
 )
 
 install_packages() {
@@ -83,8 +90,21 @@ case "${1:-}" in
     ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       ctest --test-dir "${BUILD_DIR}-asan" -L unit -LE alloc -j"$JOBS" --output-on-failure --timeout 1200
     ;;
+  hil)
+    install_packages
+    configure_and_build "$BUILD_DIR"
+    ctest --test-dir "$BUILD_DIR" -L hil --output-on-failure
+    ;;
+  fuzz)
+    install_packages
+    # A tree of its own: clang, libFuzzer, ASan + UBSan, only the fuzzers built.
+    cmake -S . -B "${BUILD_DIR}-fuzz" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+      -DWTIM_FUZZ=ON -DWTIM_BUILD_BENCH=OFF
+    cmake --build "${BUILD_DIR}-fuzz" -j"$JOBS" --target wtim_fuzzers
+    tests/fuzz/run_fuzzers.sh "${BUILD_DIR}-fuzz" "${WTIM_FUZZ_SECONDS:-45}"
+    ;;
   *)
-    sed -n '2,10p' "$0"
+    sed -n '2,13p' "$0"
     exit 64
     ;;
 esac

@@ -13,3 +13,10 @@ if(WTIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# The fuzzing tree instruments every library for coverage (so that libFuzzer
+# sees inside the parsers) and runs it under ASan + UBSan; an undefined
+# behaviour aborts, so the fuzzer keeps its input.
+if(WTIM_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()

@@ -14,8 +14,4 @@ wtim_add_library(drivers
     src/cia402_tpdo.cpp
     src/wheel_measurement.cpp)
 
-# In the fuzzing build tree (clang, -DWTIM_FUZZ=ON) the library carries
-# libFuzzer's coverage instrumentation, so the fuzzers see inside the decoders.
-if(WTIM_FUZZ)
-  target_compile_options(wtim_drivers PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
-endif()
+# In the fuzzing tree (-DWTIM_FUZZ=ON) every library is instrumented: cmake/WtimOptions.cmake.

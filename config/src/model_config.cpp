@@ -1,5 +1,6 @@
 #include "wtim/config/model_config.h"
 
+#include <algorithm>
 #include <sstream>
 
 #include "wtim/status.h"
@@ -88,13 +89,18 @@ void read_options(const ConfigReader& r, ModelOptions* opt) {
           ? SlipDefinition::kTotalSpeed
           : SlipDefinition::kLongitudinal;
   if (const auto grid = r.optional_numbers<2>("model.grid")) {
-    opt->grid = GridSize{static_cast<int>((*grid)[0]), static_cast<int>((*grid)[1])};
-    if (!is_supported_grid(opt->grid) || (*grid)[0] != opt->grid.theta_nodes || (*grid)[1] != opt->grid.y_nodes) {
+    // Matched as doubles: casting an out-of-range value such as 1e300 to int
+    // first would be undefined behaviour (found by fuzz_model_config).
+    const auto match = std::find_if(kSupportedGrids.begin(), kSupportedGrids.end(), [&](const GridSize& g) {
+      return g.theta_nodes == (*grid)[0] && g.y_nodes == (*grid)[1];
+    });
+    if (match == kSupportedGrids.end()) {
       std::ostringstream os;
       os << r.source() << ": key 'model.grid' must be one of [4, 2], [8, 4], [12, 6], [16, 8], [32, 16], got ["
          << (*grid)[0] << ", " << (*grid)[1] << "]";
       throw ConfigError(os.str());
     }
+    opt->grid = *match;
   }
 }
 

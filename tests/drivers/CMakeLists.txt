@@ -13,4 +13,4 @@ if(NOT WTIM_SANITIZE)
   add_subdirectory(alloc)
 endif()
 add_subdirectory(tools)
-add_subdirectory(fuzz)
+# The decoders' fuzz targets live with the other parsers' in tests/fuzz/.

@@ -2,5 +2,5 @@
 #include "fuzz_targets.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  return wtim::drivers::fuzz::WTIM_FUZZ_TARGET(data, size);
+  return wtim::fuzz::WTIM_FUZZ_TARGET(data, size);
 }

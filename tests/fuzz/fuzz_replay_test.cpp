@@ -3,6 +3,7 @@
 // inputs through the fuzz targets in the normal build.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -11,7 +12,7 @@
 
 #include "fuzz_targets.hpp"
 
-namespace wtim::drivers::fuzz {
+namespace wtim::fuzz {
 namespace {
 
 using Target = int (*)(const std::uint8_t*, std::size_t);
@@ -21,7 +22,9 @@ struct Case {
   Target target;
 };
 
-const Case kCases[] = {{"odrive", odrive}, {"cia402", cia402}, {"candump_line", candump_line}, {"raw_frame", raw_frame}};
+const Case kCases[] = {{"odrive", odrive},       {"cia402", cia402},
+                       {"candump_line", candump_line}, {"raw_frame", raw_frame},
+                       {"model_config", model_config}, {"measurement_csv", measurement_csv}};
 
 std::vector<std::vector<std::uint8_t>> corpus(const std::string& name) {
   std::vector<std::vector<std::uint8_t>> inputs;
@@ -36,7 +39,7 @@ std::vector<std::vector<std::uint8_t>> corpus(const std::string& name) {
 
 class FuzzReplay : public ::testing::TestWithParam<Case> {};
 
-TEST_P(FuzzReplay, KeptInputsKeepTheDecodersPromises) {
+TEST_P(FuzzReplay, KeptInputsKeepTheParsersPromises) {
   const auto inputs = corpus(GetParam().name);
   ASSERT_FALSE(inputs.empty()) << "no seeds in corpus/" << GetParam().name;
   for (const auto& input : inputs) GetParam().target(input.data(), input.size());
@@ -44,7 +47,7 @@ TEST_P(FuzzReplay, KeptInputsKeepTheDecodersPromises) {
 
 // Mutations of the seeds (byte flips, truncations, insertions), seeded, so
 // that the normal build explores around every kept input too.
-TEST_P(FuzzReplay, SeededMutationsKeepTheDecodersPromises) {
+TEST_P(FuzzReplay, SeededMutationsKeepTheParsersPromises) {
   std::mt19937 rng(777);
   const auto seeds = corpus(GetParam().name);
   ASSERT_FALSE(seeds.empty());
@@ -61,8 +64,18 @@ TEST_P(FuzzReplay, SeededMutationsKeepTheDecodersPromises) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Decoders, FuzzReplay, ::testing::ValuesIn(kCases),
+// Every kept corpus is replayed: a folder without a target here (a target
+// added to the fuzz build but not to kCases) would never run in this build.
+TEST(FuzzCorpus, EveryCorpusFolderHasItsTarget) {
+  for (const auto& entry : std::filesystem::directory_iterator(WTIM_FUZZ_CORPUS_DIR)) {
+    const std::string name = entry.path().filename().string();
+    const bool known = std::any_of(std::begin(kCases), std::end(kCases), [&](const Case& c) { return name == c.name; });
+    EXPECT_TRUE(known) << "corpus/" << name << " has no target in kCases";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Parsers, FuzzReplay, ::testing::ValuesIn(kCases),
                          [](const ::testing::TestParamInfo<Case>& param_info) { return std::string(param_info.param.name); });
 
 }  // namespace
-}  // namespace wtim::drivers::fuzz
+}  // namespace wtim::fuzz

@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Runs every fuzz target of a fuzzing build tree for a bounded time (CI and
+# ./dev.sh fuzz).  Each target starts from its kept corpus
+# (tests/fuzz/corpus/<target>/, never written) and keeps what it finds in
+# BUILD_DIR/fuzz-corpus/<target>/; a crash leaves its input in
+# BUILD_DIR/fuzz-artifacts/<target>/ and fails the run.
+#
+#   tests/fuzz/run_fuzzers.sh BUILD_DIR [SECONDS_EACH]      (default 45)
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+build=$(cd "${1:?usage: run_fuzzers.sh BUILD_DIR [SECONDS_EACH]}" && pwd)
+seconds=${2:-45}
+[[ "$seconds" =~ ^[0-9]+$ && "$seconds" -gt 0 ]] || { echo "run_fuzzers: SECONDS_EACH '$seconds' is not a positive whole number" >&2; exit 64; }
+readonly PER_INPUT_TIMEOUT_S=10  # one slow input is a finding too
+readonly RSS_LIMIT_MB=2048
+
+failed=()
+total_execs=0
+for kept in "$here"/corpus/*/; do
+  target=$(basename "$kept")
+  exe="$build/bin/fuzz_$target"
+  if [[ ! -x "$exe" ]]; then
+    echo "run_fuzzers: corpus/$target has no fuzzer $exe (add it to WTIM_FUZZ_TARGETS)" >&2
+    failed+=("$target(missing)")
+    continue
+  fi
+  work="$build/fuzz-corpus/$target"
+  artifacts="$build/fuzz-artifacts/$target"
+  mkdir -p "$work" "$artifacts"
+  dict=()
+  [[ -f "$here/dict/$target.dict" ]] && dict=(-dict="$here/dict/$target.dict")
+  log="$artifacts/fuzz.log"
+  echo "== fuzz_$target for ${seconds} s"
+  status=0
+  "$exe" -max_total_time="$seconds" -timeout="$PER_INPUT_TIMEOUT_S" -rss_limit_mb="$RSS_LIMIT_MB" \
+    -artifact_prefix="$artifacts/" -print_final_stats=1 "${dict[@]}" "$work" "$kept" >"$log" 2>&1 || status=$?
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
+  total_execs=$((total_execs + ${execs:-0}))
+  if ((status != 0)); then
+    failed+=("$target")
+    echo "run_fuzzers: fuzz_$target FAILED (exit $status); its log: $log" >&2
+    grep -E "ERROR|runtime error|broken promise|Test unit written" "$log" | head -n 8 >&2 || true
+    echo "run_fuzzers: fix it, then keep the input: cp $artifacts/<crash-file> tests/fuzz/corpus/$target/regression-<what>.bin" >&2
+  else
+    echo "   ${execs:-?} executions, $(ls "$work" | wc -l) inputs in $work"
+  fi
+done
+echo "run_fuzzers: $(ls -d "$here"/corpus/*/ | wc -l) targets, ${seconds} s each, ${total_execs} executions, ${#failed[@]} failed ${failed[*]:-}"
+((${#failed[@]} == 0))
