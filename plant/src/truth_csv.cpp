@@ -32,11 +32,12 @@ void write_truth_csv_row(std::ostream& out, const WheelPlant& plant, std::size_t
   const std::ios::fmtflags flags = out.flags();
   const std::streamsize precision = out.precision(kCsvDigits);
   out << std::fixed << std::setprecision(6) << t.time_s << std::defaultfloat << std::setprecision(kCsvDigits) << ','
-      << plant.config().wheels[wheel].wheel_index << ',' << static_cast<int>(plant.config().wheels[wheel].node_id)
-      << ',' << t.phase << ',' << phase.name << ',' << t.slip << ',' << t.slip_angle_rad / kDegToRad << ',' << t.load_N
-      << ',' << t.wheel_speed_rad_s << ',' << t.soil_torque_Nm << ',' << t.wheel_torque_Nm << ',' << t.drawbar_N << ','
-      << t.lateral_N << ',' << t.sinkage_m << ',' << t.motor_current_A << ',' << (t.lifted ? 1 : 0) << ','
-      << static_cast<int>(t.axis_state) << ',' << status_name(t.status.code);
+      << static_cast<int>(plant.config().wheels[wheel].wheel_index) << ','
+      << static_cast<int>(plant.config().wheels[wheel].node_id) << ',' << t.phase << ',' << phase.name << ',' << t.slip
+      << ',' << t.slip_angle_rad / kDegToRad << ',' << t.load_N << ',' << t.wheel_speed_rad_s << ',' << t.soil_torque_Nm
+      << ',' << t.wheel_torque_Nm << ',' << t.drawbar_N << ',' << t.lateral_N << ',' << t.sinkage_m << ','
+      << t.motor_current_A << ',' << (t.lifted ? 1 : 0) << ',' << static_cast<int>(t.axis_state) << ','
+      << status_name(t.status.code);
   for_each_soil_param([&](const ParamInfo& info) { out << ',' << config_value(phase.model.params, info.id); });
   out << '\n';
   out.flags(flags);

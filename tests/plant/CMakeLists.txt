@@ -10,3 +10,10 @@ wtim_add_gtest(NAME plant_test
 if(NOT WTIM_SANITIZE)
   add_subdirectory(alloc)
 endif()
+
+# The wtim-plant program: errors, a run to a candump log, LCM in a private
+# network namespace (skipped where unshare or lcm-logger is missing, unless
+# WTIM_REQUIRE_TOOLS=1).
+if(TARGET wtim-plant)
+  add_subdirectory(tool)
+endif()
