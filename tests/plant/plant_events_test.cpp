@@ -15,6 +15,16 @@ using test::kStartTime_s;
 
 constexpr double kExactTol = 1e-12;
 
+/// The contact of `model` at the truth's motion, solved afresh (cold start).
+SoilContact direct_contact(const ModelConfig& model, const WheelTruth& t, double load_N) {
+  WheelMotion motion;
+  motion.slip = t.slip;
+  motion.wheel_speed_rad_s = t.wheel_speed_rad_s;
+  SoilContact contact;
+  EXPECT_TRUE(soil_contact(model, load_N, motion, 0.0, &contact).ok());
+  return contact;
+}
+
 WheelPlant make_plant(const PlantConfig& c) {
   WheelPlant plant;
   std::string error;
@@ -41,11 +51,7 @@ TEST(TruthSchedule, SoilSwitchesAtItsStartTime) {
   // The change of soil is a jump, far beyond what the sweep moves in a step.
   EXPECT_GT(std::abs(t.soil_torque_Nm - previous_Nm), 10.0 * largest_step_Nm);
   // And it is the clay's torque at this motion.
-  WheelMotion motion;
-  motion.slip = t.slip;
-  motion.wheel_speed_rad_s = t.wheel_speed_rad_s;
-  SoilContact clay;
-  ASSERT_TRUE(soil_contact(c.schedule[1].model, c.wheels[0].load_N, motion, 0.0, &clay).ok());
+  const SoilContact clay = direct_contact(c.schedule[1].model, t, c.wheels[0].load_N);
   EXPECT_NEAR(t.soil_torque_Nm, clay.soil_torque_Nm, 1e-9 * std::abs(clay.soil_torque_Nm));
   plant.step(kStartTime_s + 80.0, sink);
   EXPECT_EQ(plant.truth(0).phase, 2);
@@ -59,11 +65,7 @@ TEST(TruthSchedule, TruthIsTheEquilibriumOfTheProfile) {
   const WheelTruth& t = plant.truth(0);
   EXPECT_NEAR(t.slip, sweep_slip(c.drive, 0.0, t.time_s - plant.start_time_s()), kExactTol);
   EXPECT_NEAR(slip_from_speeds(t.wheel_speed_rad_s, t.v_x_m_s, c.truth.params.radius_m()), t.slip, kExactTol);
-  WheelMotion motion;
-  motion.slip = t.slip;
-  motion.wheel_speed_rad_s = t.wheel_speed_rad_s;
-  SoilContact direct;
-  ASSERT_TRUE(soil_contact(c.truth, t.load_N, motion, 0.0, &direct).ok());
+  const SoilContact direct = direct_contact(c.truth, t, t.load_N);
   // Warm and cold starts converge to one equilibrium, within the solver's tolerance.
   EXPECT_NEAR(t.sinkage_m, direct.sinkage_m, 1e-9);
   EXPECT_NEAR(t.wheel_torque_Nm, direct.wheel_torque_Nm, 1e-6 * std::abs(direct.wheel_torque_Nm));
