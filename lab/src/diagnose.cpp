@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -31,10 +32,12 @@ estimator::FitResult fit(const ModelConfig& model, const FreeParameters& free, c
   return estimator::fit_batch(in, settings.fit);
 }
 
-/// Fits on the full data (for AIC/BIC and the reported parameters) and on
-/// each training split (for the held-out error).
+/// Fits on the full data (for AIC/BIC and the reported parameters; skipped
+/// when `full_fit` already holds that fit from `start`) and on each training
+/// split (for the held-out error).
 ModelScore score(const std::string& name, const ModelConfig& start, const FreeParameters& free,
-                 const std::vector<FitSample>& samples, const std::vector<int>& fold, const DiagnoseSettings& st) {
+                 const std::vector<FitSample>& samples, const std::vector<int>& fold, const DiagnoseSettings& st,
+                 const std::optional<Params<double>>& full_fit = std::nullopt) {
   const auto t0 = std::chrono::steady_clock::now();
   ModelScore s;
   s.effect = name;
@@ -42,8 +45,12 @@ ModelScore score(const std::string& name, const ModelConfig& start, const FreePa
   s.model = start;
   const estimator::NoiseConfig fixed_noise{};  // every sample carries its sigma here
   try {
-    if (st.progress) st.progress("fitting " + name + " on all " + std::to_string(samples.size()) + " samples");
-    s.model.params = fit(start, free, fixed_noise, samples, st).params;
+    if (full_fit) {
+      s.model.params = *full_fit;
+    } else {
+      if (st.progress) st.progress("fitting " + name + " on all " + std::to_string(samples.size()) + " samples");
+      s.model.params = fit(start, free, fixed_noise, samples, st).params;
+    }
     const std::vector<SampleEvaluation> full = evaluate_samples(s.model, samples);
     const double rms = normalised_rms(samples, full, &s.measurements);
     s.chi2 = rms * rms * s.measurements;
@@ -91,6 +98,37 @@ ModelScore score(const std::string& name, const ModelConfig& start, const FreePa
   }
   s.seconds = seconds_since(t0);
   return s;
+}
+
+struct BestStart {
+  ModelConfig start;
+  std::optional<Params<double>> full_fit;  ///< the full-data fit from `start`, when one was made
+};
+
+/// Several basins: of the effect's start points, the one whose full-data fit
+/// has the lowest chi2, with that fit (so that score() need not repeat it).
+BestStart best_start(const LabEffect& e, const ModelConfig& start, const FreeParameters& free,
+                     const std::vector<FitSample>& samples, const DiagnoseSettings& settings) {
+  BestStart best{start, std::nullopt};
+  double best_chi2 = 1e300;
+  for (std::size_t a = 0; a < e.alternative_starts.size() + 1 && !e.alternative_starts.empty(); ++a) {
+    ModelConfig trial = start;
+    if (a > 0) e.alternative_starts[a - 1](&trial);
+    try {
+      if (settings.progress) settings.progress("start " + std::to_string(a + 1) + " of " + e.name);
+      ModelConfig fitted = trial;
+      fitted.params = fit(trial, free, {}, samples, settings).params;
+      int n = 0;
+      const double z = normalised_rms(samples, evaluate_samples(fitted, samples), &n);
+      if (std::isfinite(z) && z * z * n < best_chi2) {
+        best_chi2 = z * z * n;
+        best = {trial, fitted.params};
+      }
+    } catch (const std::exception&) {
+      // a start the fit cannot use: try the next
+    }
+  }
+  return best;
 }
 
 std::string fmt(double v) {
@@ -158,27 +196,8 @@ DiagnoseResult diagnose(const ModelConfig& model, const estimator::NoiseConfig& 
       r.candidates.push_back(s);
       continue;
     }
-    // Several basins: keep the start whose full-data fit has the lowest chi2.
-    double best_chi2 = 1e300;
-    ModelConfig best_start = start;
-    for (std::size_t a = 0; a < e.alternative_starts.size() + 1 && !e.alternative_starts.empty(); ++a) {
-      ModelConfig trial = start;
-      if (a > 0) e.alternative_starts[a - 1](&trial);
-      try {
-        if (settings.progress) settings.progress("start " + std::to_string(a + 1) + " of " + e.name);
-        ModelConfig fitted = trial;
-        fitted.params = fit(trial, free, {}, samples, settings).params;
-        int n = 0;
-        const double z = normalised_rms(samples, evaluate_samples(fitted, samples), &n);
-        if (std::isfinite(z) && z * z * n < best_chi2) {
-          best_chi2 = z * z * n;
-          best_start = trial;
-        }
-      } catch (const std::exception&) {
-        // a start the fit cannot use: try the next
-      }
-    }
-    r.candidates.push_back(score(e.name, best_start, free, samples, fold, settings));
+    const BestStart best = best_start(e, start, free, samples, settings);
+    r.candidates.push_back(score(e.name, best.start, free, samples, fold, settings, best.full_fit));
   }
   std::stable_sort(r.candidates.begin(), r.candidates.end(), [](const ModelScore& a, const ModelScore& b) {
     if (a.ok != b.ok) return a.ok;
