@@ -1,5 +1,6 @@
 #include "wtim/io/measurement_csv.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -111,20 +112,21 @@ int wheel_index(const std::optional<double>& cell) {
   return static_cast<int>(*cell);
 }
 
-Measurement parse_row(const std::vector<std::string>& header, const std::vector<std::string>& cells, int line) {
+Measurement parse_row(const std::vector<std::string>& header, const std::vector<std::string>& cells, int line,
+                      const SlipDerivation& how) {
   if (cells.size() != header.size()) {
     throw std::invalid_argument(fmt::format("has {} cells, the header has {}", cells.size(), header.size()));
   }
   const RowParser row(header, cells);
   Measurement m;
   m.line = line;
-  m.slip = row.required("slip");
+  m.omega_rad_s = row.get("omega_rad_s");
+  m.ground_speed_m_s = row.get("ground_speed_m_s");
+  m.slip = row_slip(row.get("slip"), m.omega_rad_s, m.ground_speed_m_s, how, &m.slip_derived);
   m.slip_angle_rad = row.get("slip_angle_deg").value_or(0.0) * kDegToRad;
   m.load_N = row.required("load_N");
   m.time_s = row.get("time_s");
   m.wheel = wheel_index(row.get("wheel"));
-  m.omega_rad_s = row.get("omega_rad_s");
-  m.ground_speed_m_s = row.get("ground_speed_m_s");
   for (int c = 0; c < kNumChannels; ++c) {
     m.value[c] = row.get(kChannelColumns[c]);
     m.sigma[c] = row.get(kChannelStdColumns[c]);
@@ -133,9 +135,19 @@ Measurement parse_row(const std::vector<std::string>& header, const std::vector<
   return m;
 }
 
+/// The report says where slip came from when any row derived it.
+void note_derived_slip(const SlipDerivation& how, MeasurementTable* table) {
+  const auto derived = std::count_if(table->rows.begin(), table->rows.end(),
+                                     [](const Measurement& m) { return m.slip_derived; });
+  if (derived == 0) return;
+  table->notes.push_back(fmt::format(
+      "slip of {} rows derived from omega_rad_s and ground_speed_m_s with wheel radius {} m (eq 20)", derived,
+      *how.wheel_radius_m));
+}
+
 }  // namespace
 
-MeasurementTable parse_measurement_csv(std::istream& in, const std::string& source_name) {
+MeasurementTable parse_measurement_csv(std::istream& in, const std::string& source_name, const SlipDerivation& slip) {
   MeasurementTable table;
   std::string line;
   int line_no = 0;
@@ -144,11 +156,10 @@ MeasurementTable parse_measurement_csv(std::istream& in, const std::string& sour
     ++line_no;
     if (line.find_first_not_of(" \t\r") != std::string::npos) header = split_csv_line(line);
   }
-  for (const char* required : {"slip", "load_N"}) {
-    bool found = false;
-    for (const std::string& h : header) found = found || h == required;
-    if (!found) throw std::runtime_error(fmt::format("{}: header has no '{}' column", source_name, required));
+  if (std::find(header.begin(), header.end(), "load_N") == header.end()) {
+    throw std::runtime_error(fmt::format("{}: header has no 'load_N' column", source_name));
   }
+  check_slip_columns(header, slip, source_name);
   for (const std::string& h : header) {
     bool known = false;
     for (const std::string& k : known_columns()) known = known || h == k;
@@ -158,18 +169,19 @@ MeasurementTable parse_measurement_csv(std::istream& in, const std::string& sour
     ++line_no;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank line
     try {
-      table.rows.push_back(parse_row(header, split_csv_line(line), line_no));
+      table.rows.push_back(parse_row(header, split_csv_line(line), line_no, slip));
     } catch (const std::invalid_argument& e) {
       table.rejected.push_back({line_no, fmt::format("{}:{}: {}", source_name, line_no, e.what())});
     }
   }
+  note_derived_slip(slip, &table);
   return table;
 }
 
-MeasurementTable read_measurement_csv(const std::string& path) {
+MeasurementTable read_measurement_csv(const std::string& path, const SlipDerivation& slip) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot open measurement CSV '" + path + "'");
-  return parse_measurement_csv(in, path);
+  return parse_measurement_csv(in, path, slip);
 }
 
 void write_measurement_csv(std::ostream& out, const std::vector<Measurement>& rows) {

@@ -70,6 +70,96 @@ TEST(MeasurementCsv, HeaderWithoutRequiredColumnsIsAnError) {
   EXPECT_THROW(parse(""), std::runtime_error);
 }
 
+constexpr double kRadius_m = 0.092;
+constexpr double kSlipRoundTripTol = 1e-12;
+
+MeasurementTable parse_with_radius(const std::string& text, std::optional<double> radius_m = kRadius_m) {
+  std::istringstream in(text);
+  return parse_measurement_csv(in, "m.csv", SlipDerivation{radius_m});
+}
+
+/// A row whose speeds are those of a wheel at slip s (eq 20): driving,
+/// r omega = V and v = (1 - s) V; skidding, v = V and r omega = (1 + s) V.
+std::string speeds_row(double slip, double speed_m_s) {
+  const double rim = slip >= 0.0 ? speed_m_s : (1.0 + slip) * speed_m_s;
+  const double ground = slip >= 0.0 ? (1.0 - slip) * speed_m_s : speed_m_s;
+  std::ostringstream row;
+  row.precision(17);
+  row << rim / kRadius_m << "," << ground << ",60,1.0\n";
+  return row.str();
+}
+
+TEST(MeasurementCsv, SlipIsDerivedFromSpeedsWhenTheColumnIsAbsent) {
+  std::string text = "omega_rad_s,ground_speed_m_s,load_N,torque_Nm\n";
+  std::vector<double> slips;
+  for (double s = -0.9; s <= 0.9 + 1e-9; s += 0.15) slips.push_back(s);
+  for (double s : slips) text += speeds_row(s, 0.35);
+  text += speeds_row(0.4, -0.2);  // reversing: same slip
+  slips.push_back(0.4);
+  const MeasurementTable t = parse_with_radius(text);
+  ASSERT_TRUE(t.rejected.empty()) << t.rejected[0].reason;
+  ASSERT_EQ(t.rows.size(), slips.size());
+  for (std::size_t i = 0; i < slips.size(); ++i) {
+    EXPECT_NEAR(t.rows[i].slip, slips[i], kSlipRoundTripTol) << "row " << i;
+    EXPECT_TRUE(t.rows[i].slip_derived);
+  }
+  ASSERT_EQ(t.notes.size(), 1u);
+  EXPECT_NE(t.notes[0].find("derived"), std::string::npos) << t.notes[0];
+}
+
+TEST(MeasurementCsv, AnEmptySlipCellIsDerivedAndAMeasuredSlipWins) {
+  const MeasurementTable t = parse_with_radius(
+      "slip,omega_rad_s,ground_speed_m_s,load_N,torque_Nm\n"
+      ",4.0,0.184,60,1\n"     // r omega = 0.368: s = 0.5
+      "0.3,4.0,0.184,60,1\n"  // the slip column is the measurement
+      ",0,0,60,1\n");         // at rest: slip 0
+  ASSERT_TRUE(t.rejected.empty()) << t.rejected[0].reason;
+  ASSERT_EQ(t.rows.size(), 3u);
+  EXPECT_NEAR(t.rows[0].slip, 0.5, kSlipRoundTripTol);
+  EXPECT_TRUE(t.rows[0].slip_derived);
+  EXPECT_EQ(t.rows[1].slip, 0.3);
+  EXPECT_FALSE(t.rows[1].slip_derived);
+  EXPECT_EQ(t.rows[2].slip, 0.0);
+}
+
+TEST(MeasurementCsv, RowsWithoutSlipOrSpeedsAreRejectedNamingTheColumns) {
+  const MeasurementTable t = parse_with_radius(
+      "slip,omega_rad_s,ground_speed_m_s,load_N,torque_Nm\n"
+      ",,0.2,60,1\n"      // no omega
+      ",3.0,,60,1\n"      // no ground speed
+      ",-3.0,0.2,60,1\n"  // wheel backwards, ground forwards: slip outside [-1, 1]
+      ",3.0,0.2,60,1\n");
+  ASSERT_EQ(t.rows.size(), 1u);
+  ASSERT_EQ(t.rejected.size(), 3u);
+  EXPECT_EQ(t.rejected[0].line, 2);
+  EXPECT_NE(t.rejected[0].reason.find("'omega_rad_s' (empty)"), std::string::npos) << t.rejected[0].reason;
+  EXPECT_NE(t.rejected[0].reason.find("m.csv:2"), std::string::npos) << t.rejected[0].reason;
+  EXPECT_NE(t.rejected[1].reason.find("'ground_speed_m_s' (empty)"), std::string::npos) << t.rejected[1].reason;
+  EXPECT_NE(t.rejected[2].reason.find("outside [-1, 1]"), std::string::npos) << t.rejected[2].reason;
+  EXPECT_NE(t.rejected[2].reason.find("-3"), std::string::npos) << t.rejected[2].reason;
+}
+
+TEST(MeasurementCsv, WithoutARadiusSlipCannotBeDerived) {
+  // Empty slip cells with no radius: the row is rejected and says so.
+  const MeasurementTable t = parse_with_radius("slip,omega_rad_s,ground_speed_m_s,load_N\n,3,0.2,60\n", std::nullopt);
+  ASSERT_EQ(t.rejected.size(), 1u);
+  EXPECT_NE(t.rejected[0].reason.find("wheel radius (not given)"), std::string::npos) << t.rejected[0].reason;
+  // No slip column at all: the whole file, naming what is missing.
+  try {
+    parse_with_radius("omega_rad_s,ground_speed_m_s,load_N\n3,0.2,60\n", std::nullopt);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no wheel radius"), std::string::npos) << e.what();
+  }
+  try {
+    parse_with_radius("omega_rad_s,load_N\n3,60\n");
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'ground_speed_m_s'"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parse_with_radius("slip,load_N\n0.1,60\n", -0.1), std::runtime_error);
+}
+
 TEST(MeasurementCsv, QuotedCellsAndCrlfAreRead) {
   const MeasurementTable t = parse("\"slip\",load_N,torque_Nm\r\n\"0.3\",60,\"1.25\"\r\n");
   ASSERT_EQ(t.rows.size(), 1u);

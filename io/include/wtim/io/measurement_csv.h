@@ -5,6 +5,9 @@
 //   optional: time_s, wheel, ground_speed_m_s, drawbar_std_N, lateral_std_N,
 //             torque_std_Nm, sinkage_std_m
 //
+// A row without slip (absent column or empty cell) gets it from omega_rad_s,
+// ground_speed_m_s and the wheel radius of SlipDerivation (row_slip.h).
+//
 // Malformed rows are reported with their line number and counted, never
 // silently dropped; unknown columns are ignored with a note.
 #pragma once
@@ -14,6 +17,8 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "wtim/io/row_slip.h"
 
 namespace wtim {
 
@@ -30,6 +35,7 @@ struct Measurement {
   std::optional<double> time_s;
   int wheel = 0;
   double slip = 0.0;            ///< eq 20, in [-1, 1]
+  bool slip_derived = false;    ///< slip came from omega_rad_s and ground_speed_m_s, not the slip column
   double slip_angle_rad = 0.0;  ///< beta (the CSV has slip_angle_deg)
   double load_N = 0.0;          ///< W
   std::optional<double> omega_rad_s;
@@ -54,9 +60,10 @@ struct MeasurementTable {
 
 /// Reads a measurement CSV.  Throws std::runtime_error only for a file that
 /// cannot be read or a header without the required columns; bad rows go to
-/// `rejected`.
-MeasurementTable read_measurement_csv(const std::string& path);
-MeasurementTable parse_measurement_csv(std::istream& in, const std::string& source_name);
+/// `rejected`.  `slip` says how to derive slip from speeds (the wheel radius).
+MeasurementTable read_measurement_csv(const std::string& path, const SlipDerivation& slip = {});
+MeasurementTable parse_measurement_csv(std::istream& in, const std::string& source_name,
+                                       const SlipDerivation& slip = {});
 
 /// Writes rows with the standard header.  Channels absent in every row are
 /// left out; a sigma column is written when any row has that sigma.
