@@ -43,9 +43,18 @@ void BM_OnlineUpdate200(benchmark::State& state) {
   const ModelConfig start = test::generic_start(truth, c.shear_param);
   const FreeParameters free = FreeParameters::parse(c.free);
   est.init(start, free, weak_prior(free, start.params), NoiseConfig{}, test::iteration_bounded_settings());
+  // The drive repeats the stream with time moving on: a wrapped stream with
+  // its old time stamps would be gated out (time not increasing) but for one
+  // sample per lap, and fill the window with copies of it.
+  const double lap_s = kSampleInterval_s * static_cast<double>(stream.size());
   std::size_t next = 0;
   const auto feed_until_due = [&] {
-    while (!est.solve_due()) est.push(stream[next++ % stream.size()]);
+    while (!est.solve_due()) {
+      FitSample s = stream[next % stream.size()];
+      s.time_s += lap_s * static_cast<double>(next / stream.size());
+      ++next;
+      if (est.push(s) != PushResult::kAccepted) state.SkipWithError("a stream sample was gated out");
+    }
   };
   for (int warm = 0; warm < 30; ++warm) {  // converge and fill the window first
     feed_until_due();
@@ -58,6 +67,7 @@ void BM_OnlineUpdate200(benchmark::State& state) {
     benchmark::DoNotOptimize(est.update());
   }
   state.counters["window"] = est.estimate().window_samples;
+  state.counters["trusted"] = est.estimate().trusted() ? 1 : 0;
   state.counters["iterations"] = est.estimate().iterations;
   state.counters["jacobians"] = est.estimate().jacobian_evaluations;
   state.counters["ceres_ms"] = 1e3 * est.estimate().solver_time_s;

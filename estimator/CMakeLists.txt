@@ -9,6 +9,7 @@ wtim_add_library(estimator
     src/free_parameters.cpp
     src/fit_sample.cpp
     src/sample_cost.cpp
+    src/jacobian_memo.cpp
     src/prior.cpp
     src/noise_model.cpp
     src/window_solver.cpp

@@ -11,6 +11,12 @@ double positive(const ConfigReader& r, const std::string& key, double fallback) 
   return v;
 }
 
+double non_negative(const ConfigReader& r, const std::string& key, double fallback) {
+  const double v = r.number_or(key, fallback);
+  if (!(v >= 0.0)) throw ConfigError(r.source() + ": key '" + key + "' must be >= 0, not " + std::to_string(v));
+  return v;
+}
+
 int positive_int(const ConfigReader& r, const std::string& key, int fallback) {
   const double v = r.number_or(key, fallback);
   if (!(v >= 1.0 && v == std::floor(v) && v < 1e9)) {
@@ -88,6 +94,7 @@ OnlineSettings read_online_settings(const ConfigReader& r) {
   s.window_capacity = positive_int(r, "online.window", s.window_capacity);
   s.min_samples = positive_int(r, "online.min_samples", s.min_samples);
   s.solve_every_samples = positive_int(r, "online.solve_every_samples", s.solve_every_samples);
+  s.solve_period_s = non_negative(r, "online.solve_period_s", s.solve_period_s);
   s.budget.max_iterations = positive_int(r, "online.max_iterations", s.budget.max_iterations);
   s.budget.max_solver_time_s = positive(r, "online.max_solver_time_s", s.budget.max_solver_time_s);
   s.acquisition_budget.max_iterations =

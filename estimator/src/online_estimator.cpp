@@ -25,6 +25,9 @@ bool OnlineEstimator::init(const ModelConfig& model, const FreeParameters& free,
     error_ = "online.window must be at least online.min_samples";
   } else if (settings.solve_every_samples < 1) {
     error_ = "online.solve_every_samples must be >= 1";
+  } else if (!(settings.solve_period_s >= 0.0 && std::isfinite(settings.solve_period_s))) {
+    error_ = "online.solve_period_s must be a finite number >= 0 (0: by sample count only), not " +
+             std::to_string(settings.solve_period_s);
   }
   if (!error_.empty()) return false;
   model_ = FitModel{model.params, model.options, free, settings.residual};
@@ -37,6 +40,7 @@ bool OnlineEstimator::init(const ModelConfig& model, const FreeParameters& free,
   samples_.assign(cap, FitSample{});
   sinkage_.assign(cap, 0.0);
   slot_of_.assign(cap, 0);
+  memo_of_.assign(cap, nullptr);
   gate_counts_.fill(0);
   changes_ = 0;
   sequence_ = 0;
@@ -159,13 +163,14 @@ void OnlineEstimator::restart_after_change() {
 int OnlineEstimator::gather() {
   int n = 0;
   for (int i = 0; i < window_.size(); ++i) {
-    const WindowSlot& slot = window_.at(i);
+    WindowSlot& slot = window_.at(i);
     if (slot.outlier) continue;
     const auto k = static_cast<std::size_t>(n);
     samples_[k] = slot.sample;
     resolve_sigma(&samples_[k]);
     sinkage_[k] = slot.sinkage_m;
     slot_of_[k] = i;
+    memo_of_[k] = &slot.memo;
     ++n;
   }
   return n;
@@ -195,16 +200,19 @@ bool OnlineEstimator::update() {
   ++solves_since_multi_start_;
   initialise_sinkages(model_, theta_.data(), samples_.data(), n, sinkage_.data());
   const std::array<double, kMaxFreeParams> before = theta_;
-  const bool tracking = estimate_.valid;  // the acquisition budget only for a fresh start
+  const bool tracking = estimate_.valid && !tracking_stalled_;
   const SolveOutcome o = solve_window(model_, prior_, tracking ? settings_.budget : settings_.acquisition_budget,
-                                      samples_.data(), n, theta_.data(), sinkage_.data());
+                                      samples_.data(), n, theta_.data(), sinkage_.data(), memo_of_.data());
   scatter(n);
   bool small_step = estimate_.valid;  // needs a posterior sigma from the last solve
   for (int i = 0; i < model_.free.size() && small_step; ++i) {
     const auto k = static_cast<std::size_t>(i);
     small_step = std::abs(theta_[k] - before[k]) <= settings_.converged_step_sigmas * estimate_.std_si[k];
   }
-  const bool settled = o.usable && (small_step || o.initial_cost - o.final_cost <= settings_.converged_cost_change);
+  // A rejected step did not move theta: that is not "settled".
+  tracking_stalled_ = tracking && o.successful_steps == 0 && !o.converged;
+  const bool settled = o.usable && !tracking_stalled_ &&
+                       (small_step || o.initial_cost - o.final_cost <= settings_.converged_cost_change);
   refresh_estimate(n, o.iterations, o.converged || settled);
   estimate_.jacobian_evaluations = o.jacobian_evaluations;
   estimate_.solver_time_s = o.solver_time_s;
@@ -216,7 +224,7 @@ bool OnlineEstimator::update() {
 void OnlineEstimator::refresh_estimate(int n, int iterations, bool converged) {
   int failed = 0;
   const Eigen::MatrixXd info =
-      marginal_information(model_, samples_.data(), n, theta_.data(), sinkage_.data(), &failed);
+      marginal_information(model_, samples_.data(), n, theta_.data(), sinkage_.data(), &failed, memo_of_.data());
   const Posterior post = analyse_posterior(info, prior_, settings_.identifiable_ratio);
   const ResidualTable res = residual_table(model_, theta_.data(), samples_.data(), n, sinkage_.data());
   const int k = model_.free.size();

@@ -20,6 +20,7 @@ void SampleWindow::push(const FitSample& s, std::uint64_t sequence) {
   slot.sinkage_m = 0.0;
   slot.outlier = false;
   slot.sequence = sequence;
+  slot.memo.invalidate();
   ++size_;
 }
 

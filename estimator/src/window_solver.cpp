@@ -32,6 +32,7 @@ ceres::Solver::Options solver_options(const SolverBudget& budget) {
   o.minimizer_type = ceres::TRUST_REGION;
   o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   o.max_num_iterations = budget.max_iterations;
+  o.initial_trust_region_radius = budget.initial_trust_region_radius;
   o.max_solver_time_in_seconds = budget.max_solver_time_s;
   o.num_threads = 1;  // deterministic, and the estimator runs beside a control loop
   o.function_tolerance = budget.function_tolerance;
@@ -73,13 +74,13 @@ int initialise_sinkages(const FitModel& m, const double* theta, const FitSample*
 }
 
 SolveOutcome solve_window(const FitModel& m, const Prior& prior, const SolverBudget& budget, const FitSample* samples,
-                          int n, double* theta, double* sinkage_m) {
+                          int n, double* theta, double* sinkage_m, JacobianMemo* const* memo) {
   const int k = m.free.size();
   const double r = m.params.radius_m();
   ceres::Problem problem;
   auto* ordering = new ceres::ParameterBlockOrdering;
   for (int i = 0; i < n; ++i) {
-    problem.AddResidualBlock(make_sample_cost(m.params, m.options, m.free, samples[i], m.residual), nullptr, theta,
+    problem.AddResidualBlock(make_window_cost(m, samples[i], memo != nullptr ? memo[i] : nullptr), nullptr, theta,
                              &sinkage_m[i]);
     sinkage_m[i] = std::clamp(sinkage_m[i], kMinSinkageFraction * r, kMaxLatentSinkageFraction * r);
     problem.SetParameterLowerBound(&sinkage_m[i], 0, kMinSinkageFraction * r);
@@ -98,6 +99,7 @@ SolveOutcome solve_window(const FitModel& m, const Prior& prior, const SolverBud
 
   SolveOutcome out;
   out.iterations = static_cast<int>(summary.iterations.size()) - 1;  // entry 0 is the start point
+  out.successful_steps = summary.num_successful_steps;
   out.converged = summary.termination_type == ceres::CONVERGENCE;
   out.usable = summary.IsSolutionUsable();
   out.termination = ceres::TerminationTypeToString(summary.termination_type);
@@ -111,7 +113,7 @@ SolveOutcome solve_window(const FitModel& m, const Prior& prior, const SolverBud
 }
 
 Eigen::MatrixXd marginal_information(const FitModel& m, const FitSample* samples, int n, const double* theta,
-                                     const double* sinkage_m, int* failed) {
+                                     const double* sinkage_m, int* failed, JacobianMemo* const* memo) {
   const int k = m.free.size();
   Eigen::MatrixXd info = Eigen::MatrixXd::Zero(k, k);
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> j_theta(kSampleResiduals, k);
@@ -119,7 +121,7 @@ Eigen::MatrixXd marginal_information(const FitModel& m, const FitSample* samples
   std::array<double, kSampleResiduals> residual{};
   *failed = 0;
   for (int i = 0; i < n; ++i) {
-    std::unique_ptr<ceres::CostFunction> cost(make_sample_cost(m.params, m.options, m.free, samples[i], m.residual));
+    std::unique_ptr<ceres::CostFunction> cost(make_window_cost(m, samples[i], memo != nullptr ? memo[i] : nullptr));
     const double* blocks[2] = {theta, &sinkage_m[i]};
     double* jacobians[2] = {j_theta.data(), j_h.data()};
     if (!cost->Evaluate(blocks, residual.data(), jacobians)) {

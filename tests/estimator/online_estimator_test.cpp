@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "online_stream.h"
+#include "wtim/estimator/window_solver.h"
 
 namespace wtim::estimator {
 namespace {
@@ -64,6 +65,89 @@ TEST(OnlineEstimator, ConvergesInsideTheIssueBoundsUnderAnIterationBudget) {
   EXPECT_TRUE(within_bounds(e, 800.0, 37.2, 0.020))
       << e.value_si[0] << " " << e.value_si[1] / kDegToRad << " " << e.value_si[2];
   EXPECT_EQ(est.changes_detected(), 0u);
+}
+
+// One tracking iteration per update (the default budget) must not cost
+// accuracy: the online estimate is where a converged solve of the same
+// window would be, to a small fraction of its sigma.
+TEST(OnlineEstimator, TracksTheConvergedOptimumOfItsWindow) {
+  constexpr double kTrackingSigmas = 0.2;
+  const ModelConfig truth = paper_config("table4_fjs1_wheel_a.toml");
+  const OnlineSettings settings = test::iteration_bounded_settings();
+  ASSERT_EQ(settings.budget.max_iterations, OnlineSettings{}.budget.max_iterations);
+  const ModelConfig start = test::fjs1_start();
+  OnlineEstimator est = make_estimator(start, settings);
+  const std::vector<FitSample> stream = test::shuffled_stream(truth, drive_spec(), 5, 0.0, 0.1);
+  drive(&est, stream);
+  const OnlineEstimate& e = est.estimate();
+  ASSERT_TRUE(e.trusted());
+  ASSERT_EQ(est.window_size(), settings.window_capacity);
+  // The window: the last `window` samples of the drive (none gated out).
+  std::vector<FitSample> window(stream.end() - settings.window_capacity, stream.end());
+  std::array<double, kMaxFreeParams> theta = e.value_si;
+  std::vector<double> sinkage(window.size(), 0.0);
+  const int n = static_cast<int>(window.size());
+  initialise_sinkages(est.model(), theta.data(), window.data(), n, sinkage.data());
+  const SolveOutcome o = solve_window(est.model(), weak_prior(est.free(), start.params), SolverBudget{100, 1e6, 1e-12},
+                                      window.data(), n, theta.data(), sinkage.data());
+  ASSERT_TRUE(o.converged) << o.message;
+  for (int i = 0; i < est.free().size(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    EXPECT_LE(std::abs(e.value_si[k] - theta[k]), kTrackingSigmas * e.std_si[k])
+        << est.free().path(i) << ": online " << e.value_si[k] << ", converged " << theta[k] << ", sigma "
+        << e.std_si[k];
+  }
+}
+
+/// Times of the samples at which `est` solved, driving `stream`.
+std::vector<double> solve_times(OnlineEstimator* est, const std::vector<FitSample>& stream) {
+  std::vector<double> t;
+  for (const FitSample& s : stream) {
+    est->push(s);
+    if (est->solve_due() && est->update()) t.push_back(s.time_s);
+  }
+  return t;
+}
+
+TEST(OnlineEstimator, SolvesBySampleTimeWithSolvePeriod) {
+  constexpr double kPeriod_s = 1.0;
+  const ModelConfig truth = paper_config("table4_fjs1_wheel_a.toml");
+  OnlineSettings settings = test::iteration_bounded_settings();
+  settings.solve_every_samples = 100000;  // never by count: only the sample clock
+  settings.solve_period_s = kPeriod_s;
+  std::vector<FitSample> stream = test::shuffled_stream(truth, drive_spec(), 2, 0.0, 0.1);
+  double t = 0.0;
+  for (std::size_t i = 0; i < stream.size(); ++i) {  // irregular spacing: 0.05 s, 0.35 s, 0.05 s, ...
+    stream[i].time_s = t;
+    t += i % 2 == 0 ? 0.05 : 0.35;
+  }
+  OnlineEstimator est = make_estimator(test::fjs1_start(), settings);
+  const std::vector<double> times = solve_times(&est, stream);
+  ASSERT_GE(times.size(), 3u);
+  EXPECT_EQ(times.front(), stream[static_cast<std::size_t>(settings.min_samples - 1)].time_s);  // first when due
+  for (std::size_t i = 1; i < times.size(); ++i) {
+    const double gap = times[i] - times[i - 1];
+    EXPECT_GE(gap, kPeriod_s - 1e-12) << "solve " << i;
+    EXPECT_LT(gap, kPeriod_s + 0.35 + 1e-12) << "solve " << i;  // at the first sample past the period
+  }
+  // Both triggers together: whichever comes first.
+  settings.solve_every_samples = 3;
+  OnlineEstimator both = make_estimator(test::fjs1_start(), settings);
+  const std::vector<double> both_times = solve_times(&both, stream);
+  EXPECT_GT(both_times.size(), times.size());
+  for (std::size_t i = 1; i < both_times.size(); ++i) EXPECT_LE(both_times[i] - both_times[i - 1], kPeriod_s + 0.35 + 1e-12);
+}
+
+TEST(OnlineEstimator, RejectsABadSolvePeriodNamingIt) {
+  for (double bad : {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    OnlineSettings s = test::iteration_bounded_settings();
+    s.solve_period_s = bad;
+    OnlineEstimator est;
+    const FreeParameters free = FreeParameters::parse("c,phi,K");
+    const ModelConfig start = test::fjs1_start();
+    EXPECT_FALSE(est.init(start, free, weak_prior(free, start.params), NoiseConfig{}, s));
+    EXPECT_NE(est.error().find("online.solve_period_s"), std::string::npos) << est.error();
+  }
 }
 
 TEST(OnlineEstimator, GatesImpossibleSamplesWithCountedReasons) {

@@ -30,7 +30,7 @@ inline estimator::OnlineSettings iteration_bounded_settings() {
   s.window_capacity = 200;
   s.min_samples = 20;
   s.solve_every_samples = 10;
-  s.budget.max_iterations = 3;
+  s.budget.max_iterations = 1;
   s.budget.max_solver_time_s = 1e6;
   s.acquisition_budget.max_iterations = 20;
   s.acquisition_budget.max_solver_time_s = 1e6;

@@ -29,6 +29,13 @@ struct SolverBudget {
   /// Stop when the cost changes by less than this fraction.  Online, a warm
   /// start moves little per update, so a looser tolerance saves iterations.
   double function_tolerance = 1e-10;
+  /// Levenberg-Marquardt's first trust region (Ceres' default 1e4).  Its
+  /// damping is scaled by the diagonal of J^T J, which the stiff F_z = W
+  /// residuals dominate even along the directions their sinkages cancel:
+  /// from a warm start the default damps a step to a tenth of the Gauss-
+  /// Newton step (measured: one iteration closed 10 % of a 0.5 sigma gap).
+  /// Near the optimum a large radius takes the Gauss-Newton step at once.
+  double initial_trust_region_radius = 1e4;
 };
 
 }  // namespace wtim::estimator

@@ -36,9 +36,16 @@ struct OnlineSettings {
   int min_samples = 20;                 ///< no solve below this many samples in the window
   int solve_every_samples = 10;         ///< re-solve rate, in accepted samples
   double solve_period_s = 0.0;          ///< or by sample time, when > 0
-  SolverBudget budget{3, 0.005, 1e-6};  ///< per update while tracking: warm starts carry the rest over
-  /// For the first solve after init, reset or a change: a poor start needs
-  /// more iterations.  Every later update uses `budget`.
+  /// Per update while tracking: one Gauss-Newton-sized step (a large first
+  /// trust region, see SolverBudget).  The start is last update's solution,
+  /// 10 new samples away from this window's optimum, and the step lands on
+  /// it to a small fraction of sigma (a test checks this).  Each iteration
+  /// costs a pass of Jets over the window.  A step that Ceres rejects sends
+  /// the next update to `acquisition_budget`.
+  SolverBudget budget{1, 0.005, 1e-6, 1e8};
+  /// For the first solve after init, reset or a change, and after a rejected
+  /// tracking step: a poor start needs more iterations and Ceres' cautious
+  /// trust region.  Every other update uses `budget`.
   SolverBudget acquisition_budget{20, 0.05, 1e-8};
   ResidualSettings residual;
   GateSettings gate;
@@ -133,6 +140,7 @@ class OnlineEstimator {
   double last_solve_time_s_ = -1e300;
   std::uint64_t changes_ = 0;
   int solves_since_multi_start_ = 0;
+  bool tracking_stalled_ = false;  ///< the last tracking step was rejected: acquire again
   std::array<double, kNumChannels> robust_sigma_{};  ///< for channels with no stated sigma
   std::array<double, kNumChannels> sum_sq_{};        ///< running, for the first provisional sigma
   std::array<double, kNumChannels> count_{};
@@ -141,6 +149,7 @@ class OnlineEstimator {
   std::vector<FitSample> samples_;
   std::vector<double> sinkage_;
   std::vector<int> slot_of_;
+  std::vector<JacobianMemo*> memo_of_;
 };
 
 }  // namespace wtim::estimator

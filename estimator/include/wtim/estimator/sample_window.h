@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "wtim/estimator/fit_sample.h"
+#include "wtim/estimator/jacobian_memo.h"
 
 namespace wtim::estimator {
 
@@ -15,6 +16,7 @@ struct WindowSlot {
   double sinkage_m = 0.0;      ///< latent sinkage, warm start of the next solve; 0 = not yet set
   bool outlier = false;        ///< gated by its innovation: kept for change recovery, not solved
   std::uint64_t sequence = 0;  ///< push count at arrival, unique and increasing
+  JacobianMemo memo;           ///< its cost's last Jacobian, reused by the next solve
 };
 
 class SampleWindow {

@@ -9,12 +9,14 @@
 #include <Eigen/Core>
 
 #include "wtim/estimator/fit_model.h"
+#include "wtim/estimator/jacobian_memo.h"
 #include "wtim/estimator/prior.h"
 
 namespace wtim::estimator {
 
 struct SolveOutcome {
   int iterations = 0;
+  int successful_steps = 0;  ///< iterations whose step was accepted
   bool converged = false;   ///< Ceres reported CONVERGENCE
   bool usable = false;      ///< a usable solution (converged, or budget hit after progress)
   std::string termination;  ///< Ceres' termination type, e.g. "CONVERGENCE"
@@ -37,13 +39,16 @@ int initialise_sinkages(const FitModel& m, const double* theta, const FitSample*
 
 /// Solves in place: theta (free.size()) and sinkage_m (n) are the warm start
 /// on entry and the solution on exit.  Samples must have resolved sigmas.
+/// With `memo` (n pointers, see jacobian_memo.h), each sample's last
+/// Jacobian is reused where the point is unchanged and remembered for the next.
 SolveOutcome solve_window(const FitModel& m, const Prior& prior, const SolverBudget& budget, const FitSample* samples,
-                          int n, double* theta, double* sinkage_m);
+                          int n, double* theta, double* sinkage_m, JacobianMemo* const* memo = nullptr);
 
 /// The data's information about theta with the sinkages marginalised
 /// (Schur complement of each sample's 1-D sinkage block), J^T J in SI units.
-/// Samples whose model evaluation fails are skipped and counted.
+/// Samples whose model evaluation fails are skipped and counted.  With
+/// `memo`, the solve's last Jacobians are used where they are at this point.
 Eigen::MatrixXd marginal_information(const FitModel& m, const FitSample* samples, int n, const double* theta,
-                                     const double* sinkage_m, int* failed);
+                                     const double* sinkage_m, int* failed, JacobianMemo* const* memo = nullptr);
 
 }  // namespace wtim::estimator
