@@ -39,6 +39,10 @@ target_include_directories(wtim_lcmtypes INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(wtim_lcmtypes INTERFACE lcm::lcm)
 target_compile_features(wtim_lcmtypes INTERFACE cxx_std_17)
+# lcm-gen's C++ (lcm_coretypes.h) moves doubles through int64_t pointers: with
+# GCC's strict aliasing at -O2/-O3 a decoded double can read as 0.  Every
+# translation unit that includes the generated types gets the flag.
+target_compile_options(wtim_lcmtypes INTERFACE $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-fno-strict-aliasing>)
 
 set_property(GLOBAL APPEND PROPERTY WTIM_EXPORTED_TARGETS wtim_lcmtypes)
 set_property(GLOBAL APPEND PROPERTY WTIM_PACKAGE_DEPENDENCIES LCM)

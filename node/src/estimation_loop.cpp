@@ -100,21 +100,29 @@ SamplePrediction EstimationLoop::predict(const WheelSample& s) {
 
 void EstimationLoop::on_measurement(const drivers::WheelMeasurement& m) {
   const std::size_t w = m.wheel_index;
-  WheelSample s = build_sample(m, *inputs_, *config_, stale_[w]);
+  const WheelSample s = build_sample(m, *inputs_, *config_, stale_[w]);
   newest_sample_s_ = std::max(newest_sample_s_, m.time_s);
   if (s.flags & kFlagMisaligned) ++counters_.misaligned_samples;
   if (s.flags & kFlagStale) ++counters_.stale_samples;
-  estimator::FitSample block;
-  if (s.usable() && averagers_[w].add(s.fit, &block)) {
-    if (estimator_.push(block) == estimator::PushResult::kAccepted) {
-      ++counters_.samples_used;
-    } else {
-      ++counters_.gate_rejects;
-    }
+  if (!s.usable()) {  // reported one by one, so that a subscriber sees why
+    publish_wheel_state(s, false);
+    return;
   }
+  WheelSample block;
+  if (!averagers_[w].add(s, &block)) return;
+  if (estimator_.push(block.fit) == estimator::PushResult::kAccepted) {
+    ++counters_.samples_used;
+  } else {
+    ++counters_.gate_rejects;
+  }
+  publish_wheel_state(block, true);
+}
+
+void EstimationLoop::publish_wheel_state(const WheelSample& s, bool used) {
+  const std::size_t w = s.measurement.wheel_index;
   const SamplePrediction p = predict(s);
-  if (p.valid && s.usable()) residuals_.add(w, s.measurement.wheel_torque_Nm - p.channels.torque_Nm);
-  sink_->publish(make_wheel_state(s, p, wheel_sequence_[w]++, m.time_s));
+  if (p.valid && used) residuals_.add(w, s.measurement.wheel_torque_Nm - p.channels.torque_Nm);
+  sink_->publish(make_wheel_state(s, p, wheel_sequence_[w]++, s.measurement.time_s));
 }
 
 void EstimationLoop::update_watchdog(double now_s, const CanStats& can) {

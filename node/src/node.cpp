@@ -139,6 +139,7 @@ int run_node(const NodeConfig& config, const RunOptions& options, std::ostream& 
     if (options.stop != nullptr && options.stop->load()) break;
     if (options.duration_s > 0.0 && t - t0 >= options.duration_s) break;
     if (!bus.handle(kLcmWait_ms)) {
+      if (options.stop != nullptr && options.stop->load()) break;  // the signal interrupted select()
       err << "wtim-node: LCM receive failed; stopping\n";
       break;
     }

@@ -13,3 +13,4 @@ wtim_add_gtest(NAME node_convergence_test
   SOURCES convergence_test.cpp
   LIBS wtim_node_test_support
   LABELS slow)
+add_subdirectory(e2e)

@@ -16,8 +16,15 @@ TEST(Pipeline, EveryFrameAndSampleIsAccountedFor) {
   EXPECT_EQ(s.frames_received, p.plant.counters().frames_sent);
   EXPECT_EQ(s.frames_received, s.frames_accepted + s.rejected.total() + s.error_frames);
   EXPECT_EQ(s.rejected.total(), 0u);
-  // Wheel states: one per measurement, sequence numbers without gaps per wheel.
-  EXPECT_EQ(p.out.wheel_states.size(), s.measurements);
+  // Wheel states: one per estimator sample and per unusable sample, sequence
+  // numbers without gaps per wheel.
+  const NodeCounters& counted = p.loop.counters();
+  std::uint64_t unusable = 0;
+  for (const wheel_state_t& w : p.out.wheel_states) {
+    unusable += (w.flags & (wheel_state_t::FLAG_STALE | wheel_state_t::FLAG_MISALIGNED)) != 0 ? 1 : 0;
+  }
+  EXPECT_GE(unusable, std::max(counted.misaligned_samples, counted.stale_samples));
+  EXPECT_EQ(p.out.wheel_states.size(), counted.samples_used + counted.gate_rejects + unusable);
   std::map<int, std::int64_t> next;
   for (const wheel_state_t& w : p.out.wheel_states) EXPECT_EQ(w.sequence, next[w.wheel_index]++);
   const NodeCounters& c = p.loop.counters();

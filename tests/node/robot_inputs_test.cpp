@@ -118,27 +118,32 @@ TEST_F(RobotInputsTest, TheSampleCarriesSlipFromTheSpeedsAndTheMeasuredTorque) {
 
 TEST(SampleAverager, MeansTheBlockAndShrinksStatedSigmaBySqrtN) {
   SampleAverager avg(0.1);
-  estimator::FitSample s, out;
+  WheelSample s, out;
   constexpr int kSamples = 10;  // t = 0.00 .. 0.09: the block [0, 0.1); the sample at 0.1 closes it
   int emitted = 0;
   for (int i = 0; i <= kSamples; ++i) {
-    s = estimator::FitSample{};
-    s.time_s = 0.01 * i;
-    s.slip = 0.1 + 0.01 * i;
-    s.load_N = 60.0;
-    s.set(static_cast<int>(Channel::kTorque), 1.0 + 0.1 * i);
-    s.sigma[static_cast<std::size_t>(Channel::kTorque)] = 0.3;
-    s.has_sigma[static_cast<std::size_t>(Channel::kTorque)] = true;
+    s = WheelSample{};
+    s.fit.time_s = s.measurement.time_s = 0.01 * i;
+    s.fit.slip = 0.1 + 0.01 * i;
+    s.fit.load_N = 60.0;
+    s.measurement.wheel_torque_Nm = 1.0 + 0.1 * i;
+    s.velocity.v_x_m_s = 0.1;
+    s.fit.set(static_cast<int>(Channel::kTorque), s.measurement.wheel_torque_Nm);
+    s.fit.sigma[static_cast<std::size_t>(Channel::kTorque)] = 0.3;
+    s.fit.has_sigma[static_cast<std::size_t>(Channel::kTorque)] = true;
     emitted += avg.add(s, &out) ? 1 : 0;
   }
   ASSERT_EQ(emitted, 1);
-  EXPECT_NEAR(out.slip, 0.145, kTol);
-  EXPECT_NEAR(out.value[static_cast<std::size_t>(Channel::kTorque)], 1.45, kTol);
-  EXPECT_NEAR(out.sigma[static_cast<std::size_t>(Channel::kTorque)], 0.3 / std::sqrt(kSamples), kTol);
-  EXPECT_DOUBLE_EQ(out.time_s, 0.09);
+  EXPECT_NEAR(out.fit.slip, 0.145, kTol);
+  EXPECT_NEAR(out.fit.value[static_cast<std::size_t>(Channel::kTorque)], 1.45, kTol);
+  EXPECT_NEAR(out.measurement.wheel_torque_Nm, 1.45, kTol);
+  EXPECT_NEAR(out.velocity.v_x_m_s, 0.1, kTol);
+  EXPECT_DOUBLE_EQ(out.fit.load_N, 60.0);
+  EXPECT_NEAR(out.fit.sigma[static_cast<std::size_t>(Channel::kTorque)], 0.3 / std::sqrt(kSamples), kTol);
+  EXPECT_DOUBLE_EQ(out.fit.time_s, 0.09);
   SampleAverager passthrough;
   EXPECT_TRUE(passthrough.add(s, &out));
-  EXPECT_EQ(out.slip, s.slip);
+  EXPECT_EQ(out.fit.slip, s.fit.slip);
 }
 
 }  // namespace

@@ -3,7 +3,8 @@
 // it never touches CAN.  Time comes from the caller (`now_s`), so a replay
 // runs the same logic at recorded time.
 //
-//   measurement -> sample (slip, load, channels) -> OnlineEstimator::push
+//   measurement -> sample (slip, load, channels) -> block mean -> OnlineEstimator::push
+//   WTIM_WHEEL_STATE: every block mean, and every sample that could not be used
 //   tick: watchdog, solve when due, classify, publish at the configured rates
 #pragma once
 
@@ -78,6 +79,7 @@ class EstimationLoop {
   void publish_feed_forward(double now_s);
   void publish_health(double now_s, const CanStats& can);
   SamplePrediction predict(const WheelSample& s);
+  void publish_wheel_state(const WheelSample& s, bool used);
   Params<double> current_params() const;
   std::int8_t estimator_status() const;
   std::int32_t terrain_class_number(const std::string& id) const;
