@@ -169,7 +169,8 @@ DiagnoseResult diagnose(const ModelConfig& model, const estimator::NoiseConfig& 
   std::iota(perm.begin(), perm.end(), std::size_t{0});
   std::mt19937 rng(settings.seed);
   std::shuffle(perm.begin(), perm.end(), rng);
-  for (std::size_t i = 0; i < perm.size(); ++i) fold[perm[i]] = static_cast<int>(i % static_cast<std::size_t>(settings.folds));
+  for (std::size_t i = 0; i < perm.size(); ++i)
+    fold[perm[i]] = static_cast<int>(i % static_cast<std::size_t>(settings.folds));
 
   ModelConfig base_start = model;
   r.baseline = score("baseline", base_start, base_free, samples, fold, settings);
@@ -212,8 +213,8 @@ DiagnoseResult diagnose(const ModelConfig& model, const estimator::NoiseConfig& 
     const double bic_drop = r.baseline.bic - best.bic;
     if (gain >= settings.min_cv_improvement && bic_drop >= settings.min_bic_drop) {
       r.recommended = 0;
-      r.verdict = best.effect + ": held-out normalised RMS " + fmt(r.baseline.cv_score) + " -> " +
-                  fmt(best.cv_score) + " (" + fmt(100.0 * gain) + " % lower), BIC lower by " + fmt(bic_drop);
+      r.verdict = best.effect + ": held-out normalised RMS " + fmt(r.baseline.cv_score) + " -> " + fmt(best.cv_score) +
+                  " (" + fmt(100.0 * gain) + " % lower), BIC lower by " + fmt(bic_drop);
     } else {
       r.verdict += " (best: " + best.effect + ", held-out normalised RMS " + fmt(r.baseline.cv_score) + " -> " +
                    fmt(best.cv_score) + ", BIC change " + fmt(-bic_drop) + ")";

@@ -76,10 +76,10 @@ void start_values(const std::vector<PlateReading>& rs, const std::vector<double>
 }  // namespace
 
 PlateSinkageFit fit_plate_sinkage(const std::vector<PlateReading>& rs) {
-  if (rs.size() < 3) throw std::invalid_argument("plate sinkage: " + std::to_string(rs.size()) + " readings, need >= 3");
-  const auto [zmin, zmax] = std::minmax_element(rs.begin(), rs.end(), [](const PlateReading& a, const PlateReading& b) {
-    return a.sinkage_m < b.sinkage_m;
-  });
+  if (rs.size() < 3)
+    throw std::invalid_argument("plate sinkage: " + std::to_string(rs.size()) + " readings, need >= 3");
+  const auto [zmin, zmax] = std::minmax_element(
+      rs.begin(), rs.end(), [](const PlateReading& a, const PlateReading& b) { return a.sinkage_m < b.sinkage_m; });
   if (!(zmax->sinkage_m > zmin->sinkage_m)) {
     throw std::invalid_argument("plate sinkage: every reading has sinkage_m = " + std::to_string(zmin->sinkage_m) +
                                 ": the exponent n is undetermined");
@@ -106,9 +106,9 @@ PlateSinkageFit fit_plate_sinkage(const std::vector<PlateReading>& rs) {
   problem.SetParameterUpperBound(x, 2, 5.0);
   // One width sees only k_c / b + k_phi: hold k_c at 0 so that k_phi carries it.
   if (!f.separable) problem.SetManifold(x, new ceres::SubsetManifold(3, {0}));
-  const detail::LeastSquaresSolution s = detail::solve_block(
-      &problem, x, 3, f.separable ? 3 : 2, static_cast<int>(rs.size()), own_sigma ? SigmaSource::kColumn : SigmaSource::kResiduals,
-      &f.quality);
+  const detail::LeastSquaresSolution s =
+      detail::solve_block(&problem, x, 3, f.separable ? 3 : 2, static_cast<int>(rs.size()),
+                          own_sigma ? SigmaSource::kColumn : SigmaSource::kResiduals, &f.quality);
   double sq = 0.0;
   for (const PlateReading& r : rs) {
     double res = 0.0;
@@ -124,7 +124,8 @@ PlateSinkageFit fit_plate_sinkage(const std::vector<PlateReading>& rs) {
   if (f.separable) {
     f.k_c = detail::estimate_of(Param::kKc, kc, kc_scale * sd(0), s.covariance_ok);
     f.k_phi = detail::estimate_of(Param::kKphi, kphi, kphi_scale * sd(1), s.covariance_ok);
-    const double var = s.covariance(0, 0) * kc_scale * kc_scale / (b0 * b0) + s.covariance(1, 1) * kphi_scale * kphi_scale +
+    const double var = s.covariance(0, 0) * kc_scale * kc_scale / (b0 * b0) +
+                       s.covariance(1, 1) * kphi_scale * kphi_scale +
                        2.0 * s.covariance(0, 1) * kc_scale * kphi_scale / b0;
     f.k_equivalent_std = std::sqrt(std::max(0.0, var));
     if (sd(0) > 0.0 && sd(1) > 0.0) f.correlation_kc_kphi = s.covariance(0, 1) / (sd(0) * sd(1));

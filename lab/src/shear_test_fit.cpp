@@ -13,7 +13,7 @@ namespace wtim::lab {
 namespace {
 
 constexpr double kSameNormalStress = 1e-6;  ///< relative: rows of one curve without a label
-constexpr double kJanosiRise = 0.632;        ///< 1 - 1/e: tau(K) / tau_max of Janosi's law
+constexpr double kJanosiRise = 0.632;       ///< 1 - 1/e: tau(K) / tau_max of Janosi's law
 
 /// x = (c / c_scale, phi [rad], K / K_scale) for Janosi or
 ///     (c / c_scale, phi [rad], K_r, K_w / K_scale) for Wong.
@@ -72,9 +72,10 @@ std::vector<ShearCurve> group_curves(const std::vector<ShearReading>& rs, std::v
       c.peak_displacement_m = r.shear_displacement_m;
       curves.push_back(c);
       it = curves.end() - 1;
-    } else if (labelled && std::abs(it->normal_stress_Pa - r.normal_stress_Pa) > kSameNormalStress * r.normal_stress_Pa) {
-      throw std::invalid_argument("shear test '" + r.test + "': line " + std::to_string(r.line) + " has normal_stress_Pa " +
-                                  std::to_string(r.normal_stress_Pa) + ", the curve's is " +
+    } else if (labelled &&
+               std::abs(it->normal_stress_Pa - r.normal_stress_Pa) > kSameNormalStress * r.normal_stress_Pa) {
+      throw std::invalid_argument("shear test '" + r.test + "': line " + std::to_string(r.line) +
+                                  " has normal_stress_Pa " + std::to_string(r.normal_stress_Pa) + ", the curve's is " +
                                   std::to_string(it->normal_stress_Pa));
     }
     ++it->readings;
@@ -87,8 +88,9 @@ std::vector<ShearCurve> group_curves(const std::vector<ShearReading>& rs, std::v
             [](const ShearCurve& a, const ShearCurve& b) { return a.normal_stress_Pa < b.normal_stress_Pa; });
   for (const ShearReading& r : rs) {
     for (std::size_t k = 0; k < curves.size(); ++k) {
-      if (labelled ? curves[k].test == r.test : std::abs(curves[k].normal_stress_Pa - r.normal_stress_Pa) <=
-                                                    kSameNormalStress * r.normal_stress_Pa) {
+      if (labelled
+              ? curves[k].test == r.test
+              : std::abs(curves[k].normal_stress_Pa - r.normal_stress_Pa) <= kSameNormalStress * r.normal_stress_Pa) {
         curve_of->push_back(static_cast<int>(k));
         break;
       }
@@ -119,7 +121,8 @@ MohrCoulombEnvelope envelope_of(const std::vector<ShearCurve>& curves) {
   e.cohesion = detail::estimate_of(Param::kCohesion, beta[0], std::sqrt(cov(0, 0)), has_sigma);
   e.friction_angle = detail::estimate_of(Param::kFrictionAngle, phi, phi_std, has_sigma);
   if (!has_sigma) {
-    e.cohesion.note = e.friction_angle.note = "two curves: the line is exact, its scatter unknown (test a third normal stress)";
+    e.cohesion.note = e.friction_angle.note =
+        "two curves: the line is exact, its scatter unknown (test a third normal stress)";
   }
   return e;
 }
@@ -149,7 +152,8 @@ ShearTestFit fit_shear_test(const std::vector<ShearReading>& rs, ShearLaw law) {
   f.law = law;
   std::vector<int> curve_of;
   f.curves = group_curves(rs, &curve_of);
-  const double sigma_span = f.curves.empty() ? 0.0 : f.curves.back().normal_stress_Pa - f.curves.front().normal_stress_Pa;
+  const double sigma_span =
+      f.curves.empty() ? 0.0 : f.curves.back().normal_stress_Pa - f.curves.front().normal_stress_Pa;
   if (f.curves.size() < 2 || !(sigma_span > kSameNormalStress * f.curves.back().normal_stress_Pa)) {
     throw std::invalid_argument("shear test: " + std::to_string(f.curves.size()) +
                                 " curve(s) of distinct normal stress; c and phi need >= 2 (better 3)");
@@ -170,8 +174,12 @@ ShearTestFit fit_shear_test(const std::vector<ShearReading>& rs, ShearLaw law) {
   const bool own_sigma = std::all_of(rs.begin(), rs.end(), [](const ShearReading& r) { return r.shear_stress_std_Pa; });
   ceres::Problem problem;
   const auto reading = [&](const ShearReading& r) {
-    return ShearReadingFit{r.normal_stress_Pa, r.shear_displacement_m, r.shear_stress_Pa,
-                           own_sigma ? *r.shear_stress_std_Pa : 1.0, c_scale, k0};
+    return ShearReadingFit{r.normal_stress_Pa,
+                           r.shear_displacement_m,
+                           r.shear_stress_Pa,
+                           own_sigma ? *r.shear_stress_std_Pa : 1.0,
+                           c_scale,
+                           k0};
   };
   for (const ShearReading& r : rs) {
     if (wong) {
@@ -188,9 +196,9 @@ ShearTestFit fit_shear_test(const std::vector<ShearReading>& rs, ShearLaw law) {
     problem.SetParameterUpperBound(x.data(), 2, 1.0);
   }
   problem.SetParameterLowerBound(x.data(), n - 1, 1e-3);
-  const detail::LeastSquaresSolution s = detail::solve_block(
-      &problem, x.data(), n, n, static_cast<int>(rs.size()), own_sigma ? SigmaSource::kColumn : SigmaSource::kResiduals,
-      &f.quality);
+  const detail::LeastSquaresSolution s =
+      detail::solve_block(&problem, x.data(), n, n, static_cast<int>(rs.size()),
+                          own_sigma ? SigmaSource::kColumn : SigmaSource::kResiduals, &f.quality);
   double sq = 0.0;
   for (const ShearReading& r : rs) sq += square(raw_residual(reading(r), wong, x.data()));
   f.quality.rms_Pa = std::sqrt(sq / static_cast<double>(rs.size()));

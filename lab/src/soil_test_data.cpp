@@ -51,7 +51,8 @@ class Row {
     }
     const std::optional<double> v = parse_finite_number(text);
     if (!v) throw std::invalid_argument(fmt::format("column '{}' has '{}', not a finite number", rule.column, text));
-    if (!rule.ok(*v)) throw std::invalid_argument(fmt::format("column '{}' has {}, must be {}", rule.column, text, rule.must_be));
+    if (!rule.ok(*v))
+      throw std::invalid_argument(fmt::format("column '{}' has {}, must be {}", rule.column, text, rule.must_be));
     return v;
   }
   std::string label(const char* column) const {

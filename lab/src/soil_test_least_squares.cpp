@@ -4,14 +4,12 @@
 
 namespace wtim::lab {
 
-const char* sigma_source_name(SigmaSource s) {
-  return s == SigmaSource::kColumn ? "column" : "residuals";
-}
+const char* sigma_source_name(SigmaSource s) { return s == SigmaSource::kColumn ? "column" : "residuals"; }
 
 namespace detail {
 
-LeastSquaresSolution solve_block(ceres::Problem* problem, double* x, int n, int n_free, int readings,
-                                 SigmaSource sigma, FitQuality* quality) {
+LeastSquaresSolution solve_block(ceres::Problem* problem, double* x, int n, int n_free, int readings, SigmaSource sigma,
+                                 FitQuality* quality) {
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
   options.max_num_iterations = 200;

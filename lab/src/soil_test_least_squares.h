@@ -6,8 +6,8 @@
 
 #include <string>
 
-#include <Eigen/Dense>
 #include <ceres/ceres.h>
+#include <Eigen/Dense>
 
 #include "wtim/lab/soil_test_estimate.h"
 
@@ -20,8 +20,8 @@ struct LeastSquaresSolution {
 
 /// Solves `problem` for the block x (size n, n_free of them not held) and fills `quality` (readings,
 /// dof, chi2 per dof, convergence; the caller sets rms_Pa).
-LeastSquaresSolution solve_block(ceres::Problem* problem, double* x, int n, int n_free, int readings,
-                                 SigmaSource sigma, FitQuality* quality);
+LeastSquaresSolution solve_block(ceres::Problem* problem, double* x, int n, int n_free, int readings, SigmaSource sigma,
+                                 FitQuality* quality);
 
 /// A parameter estimate in config units from its SI value and sigma.
 ParamEstimate estimate_of(Param id, double si_value, double si_std, bool covariance_ok);

@@ -27,9 +27,12 @@ json estimate_json(const ParamEstimate& e, const char* test) {
 }
 
 json quality_json(const FitQuality& q) {
-  return {{"readings", q.readings},     {"dof", q.dof},
-          {"rms_Pa", q.rms_Pa},         {"chi2_per_dof", q.chi2_per_dof},
-          {"sigma_source", sigma_source_name(q.sigma)}, {"converged", q.converged},
+  return {{"readings", q.readings},
+          {"dof", q.dof},
+          {"rms_Pa", q.rms_Pa},
+          {"chi2_per_dof", q.chi2_per_dof},
+          {"sigma_source", sigma_source_name(q.sigma)},
+          {"converged", q.converged},
           {"solver_message", q.solver_message}};
 }
 
@@ -38,7 +41,10 @@ json samples_json(const std::optional<Table>& t) {
   if (!t) return nullptr;
   json rejected = json::array();
   for (const RejectedRow& row : t->rejected) rejected.push_back({{"line", row.line}, {"reason", row.reason}});
-  return {{"file", t->source}, {"rows_read", t->rows.size()}, {"rejected_rows", t->rejected.size()}, {"rejected", rejected}};
+  return {{"file", t->source},
+          {"rows_read", t->rows.size()},
+          {"rejected_rows", t->rejected.size()},
+          {"rejected", rejected}};
 }
 
 json plate_json(const PlateSinkageFit& f) {
@@ -111,10 +117,12 @@ std::string soil_toml_snippet(const SoilTestReport& r) {
   std::ostringstream o;
   o << "# wtim soil-tests: the soil from plate-sinkage and shear tests (std in the comments).\n"
     << "# Merge into a config's [soil]; [priors] makes them priors of `wtim fit` and `diagnose`.\n";
-  if (r.shear && r.shear->law == ShearLaw::kWong) o << "# the shear curves follow Wong's law: set [model] shear = \"wong\"\n";
+  if (r.shear && r.shear->law == ShearLaw::kWong)
+    o << "# the shear curves follow Wong's law: set [model] shear = \"wong\"\n";
   if (r.plate && !r.plate->separable) {
-    o << fmt::format("# k_c and k_phi: not separable from one plate width; k_c / b + k_phi = {:.6g} +- {:.3g} at b = {:g} m\n",
-                     r.plate->k_equivalent, r.plate->k_equivalent_std, r.plate->widths_m.front());
+    o << fmt::format(
+        "# k_c and k_phi: not separable from one plate width; k_c / b + k_phi = {:.6g} +- {:.3g} at b = {:g} m\n",
+        r.plate->k_equivalent, r.plate->k_equivalent_std, r.plate->widths_m.front());
   }
   o << "[soil]\n";
   std::ostringstream priors;
@@ -122,7 +130,8 @@ std::string soil_toml_snippet(const SoilTestReport& r) {
     if (!e.value) continue;
     o << fmt::format("{} = {:.6g}", soil_key(e.id), *e.value);
     o << (e.std ? fmt::format("  # std {:.3g}\n", *e.std) : std::string("  # std unknown\n"));
-    if (wants_prior(r, e)) priors << fmt::format("{} = {{ mean = {:.6g}, std = {:.3g} }}\n", param_info(e.id).path, *e.value, *e.std);
+    if (wants_prior(r, e))
+      priors << fmt::format("{} = {{ mean = {:.6g}, std = {:.3g} }}\n", param_info(e.id).path, *e.value, *e.std);
   }
   if (!priors.str().empty()) o << "\n[priors]\n" << priors.str();
   return o.str();
@@ -141,7 +150,8 @@ std::string soil_config_from_base(const SoilTestReport& r, const std::string& ba
   for (const ParamEstimate& e : determined_params(r)) {
     if (!e.value) continue;
     soil.insert_or_assign(soil_key(e.id), *e.value);
-    if (wants_prior(r, e)) prior_soil.insert_or_assign(soil_key(e.id), toml::table{{"mean", *e.value}, {"std", *e.std}});
+    if (wants_prior(r, e))
+      prior_soil.insert_or_assign(soil_key(e.id), toml::table{{"mean", *e.value}, {"std", *e.std}});
   }
   if (prior_soil.empty()) priors.erase("soil");
   if (priors.empty()) config.erase("priors");

@@ -14,3 +14,8 @@ if(NOT WTIM_SANITIZE)
   target_include_directories(lab_trench_bulldozing_alloc_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 endif()
 wtim_add_gtest(NAME lab_soil_tests_test SOURCES soil_tests_test.cpp LIBS wtim::lab LABELS unit)
+# wtim soil-tests end to end (the CLI, its JSON, the written config in wtim compare).
+add_test(NAME lab_soil_tests_cli_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/soil_tests_cli_test.py $<TARGET_FILE:wtim>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/soil_tests_cli)
+set_tests_properties(lab_soil_tests_cli_test PROPERTIES LABELS unit TIMEOUT 120)

@@ -30,12 +30,12 @@ std::vector<estimator::FitSample> load_samples() {
   return out;
 }
 
-#define SKIP_WITHOUT_DATA()                                                                            \
-  do {                                                                                                 \
-    if (!std::filesystem::exists(kData)) {                                                             \
-      if (data_required()) FAIL() << "WTIM_REQUIRE_SHARED_DATA=1 but " << kData << " is missing";      \
+#define SKIP_WITHOUT_DATA()                                                                                 \
+  do {                                                                                                      \
+    if (!std::filesystem::exists(kData)) {                                                                  \
+      if (data_required()) FAIL() << "WTIM_REQUIRE_SHARED_DATA=1 but " << kData << " is missing";           \
       GTEST_SKIP() << "shared CMU data absent at " << kData << " (set WTIM_REQUIRE_SHARED_DATA=1 to fail)"; \
-    }                                                                                                  \
+    }                                                                                                       \
   } while (0)
 
 TEST(CmuData, CompareRunsWithStatusesAndFiniteErrors) {

@@ -23,9 +23,9 @@ namespace {
 constexpr double kSigmas = 4.0;
 
 struct Soil {
-  double k_c = 1370.0, k_phi = 814000.0, n = 1.0;           // FJS-1-like (the paper's Table III)
-  double c = 800.0, phi_deg = 37.2, K = 0.018;               // [Pa], [deg], [m]
-  double K_r = 0.6, K_w = 0.008;                             // Wong
+  double k_c = 1370.0, k_phi = 814000.0, n = 1.0;  // FJS-1-like (the paper's Table III)
+  double c = 800.0, phi_deg = 37.2, K = 0.018;     // [Pa], [deg], [m]
+  double K_r = 0.6, K_w = 0.008;                   // Wong
 };
 
 std::vector<PlateReading> plates(const Soil& s, std::vector<double> widths, double noise_Pa, unsigned seed) {
@@ -54,8 +54,7 @@ std::vector<ShearReading> shear_curves(const Soil& s, bool wong, double noise_Pa
       ShearReading r;
       r.normal_stress_Pa = sigma_n;
       r.shear_displacement_m = j;
-      r.shear_stress_Pa =
-          (wong ? wong_shear(tau_max, j, s.K_r, s.K_w) : janosi_shear(tau_max, j, s.K)) + g(rng);
+      r.shear_stress_Pa = (wong ? wong_shear(tau_max, j, s.K_r, s.K_w) : janosi_shear(tau_max, j, s.K)) + g(rng);
       out.push_back(r);
     }
   }
@@ -157,10 +156,10 @@ TEST(SoilTestCsv, BadRowsAreRejectedWithLineColumnAndValue) {
   std::istringstream in(
       "plate_width_m,sinkage_m,pressure_Pa\n"
       "0.05,0.01,12000\n"
-      "0.05,abc,13000\n"     // line 3: not a number
-      "-0.05,0.02,14000\n"   // line 4: negative width
-      "0.05,0.03\n"          // line 5: too few cells
-      "0.05,0.04,nan\n"      // line 6: not finite
+      "0.05,abc,13000\n"    // line 3: not a number
+      "-0.05,0.02,14000\n"  // line 4: negative width
+      "0.05,0.03\n"         // line 5: too few cells
+      "0.05,0.04,nan\n"     // line 6: not finite
       "0.10,0.02,15000\n");
   const PlateTable t = parse_plate_csv(in, "plates.csv");
   EXPECT_EQ(t.rows.size(), 2u);
@@ -203,8 +202,8 @@ TEST(SoilTestReport, ConfigFromBaseReadsBackWithTheFittedSoilAndPriors) {
   const std::string base = std::string(WTIM_SOURCE_DIR) + "/data/paper/table4_fjs1_wheel_a.toml";
   const ConfigReader reader = ConfigReader::from_string(soil_config_from_base(r, base), "soil-tests output");
   const ModelConfig m = read_model_config(reader);
-  const estimator::Prior prior = estimator::read_prior(
-      reader, estimator::FreeParameters::parse("c,phi,K"), m.params, nullptr);
+  const estimator::Prior prior =
+      estimator::read_prior(reader, estimator::FreeParameters::parse("c,phi,K"), m.params, nullptr);
   estimator::read_noise_config(reader);
   reader.reject_unknown();
   EXPECT_DOUBLE_EQ(m.params[Param::kCohesion], *r.shear->params[0].value);

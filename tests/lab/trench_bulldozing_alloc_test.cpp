@@ -18,8 +18,8 @@ TEST(TrenchBulldozing, SteadyStateEvaluationAllocatesNothing) {
     double sink = 0.0;
     for (int i = 0; i < n; ++i) {
       WheelOutput<double> o;
-      evaluate_at_sinkage(c.params, c.options, 0.01 + 0.002 * (i % 9), -0.5 + 0.1 * (i % 11), (i % 7) * 15.0 * kDegToRad,
-                          &o);
+      evaluate_at_sinkage(c.params, c.options, 0.01 + 0.002 * (i % 9), -0.5 + 0.1 * (i % 11),
+                          (i % 7) * 15.0 * kDegToRad, &o);
       sink += o.wrench.force_N.y();
     }
     return sink;

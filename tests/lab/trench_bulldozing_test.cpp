@@ -14,9 +14,9 @@
 namespace wtim {
 namespace {
 
-constexpr double kRelTol = 1e-12;       ///< rounding in sums of a few dozen terms
-constexpr double kFdRelStep = 1e-6;     ///< central-difference step, relative
-constexpr double kFdRelTol = 1e-5;      ///< central differences vs Jet, relative to the force scale
+constexpr double kRelTol = 1e-12;    ///< rounding in sums of a few dozen terms
+constexpr double kFdRelStep = 1e-6;  ///< central-difference step, relative
+constexpr double kFdRelTol = 1e-5;   ///< central differences vs Jet, relative to the force scale
 
 ModelConfig cmu() { return load_model_config(std::string(WTIM_SOURCE_DIR) + "/lab/examples/cmu_k10mini_smooth.toml"); }
 

@@ -21,14 +21,8 @@ struct CompareFlags {
 };
 
 int run_compare(const CompareFlags& f) {
-  const ConfigReader reader = ConfigReader::from_file(f.config);
-  const ModelConfig model = read_model_config(reader);
-  const estimator::NoiseConfig noise = estimator::read_noise_config(reader);
-  std::vector<std::string> notes;
-  read_config_priors(reader, model.params, &notes);  // [priors], [fit] and [online] may share the file: checked
-  estimator::read_fit_settings(reader);
-  estimator::read_online_settings(reader);
-  reader.reject_unknown();
+  estimator::NoiseConfig noise;
+  const ModelConfig model = load_model_config_with_estimator_tables(f.config, &noise);  // [priors] etc. checked
 
   const MeasurementTable table = read_measurement_csv(f.data);
   for (const RejectedRow& row : table.rejected) std::cerr << "wtim compare: rejected " << row.reason << "\n";
@@ -55,7 +49,9 @@ int run_compare(const CompareFlags& f) {
 void add_compare_command(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand("compare", "Model at the config's parameters vs a measurement CSV: error table");
   auto f = std::make_shared<CompareFlags>();
-  cmd->add_option("--config", f->config, "model config (TOML), optional [noise] [priors] [fit]")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--config", f->config, "model config (TOML), optional [noise] [priors] [fit]")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("--data", f->data, "measurement CSV")->required()->check(CLI::ExistingFile);
   cmd->add_flag("--json", f->json, "print the report as JSON instead of the table");
   cmd->callback([f, exit_code] { *exit_code = run_compare(*f); });

@@ -36,4 +36,17 @@ PriorFunction read_config_priors(const ConfigReader& reader, const Params<double
   };
 }
 
+ModelConfig load_model_config_with_estimator_tables(const std::string& path, estimator::NoiseConfig* noise) {
+  const ConfigReader reader = ConfigReader::from_file(path);
+  const ModelConfig model = read_model_config(reader);
+  const estimator::NoiseConfig n = estimator::read_noise_config(reader);
+  if (noise != nullptr) *noise = n;
+  std::vector<std::string> notes;
+  read_config_priors(reader, model.params, &notes);
+  estimator::read_fit_settings(reader);
+  estimator::read_online_settings(reader);
+  reader.reject_unknown();
+  return model;
+}
+
 }  // namespace wtim::cli

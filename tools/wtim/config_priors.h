@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "wtim/config/config_reader.h"
+#include "wtim/config/model_config.h"
+#include "wtim/estimator/noise_model.h"
 #include "wtim/estimator/prior.h"
 #include "wtim/estimator/soil_library.h"
 
@@ -26,5 +28,11 @@ std::shared_ptr<const estimator::SoilLibrary> load_prior_library(const ConfigRea
 using PriorFunction = std::function<estimator::Prior(const estimator::FreeParameters&, const Params<double>&)>;
 PriorFunction read_config_priors(const ConfigReader& reader, const Params<double>& params,
                                  std::vector<std::string>* notes);
+
+/// The model of a config that may also hold the estimator's tables ([noise],
+/// [priors], [fit], [online]): they are checked, not used, so that one file
+/// serves every command (`eval`, `sweep`, `bench`, `compare`).  Throws
+/// ConfigError naming an unknown or bad key.
+ModelConfig load_model_config_with_estimator_tables(const std::string& path, estimator::NoiseConfig* noise = nullptr);
 
 }  // namespace wtim::cli

@@ -104,7 +104,8 @@ int run_diagnose(const DiagnoseFlags& f) {
     std::ofstream(f.out + "/report.json") << out.dump(2) << "\n";
     write_residuals_csv(f.out + "/residuals.csv", result);
     std::string error;
-    if (!lab::write_html_report(f.out, f.python, &error)) std::cerr << "wtim diagnose: no HTML report: " << error << "\n";
+    if (!lab::write_html_report(f.out, f.python, &error))
+      std::cerr << "wtim diagnose: no HTML report: " << error << "\n";
     if (!f.quiet) std::cerr << "wtim diagnose: report in " << f.out << "\n";
   }
   return code;
@@ -119,8 +120,9 @@ void add_diagnose_command(CLI::App& app, int* exit_code) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--data", f->data, "measurement CSV")->required()->check(CLI::ExistingFile);
   cmd->add_option("--free", f->free, "baseline's free parameters, as for wtim fit")->capture_default_str();
-  cmd->add_option("--folds", f->folds, "k of the k-fold cross-validation")->capture_default_str()->check(
-      CLI::Range(2, 20));
+  cmd->add_option("--folds", f->folds, "k of the k-fold cross-validation")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 20));
   cmd->add_option("--seed", f->seed, "seed of the fold assignment")->capture_default_str();
   cmd->add_option("--candidates", f->candidates, "comma-separated effects to try (default: all not enabled)");
   cmd->add_option("--out", f->out, "folder for report.json, residuals.csv and report.html");

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "config_priors.h"
 #include "wtim/config/model_config.h"
 #include "wtim/equilibrium.h"
 #include "wtim/io/wheel_record.h"
@@ -19,7 +20,7 @@ struct EvalFlags {
 };
 
 int run_eval(const EvalFlags& f, bool by_load) {
-  const ModelConfig cfg = load_model_config(f.config);
+  const ModelConfig cfg = load_model_config_with_estimator_tables(f.config);
   WheelOutput<double> out;
   Status st;
   if (by_load) {

@@ -40,13 +40,15 @@ int run_soil_tests(const SoilTestsFlags& f) {
   if (!f.plate.empty()) r.plate_data = lab::read_plate_csv(f.plate);
   if (!f.shear.empty()) r.shear_data = lab::read_shear_csv(f.shear);
   const ShearLaw law = f.shear_law == "wong" ? ShearLaw::kWong : ShearLaw::kJanosi;
-  fit_one("plate", r.plate_data, [](const auto& rows) { return lab::fit_plate_sinkage(rows); }, &r.plate, &r.errors);
-  fit_one("shear", r.shear_data, [law](const auto& rows) { return lab::fit_shear_test(rows, law); }, &r.shear,
-          &r.errors);
+  fit_one(
+      "plate", r.plate_data, [](const auto& rows) { return lab::fit_plate_sinkage(rows); }, &r.plate, &r.errors);
+  fit_one(
+      "shear", r.shear_data, [law](const auto& rows) { return lab::fit_shear_test(rows, law); }, &r.shear, &r.errors);
 
   nlohmann::json out = lab::soil_tests_json(r);
   if (!f.toml.empty()) {
-    const std::string text = f.base_config.empty() ? lab::soil_toml_snippet(r) : lab::soil_config_from_base(r, f.base_config);
+    const std::string text =
+        f.base_config.empty() ? lab::soil_toml_snippet(r) : lab::soil_config_from_base(r, f.base_config);
     std::ofstream file(f.toml);
     if (!(file << text)) throw std::runtime_error("cannot write '" + f.toml + "'");
     out["toml"] = f.toml;
@@ -61,7 +63,8 @@ void add_soil_tests_command(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "soil-tests", "Soil parameters with sigma from bevameter plate-sinkage and shear-box / shear-ring tests (JSON)");
   auto f = std::make_shared<SoilTestsFlags>();
-  cmd->add_option("--plate", f->plate, "plate-sinkage CSV: plate_width_m, sinkage_m, pressure_Pa[, pressure_std_Pa, test]")
+  cmd->add_option("--plate", f->plate,
+                  "plate-sinkage CSV: plate_width_m, sinkage_m, pressure_Pa[, pressure_std_Pa, test]")
       ->check(CLI::ExistingFile);
   cmd->add_option("--shear", f->shear,
                   "shear CSV: normal_stress_Pa, shear_displacement_m, shear_stress_Pa[, shear_stress_std_Pa, test]")
@@ -70,7 +73,8 @@ void add_soil_tests_command(CLI::App& app, int* exit_code) {
       ->capture_default_str()
       ->check(CLI::IsMember({"janosi", "wong"}));
   cmd->add_option("--toml", f->toml, "write the [soil] table with sigma and [priors] here");
-  cmd->add_option("--config", f->base_config, "with --toml: write this config with the fitted [soil] instead of a snippet")
+  cmd->add_option("--config", f->base_config,
+                  "with --toml: write this config with the fitted [soil] instead of a snippet")
       ->check(CLI::ExistingFile);
   cmd->add_option("--priors", f->priors, "parameters that get a [priors] entry (c, phi, K or dotted paths)")
       ->capture_default_str();

@@ -146,8 +146,7 @@ inline Status evaluate_reference(const Params<double>& p, const ModelOptions& op
   }
   out->wrench = to_wrench(total);
   add_effect_wrenches(
-      p, opt,
-      detail::wrench_context(p, ground_line(r, s).centre_sinkage_m, slip, s.velocity_m_s, out->theta_r_rad),
+      p, opt, detail::wrench_context(p, ground_line(r, s).centre_sinkage_m, slip, s.velocity_m_s, out->theta_r_rad),
       &out->wrench);
   return Status::Ok();
 }

@@ -55,8 +55,9 @@ bool all_finite(const WheelOutput<T>& o) {
 template <typename T>
 WrenchContext<T> wrench_context(const Params<T>& p, const T& sinkage_m, const T& slip, const Vec3<T>& velocity_m_s,
                                 const T& theta_r_rad) {
-  return WrenchContext<T>{sinkage_m,         p.radius_m(), p.width_m(), p.cohesion_Pa(), p.friction_angle_rad(),
-                          p.unit_weight_N_m3(), slip,      velocity_m_s, theta_r_rad};
+  return WrenchContext<T>{
+      sinkage_m, p.radius_m(), p.width_m(), p.cohesion_Pa(), p.friction_angle_rad(), p.unit_weight_N_m3(),
+      slip,      velocity_m_s, theta_r_rad};
 }
 
 /// The deepest section sinkage; h_f(y) is linear in y, so it is at an edge.
@@ -106,8 +107,7 @@ Status evaluate(const Params<T>& p, const ModelOptions& opt, const ContactState<
 
   out->wrench = detail::integrate_on_grid(ctx, opt.grid);
   add_effect_wrenches(
-      p, opt,
-      detail::wrench_context(p, ctx.ground.centre_sinkage_m, slip, s.velocity_m_s, ctx.centre.theta_r_rad),
+      p, opt, detail::wrench_context(p, ctx.ground.centre_sinkage_m, slip, s.velocity_m_s, ctx.centre.theta_r_rad),
       &out->wrench);
   out->slip = slip;
   const SectionGeometry<T>& centre = ctx.centre;

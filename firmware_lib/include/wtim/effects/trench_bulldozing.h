@@ -8,7 +8,8 @@
 //   R_b(h) = 1/2 gamma h^2 cot^2(X_c) (1 + 1/2 cot(X_c) tan(phi)) + 2 c h cot(X_c),
 // and h_b(theta) is the depth of the rim below the trench surface, the chord
 // from the entry point (at the surface) to the exit point:
-//   h_b = r (cos theta - cos theta_f) - r (cos theta_r - cos theta_f) (sin theta_f - sin theta) / (sin theta_f - sin theta_r).
+//   h_b = r (cos theta - cos theta_f) - r (cos theta_r - cos theta_f) (sin theta_f - sin theta) / (sin theta_f - sin
+//   theta_r).
 // The factor sin(beta) |sin(beta)| is the source's: the side face presents a
 // length |sin beta| of itself across the travel, and the resistance projects
 // onto the axle with sin beta.  The force acts on the side face at x = r sin theta
@@ -43,7 +44,8 @@ struct TrenchBulldozing : EffectBase {
   static T resistance_per_length_N_m(const WrenchContext<T>& c, const T& h) {
     using std::tan;
     const T cot_xc = T(1) / tan(T(kPi / 4) - c.friction_angle_rad / T(2));
-    return T(0.5) * c.unit_weight_N_m3 * h * h * cot_xc * cot_xc * (T(1) + T(0.5) * cot_xc * tan(c.friction_angle_rad)) +
+    return T(0.5) * c.unit_weight_N_m3 * h * h * cot_xc * cot_xc *
+               (T(1) + T(0.5) * cot_xc * tan(c.friction_angle_rad)) +
            T(2) * c.cohesion_Pa * h * cot_xc;
   }
 

@@ -26,9 +26,9 @@ const char* sigma_source_name(SigmaSource s);
 /// The goodness of a least-squares fit.
 struct FitQuality {
   int readings = 0;
-  int dof = 0;               ///< readings - fitted parameters
-  double rms_Pa = 0.0;       ///< RMS of measured - fitted
-  double chi2_per_dof = 0.0; ///< with the column's sigma; 1 by construction for kResiduals
+  int dof = 0;                ///< readings - fitted parameters
+  double rms_Pa = 0.0;        ///< RMS of measured - fitted
+  double chi2_per_dof = 0.0;  ///< with the column's sigma; 1 by construction for kResiduals
   SigmaSource sigma = SigmaSource::kResiduals;
   bool converged = false;
   std::string solver_message;
