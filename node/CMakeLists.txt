@@ -20,7 +20,9 @@ set(WTIM_NODE_SOURCES
   src/lcm_bus.cpp
   src/can_reader.cpp
   src/sim_plant.cpp
-  src/node.cpp)
+  src/node.cpp
+  src/replay.cpp
+  src/drivetrain_calibration.cpp)
 wtim_add_library(node
   SOURCES ${WTIM_NODE_SOURCES}
   PUBLIC wtim::firmware wtim::config wtim::estimator wtim::drivers wtim::lcmtypes wtim::plant Boost::headers

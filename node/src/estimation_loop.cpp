@@ -143,7 +143,7 @@ void EstimationLoop::update_watchdog(double now_s, const CanStats& can) {
 
 void EstimationLoop::tick(double now_s, const CanStats& can) {
   update_watchdog(now_s, can);
-  counters_.input_rejects = inputs_->rejected();
+  counters_.input_rejects = inputs_->rejected() + refused_inputs_;
   if (estimator_.solve_due()) solve(now_s);
   if (estimate_pending_ && due(last_estimate_pub_s_, now_s, config_->rates.soil_estimate_hz)) {
     publish_estimate(now_s);
@@ -155,7 +155,7 @@ void EstimationLoop::tick(double now_s, const CanStats& can) {
 }
 
 void EstimationLoop::flush(double now_s, const CanStats& can) {
-  counters_.input_rejects = inputs_->rejected();
+  counters_.input_rejects = inputs_->rejected() + refused_inputs_;
   if (estimate_pending_) publish_estimate(now_s);
   publish_health(now_s, can);
 }
@@ -288,7 +288,7 @@ void EstimationLoop::on_command(const command_t& c) {
     ok = restart_from_class(c.prior_class_id, c.prior_confidence);
   }
   if (!ok) {
-    ++counters_.input_rejects;
+    ++refused_inputs_;
     return;
   }
   residuals_.reset();

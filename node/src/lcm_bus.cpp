@@ -1,23 +1,64 @@
 #include "wtim/node/lcm_bus.h"
 
+#include <climits>
+#include <cstdint>
+
 #include "wtim/node/channels.h"
 
 namespace wtim::node {
 
-/// lcm-cpp's handler methods, one per input type, forwarding to the loop.
+/// lcm-cpp's handler: every input channel goes through dispatch_input, the
+/// same function the replay of an LCM log uses.
 struct LcmBus::InputHandlers {
   EstimationLoop* loop;
-  void ground_speed(const lcm::ReceiveBuffer*, const std::string&, const ground_speed_t* m) {
-    loop->inputs().on_ground_speed(*m);
+  void on_message(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    dispatch_input(channel, rbuf->data, rbuf->data_size, loop);
   }
-  void wheel_load(const lcm::ReceiveBuffer*, const std::string&, const wheel_load_t* m) {
-    loop->inputs().on_wheel_load(*m);
-  }
-  void attitude(const lcm::ReceiveBuffer*, const std::string&, const attitude_t* m) { loop->inputs().on_attitude(*m); }
-  void drawbar(const lcm::ReceiveBuffer*, const std::string&, const drawbar_t* m) { loop->inputs().on_drawbar(*m); }
-  void sinkage(const lcm::ReceiveBuffer*, const std::string&, const sinkage_t* m) { loop->inputs().on_sinkage(*m); }
-  void command(const lcm::ReceiveBuffer*, const std::string&, const command_t* m) { loop->on_command(*m); }
 };
+
+namespace {
+
+template <typename Message, typename Handler>
+DispatchResult decode_and(const void* data, std::size_t size, Handler&& handle) {
+  Message m{};
+  if (size > static_cast<std::size_t>(INT32_MAX) || m.decode(data, 0, static_cast<int>(size)) < 0) {
+    return DispatchResult::kUndecodable;
+  }
+  handle(m);
+  return DispatchResult::kHandled;
+}
+
+DispatchResult dispatch_decoded(const std::string& channel, const void* data, std::size_t size,
+                                EstimationLoop* loop) {
+  RobotInputs& in = loop->inputs();
+  if (channel == channel::kGroundSpeed) {
+    return decode_and<ground_speed_t>(data, size, [&](const ground_speed_t& m) { in.on_ground_speed(m); });
+  }
+  if (channel == channel::kWheelLoad) {
+    return decode_and<wheel_load_t>(data, size, [&](const wheel_load_t& m) { in.on_wheel_load(m); });
+  }
+  if (channel == channel::kAttitude) {
+    return decode_and<attitude_t>(data, size, [&](const attitude_t& m) { in.on_attitude(m); });
+  }
+  if (channel == channel::kDrawbar) {
+    return decode_and<drawbar_t>(data, size, [&](const drawbar_t& m) { in.on_drawbar(m); });
+  }
+  if (channel == channel::kSinkage) {
+    return decode_and<sinkage_t>(data, size, [&](const sinkage_t& m) { in.on_sinkage(m); });
+  }
+  if (channel == channel::kCommand) {
+    return decode_and<command_t>(data, size, [&](const command_t& m) { loop->on_command(m); });
+  }
+  return DispatchResult::kNotAnInput;
+}
+
+}  // namespace
+
+DispatchResult dispatch_input(const std::string& channel, const void* data, std::size_t size, EstimationLoop* loop) {
+  const DispatchResult r = dispatch_decoded(channel, data, size, loop);
+  if (r == DispatchResult::kUndecodable) loop->refuse_input();
+  return r;
+}
 
 LcmBus::LcmBus() = default;
 LcmBus::~LcmBus() = default;
@@ -39,13 +80,10 @@ bool LcmBus::open(const std::string& url, std::string* error) {
 
 void LcmBus::subscribe_inputs(EstimationLoop* loop) {
   handlers_ = std::make_unique<InputHandlers>(InputHandlers{loop});
-  InputHandlers* h = handlers_.get();
-  lcm_->subscribe(channel::kGroundSpeed, &InputHandlers::ground_speed, h);
-  lcm_->subscribe(channel::kWheelLoad, &InputHandlers::wheel_load, h);
-  lcm_->subscribe(channel::kAttitude, &InputHandlers::attitude, h);
-  lcm_->subscribe(channel::kDrawbar, &InputHandlers::drawbar, h);
-  lcm_->subscribe(channel::kSinkage, &InputHandlers::sinkage, h);
-  lcm_->subscribe(channel::kCommand, &InputHandlers::command, h);
+  for (const char* c : {channel::kGroundSpeed, channel::kWheelLoad, channel::kAttitude, channel::kDrawbar,
+                        channel::kSinkage, channel::kCommand}) {
+    lcm_->subscribe(c, &InputHandlers::on_message, handlers_.get());
+  }
 }
 
 bool LcmBus::handle(int timeout_ms) { return lcm_->handleTimeout(timeout_ms) >= 0; }

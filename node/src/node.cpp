@@ -15,6 +15,7 @@
 #include "wtim/node/estimation_loop.h"
 #include "wtim/node/lcm_bus.h"
 #include "wtim/node/sim_plant.h"
+#include "monitored_sink.h"
 
 namespace wtim::node {
 
@@ -30,39 +31,6 @@ double cpu_seconds() {
 }
 
 double now_s() { return static_cast<double>(realtime_ns()) * 1e-9; }
-
-/// Forwards to LCM, prints soil estimates, and records their latency.
-class MonitoredSink : public MessageSink {
- public:
-  MonitoredSink(LcmBus* bus, const NodeConfig& config, bool print, std::ostream& out, RunSummary* s)
-      : bus_(bus), config_(config), print_(print), out_(out), summary_(s) {}
-  void publish(const wheel_state_t& m) override { bus_->publish(m); }
-  void publish(const traction_ff_t& m) override { bus_->publish(m); }
-  void publish(const health_t& m) override { bus_->publish(m); }
-  void publish(const soil_estimate_t& m) override {
-    bus_->publish(m);
-    summary_->estimate_latency_s.push_back(utime_to_s(m.utime) - utime_to_s(m.estimate_utime));
-    if (print_) print(m);
-  }
-
- private:
-  void print(const soil_estimate_t& m) {
-    constexpr double kDeg = 180.0 / 3.14159265358979323846;
-    const bool converged = (m.quality_flags & soil_estimate_t::QUALITY_CONVERGED) != 0;
-    out_ << std::fixed << std::setprecision(1) << "estimate " << m.sequence << ": c = " << m.cohesion_Pa << " +- "
-         << m.cohesion_sigma_Pa << " Pa, phi = " << std::setprecision(2) << m.friction_angle_rad * kDeg << " +- "
-         << m.friction_angle_sigma_rad * kDeg << " deg, K = " << std::setprecision(2) << m.shear_modulus_m * 1e3
-         << " +- " << m.shear_modulus_sigma_m * 1e3 << " mm; class " << m.terrain_class_id << " ("
-         << std::setprecision(2) << m.terrain_class_confidence << "), " << (converged ? "converged" : "settling")
-         << ", flags 0x" << std::hex << m.quality_flags << std::dec << "\n";
-    (void)config_;
-  }
-  LcmBus* bus_;
-  const NodeConfig& config_;
-  bool print_;
-  std::ostream& out_;
-  RunSummary* summary_;
-};
 
 /// The CAN side: a real interface or the simulated plant's socketpair.
 struct CanSide {
@@ -116,7 +84,7 @@ int run_node(const NodeConfig& config, const RunOptions& options, std::ostream& 
   }
   CanSide can;
   if (!open_can(config, options, &can, err)) return 1;
-  MonitoredSink sink(&bus, config, options.print_estimates, out, &summary);
+  MonitoredSink sink(&bus, options.print_estimates, out, &summary);
   EstimationLoop loop;
   if (!loop.init(config, &sink, &error)) {
     err << "wtim-node: " << error << "\n";

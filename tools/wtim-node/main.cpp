@@ -1,6 +1,8 @@
 // wtim-node: CAN -> decoder -> wheel sample -> online estimator -> LCM.
 //   wtim-node --sim --duration 30            the built-in simulated rover
 //   wtim-node --config robot.toml            on the robot's CAN interface
+//   wtim-node --config robot.toml --replay bus.log --replay-lcm inputs.lcmlog
+//   wtim-node --sim --calibrate-drivetrain   (wheels lifted!)
 // See --help and node/README.md.
 #include <csignal>
 #include <iostream>
@@ -8,8 +10,10 @@
 #include <CLI/CLI.hpp>
 
 #include "wtim/config/config_reader.h"
+#include "wtim/node/drivetrain_calibration.h"
 #include "wtim/node/node.h"
 #include "wtim/node/node_config.h"
+#include "wtim/node/replay.h"
 
 namespace {
 
@@ -48,6 +52,28 @@ int main(int argc, char** argv) {
   app.add_option("--lcm-url", options.lcm_url,
                  "LCM provider URL; default [node] lcm_url, else udpm://239.255.76.67:7667?ttl=0");
   app.add_flag("--quiet", quiet, "do not print each soil estimate");
+  wtim::node::ReplayOptions replay;
+  auto* replay_opt = app.add_option("--replay", replay.can_log,
+                                    "replay a candump -L log of the CAN bus instead of reading CAN (time-aligned, "
+                                    "through the same decoders and estimator)")
+                         ->check(CLI::ExistingFile);
+  app.add_option("--replay-lcm", replay.lcm_log,
+                 "with --replay: an lcm-logger file of the non-CAN inputs (WTIM_GROUND_SPEED, WTIM_WHEEL_LOAD, ...)")
+      ->check(CLI::ExistingFile)
+      ->needs(replay_opt);
+  app.add_option("--replay-speed", replay.speed, "with --replay: 1 = recorded speed, 0 = as fast as possible")
+      ->check(CLI::NonNegativeNumber)
+      ->needs(replay_opt);
+  bool calibrate = false;
+  wtim::node::CalibrationOptions calibration;
+  auto* calibrate_opt = app.add_flag(
+      "--calibrate-drivetrain", calibrate,
+      "WHEELS LIFTED: spin every wheel at --calibration-speeds, fit the drivetrain loss T_c sgn(w) + b_v w from "
+      "the current, and print the [effects.drivetrain_friction] table for the config");
+  app.add_option("--calibration-speeds", calibration.wheel_speeds_rad_s, "wheel speeds of the sweep [rad/s]")
+      ->needs(calibrate_opt)
+      ->delimiter(',');
+  replay_opt->excludes(calibrate_opt);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -71,8 +97,11 @@ int main(int argc, char** argv) {
   options.print_estimates = !quiet;
   options.stop = &g_stop;
   install_signal_handlers();
+  if (calibrate) return wtim::node::run_calibration(config, calibration, options, std::cout, std::cerr);
   wtim::node::RunSummary summary;
-  const int code = wtim::node::run_node(config, options, std::cout, std::cerr, &summary);
-  if (code == 0) wtim::node::print_summary(summary, std::cout);
+  const int code = replay.can_log.empty()
+                       ? wtim::node::run_node(config, options, std::cout, std::cerr, &summary)
+                       : wtim::node::run_replay(config, replay, options, std::cout, std::cerr, &summary);
+  if (code == 0 || code == 3) wtim::node::print_summary(summary, std::cout);
   return code;
 }

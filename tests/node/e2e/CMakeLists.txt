@@ -5,3 +5,8 @@ wtim_add_gtest(NAME node_e2e_test
   LIBS wtim::node
   LABELS slow tools)
 add_dependencies(node_e2e_test wtim-node)
+wtim_add_gtest(NAME node_tools_test
+  SOURCES node_tools_test.cpp
+  LIBS wtim::node
+  LABELS slow tools)
+add_dependencies(node_tools_test wtim-node wtim-plant)

@@ -59,6 +59,8 @@ class EstimationLoop {
 
   RobotInputs& inputs() { return *inputs_; }
   void on_command(const command_t& c);
+  /// An input message that could not be decoded (counted in input_rejects).
+  void refuse_input() { ++refused_inputs_; }
   /// One wheel measurement from the CAN side.
   void on_measurement(const drivers::WheelMeasurement& m);
   /// Watchdog, a solve when due, and the periodic messages.
@@ -107,7 +109,7 @@ class EstimationLoop {
   double step_time_s_ = 0.0;
   double cpu_load_ = 0.0;
   bool bus_open_ = true;
-  std::uint64_t solves_seen_ = 0;
+  std::uint64_t refused_inputs_ = 0;  ///< undecodable inputs and refused commands
 };
 
 }  // namespace wtim::node

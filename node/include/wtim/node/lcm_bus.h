@@ -17,6 +17,13 @@ namespace wtim::node {
 /// LCM's default URL, written out so that messages can name it.
 inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
 
+enum class DispatchResult { kHandled, kNotAnInput, kUndecodable };
+
+/// Decodes one message of an input channel (WTIM_GROUND_SPEED, ...,
+/// WTIM_COMMAND) into `loop`.  The live subscriptions and the replay of an
+/// LCM log both come through here.
+DispatchResult dispatch_input(const std::string& channel, const void* data, std::size_t size, EstimationLoop* loop);
+
 class LcmBus : public MessageSink {
  public:
   LcmBus();

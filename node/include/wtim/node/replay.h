@@ -1,0 +1,28 @@
+// wtim-node --replay: a candump -L log of the CAN bus, with an optional LCM
+// log of the non-CAN inputs (ground speed, loads, drawbar, sinkage,
+// commands), merged by timestamp and run through the same front end and
+// estimation loop as the live node, in one thread, at recorded time.  The
+// same logs give the same estimates: the solver is bounded by iterations,
+// not by its live time budget.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+
+#include "wtim/node/node.h"
+
+namespace wtim::node {
+
+struct ReplayOptions {
+  std::string can_log;  ///< candump -L
+  std::string lcm_log;  ///< lcm-logger file; empty: CAN only
+  double speed = 0.0;   ///< 1 = recorded speed, 2 = twice as fast, 0 = as fast as possible
+};
+
+/// Replays and publishes like run_node.  Returns 0, 1 on a runtime failure
+/// (unreadable file), 3 when a log has malformed lines (they are reported
+/// with their line numbers and skipped, never silently).
+int run_replay(const NodeConfig& config, const ReplayOptions& replay, const RunOptions& options, std::ostream& out,
+               std::ostream& err, RunSummary* summary = nullptr);
+
+}  // namespace wtim::node

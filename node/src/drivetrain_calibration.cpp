@@ -1,0 +1,161 @@
+#include "wtim/node/drivetrain_calibration.h"
+
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <memory>
+#include <optional>
+#include <ostream>
+#include <thread>
+
+#include <Eigen/Dense>
+
+#include "wtim/drivers/can_socket.hpp"
+#include "wtim/drivers/odrive_can_simple.hpp"
+#include "wtim/node/can_reader.h"
+#include "wtim/node/sim_plant.h"
+
+namespace wtim::node {
+
+namespace {
+
+using Points = std::array<std::vector<FrictionPoint>, drivers::kMaxWheels>;
+
+void command_speed(const NodeConfig& config, CanReader* reader, double wheel_speed_rad_s) {
+  for (std::size_t w = 0; w < config.wheels.num_wheels; ++w) {
+    const drivers::WheelChannel& c = config.wheels.wheels[w];
+    const auto motor_rev_s = static_cast<float>(wheel_speed_rad_s * c.drivetrain.gear_ratio / drivers::kTwoPi);
+    drivers::CanFrame f;
+    if (drivers::odrive::encode_set_input_vel(c.node_id, motor_rev_s, 0.0F, f)) reader->send(f);
+  }
+}
+
+/// Drains the reader for `seconds`; the means of what arrived, per wheel.
+void measure(CanReader* reader, double seconds, bool keep, std::size_t num_wheels, Points* points) {
+  std::array<double, drivers::kMaxWheels> speed{}, torque{};
+  std::array<int, drivers::kMaxWheels> n{};
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  drivers::WheelMeasurement m;
+  while (std::chrono::steady_clock::now() < end) {
+    while (reader->pop(m)) {
+      speed[m.wheel_index] += m.wheel_speed_rad_s;
+      torque[m.wheel_index] += m.wheel_torque_Nm;
+      ++n[m.wheel_index];
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (!keep) return;
+  for (std::size_t w = 0; w < num_wheels; ++w) {
+    if (n[w] > 0) (*points)[w].push_back({speed[w] / n[w], torque[w] / n[w]});
+  }
+}
+
+void print_fit(const FrictionFit& f, std::ostream& out) {
+  out << std::setprecision(4) << "coulomb_Nm = " << f.coulomb_Nm << "    # +- " << f.coulomb_sigma_Nm
+      << "\nviscous_Nm_s = " << f.viscous_Nm_s << "  # +- " << f.viscous_sigma_Nm_s << "\n";
+}
+
+}  // namespace
+
+FrictionFit fit_friction(const std::vector<FrictionPoint>& points) {
+  FrictionFit fit;
+  const auto n = static_cast<Eigen::Index>(points.size());
+  if (n < 2) return fit;
+  Eigen::MatrixXd a(n, 2);
+  Eigen::VectorXd b(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double w = points[static_cast<std::size_t>(i)].wheel_speed_rad_s;
+    a(i, 0) = w > 0.0 ? 1.0 : (w < 0.0 ? -1.0 : 0.0);
+    a(i, 1) = w;
+    b(i) = points[static_cast<std::size_t>(i)].wheel_torque_Nm;
+  }
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(a);
+  if (qr.rank() < 2) return fit;
+  const Eigen::Vector2d x = qr.solve(b);
+  const Eigen::VectorXd r = a * x - b;
+  fit.ok = true;
+  fit.coulomb_Nm = x(0);
+  fit.viscous_Nm_s = x(1);
+  fit.points = static_cast<int>(n);
+  fit.rms_Nm = std::sqrt(r.squaredNorm() / static_cast<double>(n));
+  if (n > 2) {
+    const double s2 = r.squaredNorm() / static_cast<double>(n - 2);
+    const Eigen::Matrix2d cov = s2 * (a.transpose() * a).inverse();
+    fit.coulomb_sigma_Nm = std::sqrt(cov(0, 0));
+    fit.viscous_sigma_Nm_s = std::sqrt(cov(1, 1));
+  }
+  return fit;
+}
+
+int run_calibration(const NodeConfig& config, const CalibrationOptions& calibration, const RunOptions& options,
+                    std::ostream& out, std::ostream& err, FrictionFit* pooled_out) {
+  if (config.can.protocol != Protocol::kOdrive) {
+    err << "wtim-node: --calibrate-drivetrain drives the wheels with ODrive Set_Input_Vel; [can] protocol is not "
+           "odrive\n";
+    return 1;
+  }
+  std::unique_ptr<SimPlant> sim;
+  std::optional<drivers::CanSocket> socket;
+  drivers::FdTransport* transport = nullptr;
+  std::string error;
+  if (options.source == CanSource::kSim) {
+    sim = std::make_unique<SimPlant>();
+    if (!sim->init(config, &error)) {
+      err << "wtim-node: --sim: " << error << "\n";
+      return 1;
+    }
+    sim->set_lifted(true);
+    transport = &sim->node_transport();
+  } else {
+    drivers::CanSocketOptions o;
+    o.interface_name = config.can.interface;
+    drivers::CanOpenError e;
+    socket = drivers::CanSocket::open(o, e);
+    if (!socket) {
+      err << "wtim-node: " << e.message() << "\n";
+      return 1;
+    }
+    transport = &socket->transport();
+  }
+  CanReader reader(config, transport);
+  reader.start();
+  if (sim) sim->start();
+  Points points;
+  for (double speed : calibration.wheel_speeds_rad_s) {
+    command_speed(config, &reader, speed);
+    measure(&reader, calibration.settle_s, false, config.wheels.num_wheels, &points);
+    measure(&reader, calibration.measure_s, true, config.wheels.num_wheels, &points);
+  }
+  command_speed(config, &reader, 0.0);
+  measure(&reader, calibration.settle_s, false, config.wheels.num_wheels, &points);
+  if (sim) sim->stop();
+  reader.stop();
+
+  std::vector<FrictionPoint> all;
+  out << "# wtim-node --calibrate-drivetrain: lifted wheels at";
+  for (double s : calibration.wheel_speeds_rad_s) out << " " << s;
+  out << " rad/s; wheel-side loss T = T_c sgn(w) + b_v w\n";
+  for (std::size_t w = 0; w < config.wheels.num_wheels; ++w) {
+    const FrictionFit f = fit_friction(points[w]);
+    out << "# wheel " << w << " (node " << int(config.wheels.wheels[w].node_id) << "): ";
+    if (f.ok) {
+      out << std::setprecision(4) << "T_c " << f.coulomb_Nm << " N.m, b_v " << f.viscous_Nm_s << " N.m.s, rms "
+          << f.rms_Nm << " N.m over " << f.points << " speeds\n";
+    } else {
+      out << "no fit (" << points[w].size() << " speeds reached it)\n";
+    }
+    all.insert(all.end(), points[w].begin(), points[w].end());
+  }
+  const FrictionFit pooled = fit_friction(all);
+  if (pooled_out != nullptr) *pooled_out = pooled;
+  if (!pooled.ok) {
+    err << "wtim-node: --calibrate-drivetrain: no usable speed points: are the drives in closed-loop velocity "
+           "control and sending encoder estimates and Iq?\n";
+    return 1;
+  }
+  out << "[effects.drivetrain_friction]\n";
+  print_fit(pooled, out);
+  return 0;
+}
+
+}  // namespace wtim::node

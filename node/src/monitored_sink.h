@@ -1,0 +1,45 @@
+// The node's message sink: forwards to LCM, prints each soil estimate for a
+// person watching, and records the estimate latency for the exit summary.
+// Shared by the live run and the replay.
+#pragma once
+
+#include <iomanip>
+#include <ostream>
+
+#include "wtim/node/lcm_bus.h"
+#include "wtim/node/node.h"
+
+namespace wtim::node {
+
+/// Forwards to LCM, prints soil estimates, and records their latency.
+class MonitoredSink : public MessageSink {
+ public:
+  MonitoredSink(LcmBus* bus, bool print, std::ostream& out, RunSummary* s)
+      : bus_(bus), print_(print), out_(out), summary_(s) {}
+  void publish(const wheel_state_t& m) override { bus_->publish(m); }
+  void publish(const traction_ff_t& m) override { bus_->publish(m); }
+  void publish(const health_t& m) override { bus_->publish(m); }
+  void publish(const soil_estimate_t& m) override {
+    bus_->publish(m);
+    summary_->estimate_latency_s.push_back(utime_to_s(m.utime) - utime_to_s(m.estimate_utime));
+    if (print_) print(m);
+  }
+
+ private:
+  void print(const soil_estimate_t& m) {
+    constexpr double kDeg = 180.0 / kPi;
+    const bool converged = (m.quality_flags & soil_estimate_t::QUALITY_CONVERGED) != 0;
+    out_ << std::fixed << std::setprecision(1) << "estimate " << m.sequence << ": c = " << m.cohesion_Pa << " +- "
+         << m.cohesion_sigma_Pa << " Pa, phi = " << std::setprecision(2) << m.friction_angle_rad * kDeg << " +- "
+         << m.friction_angle_sigma_rad * kDeg << " deg, K = " << std::setprecision(2) << m.shear_modulus_m * 1e3
+         << " +- " << m.shear_modulus_sigma_m * 1e3 << " mm; class " << m.terrain_class_id << " ("
+         << std::setprecision(2) << m.terrain_class_confidence << "), " << (converged ? "converged" : "settling")
+         << ", flags 0x" << std::hex << m.quality_flags << std::dec << "\n";
+  }
+  LcmBus* bus_;
+  bool print_;
+  std::ostream& out_;
+  RunSummary* summary_;
+};
+
+}  // namespace wtim::node

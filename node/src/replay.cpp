@@ -1,0 +1,144 @@
+#include "wtim/node/replay.h"
+
+#include <chrono>
+#include <fstream>
+#include <memory>
+#include <ostream>
+#include <thread>
+#include <vector>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "monitored_sink.h"
+#include "wtim/drivers/candump_log.hpp"
+#include "wtim/node/can_front_end.h"
+#include "wtim/node/estimation_loop.h"
+#include "wtim/node/lcm_bus.h"
+
+namespace wtim::node {
+
+namespace {
+
+constexpr double kNoTimeLimit_s = 1e6;
+
+/// The two logs as one time-ordered stream.
+class MergedLogs {
+ public:
+  MergedLogs(std::istream& can, lcm::LogFile* lcm) : can_(can), lcm_(lcm) {
+    advance_can();
+    advance_lcm();
+  }
+  bool done() const { return !has_frame_ && event_ == nullptr; }
+  bool next_is_frame() const {
+    if (!has_frame_) return false;
+    return event_ == nullptr || record_.frame.time_s() <= utime_to_s(event_->timestamp);
+  }
+  double next_time_s() const { return next_is_frame() ? record_.frame.time_s() : utime_to_s(event_->timestamp); }
+  const drivers::CanFrame& frame() const { return record_.frame; }
+  const lcm::LogEvent& event() const { return *event_; }
+  void pop() { next_is_frame() ? advance_can() : advance_lcm(); }
+  /// The candump lines that were not frames, in order.
+  const std::vector<drivers::CandumpReader::Error>& malformed() const { return malformed_; }
+
+ private:
+  void advance_can() {
+    for (;;) {
+      const auto o = can_.next(record_);
+      if (o == drivers::CandumpReader::Outcome::kRecord) {
+        has_frame_ = true;
+        return;
+      }
+      if (o == drivers::CandumpReader::Outcome::kEnd) {
+        has_frame_ = false;
+        return;
+      }
+      malformed_.push_back(can_.last_error());
+    }
+  }
+  void advance_lcm() { event_ = lcm_ != nullptr ? lcm_->readNextEvent() : nullptr; }
+
+  std::vector<drivers::CandumpReader::Error> malformed_;
+  drivers::CandumpReader can_;
+  lcm::LogFile* lcm_;
+  drivers::CandumpRecord record_;
+  bool has_frame_ = false;
+  const lcm::LogEvent* event_ = nullptr;
+};
+
+void pace(double log_t0_s, double log_t_s, std::chrono::steady_clock::time_point wall_t0, double speed) {
+  if (speed <= 0.0) return;
+  std::this_thread::sleep_until(wall_t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                              std::chrono::duration<double>((log_t_s - log_t0_s) / speed)));
+}
+
+}  // namespace
+
+int run_replay(const NodeConfig& live_config, const ReplayOptions& replay, const RunOptions& options,
+               std::ostream& out, std::ostream& err, RunSummary* summary_out) {
+  // A replay is deterministic: the solver stops on its iteration budget
+  // only, never on the wall clock (which the live node needs).
+  NodeConfig config = live_config;
+  config.online.budget.max_solver_time_s = kNoTimeLimit_s;
+  config.online.acquisition_budget.max_solver_time_s = kNoTimeLimit_s;
+  RunSummary local;
+  RunSummary& summary = summary_out != nullptr ? *summary_out : local;
+  std::ifstream can_in(replay.can_log);
+  if (!can_in) {
+    err << "wtim-node: --replay: cannot open '" << replay.can_log << "'\n";
+    return 1;
+  }
+  std::unique_ptr<lcm::LogFile> lcm_log;
+  if (!replay.lcm_log.empty()) {
+    lcm_log = std::make_unique<lcm::LogFile>(replay.lcm_log, "r");
+    if (!lcm_log->good()) {
+      err << "wtim-node: --replay-lcm: cannot open '" << replay.lcm_log << "' as an LCM log\n";
+      return 1;
+    }
+  }
+  LcmBus bus;
+  std::string error;
+  if (!bus.open(options.lcm_url.empty() ? config.lcm_url : options.lcm_url, &error)) {
+    err << "wtim-node: " << error << "\n";
+    return 1;
+  }
+  MonitoredSink sink(&bus, options.print_estimates, out, &summary);
+  EstimationLoop loop;
+  if (!loop.init(config, &sink, &error)) {
+    err << "wtim-node: " << error << "\n";
+    return 1;
+  }
+  CanFrontEnd front_end(config);
+  MergedLogs logs(can_in, lcm_log.get());
+  const auto wall_t0 = std::chrono::steady_clock::now();
+  const double log_t0 = logs.done() ? 0.0 : logs.next_time_s();
+  double t = log_t0;
+  drivers::WheelMeasurement m;
+  while (!logs.done() && !(options.stop != nullptr && options.stop->load())) {
+    t = logs.next_time_s();
+    if (options.duration_s > 0.0 && t - log_t0 >= options.duration_s) break;
+    pace(log_t0, t, wall_t0, replay.speed);
+    if (logs.next_is_frame()) {
+      if (front_end.handle(logs.frame(), m)) loop.on_measurement(m);
+    } else {
+      const lcm::LogEvent& e = logs.event();
+      dispatch_input(e.channel, e.data, static_cast<std::size_t>(e.datalen), &loop);
+    }
+    logs.pop();
+    loop.tick(t, front_end.stats());
+  }
+  loop.flush(t, front_end.stats());
+  for (const drivers::CandumpReader::Error& e : logs.malformed()) {
+    err << "wtim-node: " << replay.can_log << ":" << e.line_number << ": skipped, "
+        << drivers::log_line_error_name(e.reason) << "\n";
+  }
+  summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_t0).count();
+  summary.frames_received = front_end.stats().frames_received;
+  summary.measurements = front_end.stats().measurements;
+  summary.samples_used = loop.counters().samples_used;
+  summary.soil_estimates = static_cast<std::uint64_t>(loop.soil_estimates_published());
+  summary.messages_published = bus.published();
+  summary.publish_failures = bus.publish_failures();
+  return logs.malformed().empty() ? 0 : 3;
+}
+
+}  // namespace wtim::node

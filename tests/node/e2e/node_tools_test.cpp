@@ -1,0 +1,132 @@
+// wtim-node's other modes end to end: --replay of a candump log and an LCM
+// log recorded from wtim-plant, and --calibrate-drivetrain on the lifted
+// simulated plant.  The replay needs lcm-logger and unshare -rn (skips
+// without them unless WTIM_REQUIRE_TOOLS=1).
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "wtim/config/config_reader.h"
+#include "wtim/plant/plant_config.h"
+
+namespace wtim::node {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kBin = std::string(WTIM_BINARY_DIR) + "/bin/";
+const std::string kData = std::string(WTIM_SOURCE_DIR) + "/data/";
+const std::string kNetns = "unshare -rn sh -c 'ip link set lo up && ip route add 224.0.0.0/4 dev lo && ";
+
+struct ShellResult {
+  int exit_code = -1;
+  std::string out;
+};
+
+ShellResult shell(const std::string& command, const fs::path& dir) {
+  const fs::path out = dir / "stdout.txt";
+  const int status = std::system((command + " > " + out.string() + " 2>&1").c_str());
+  ShellResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(out);
+  std::stringstream s;
+  s << in.rdbuf();
+  r.out = s.str();
+  return r;
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("wtim_node_tools_" + name + "_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+bool tools_available() {
+  return std::system("command -v lcm-logger > /dev/null && unshare -rn true > /dev/null 2>&1") == 0;
+}
+bool tools_required() {
+  const char* v = std::getenv("WTIM_REQUIRE_TOOLS");
+  return v != nullptr && std::string(v) == "1";
+}
+
+/// The last printed estimate's value of `key` ("c", "phi", "K").
+double last_estimate(const std::string& out, const std::string& key) {
+  const std::regex re(key + " = ([-0-9.]+) \\+-");
+  double value = NAN;
+  for (std::sregex_iterator it(out.begin(), out.end(), re), end; it != end; ++it) value = std::stod((*it)[1]);
+  return value;
+}
+
+double toml_number(const std::string& out, const std::string& key) {
+  const std::regex re(key + " = ([-0-9.e]+)");
+  std::smatch m;
+  return std::regex_search(out, m, re) ? std::stod(m[1]) : NAN;
+}
+
+TEST(NodeReplay, ARecordedRunReplaysDeterministicallyToThePlantSoil) {
+  if (!tools_available()) {
+    if (tools_required()) FAIL() << "lcm-logger or unshare -rn missing, WTIM_REQUIRE_TOOLS=1";
+    GTEST_SKIP() << "needs lcm-logger (liblcm-bin) and unshare -rn (WTIM_REQUIRE_TOOLS=1 to fail)";
+  }
+  const fs::path dir = scratch("replay");
+  const std::string plant = kData + "plant/rover4_rear_heavy.toml";
+  const fs::path bus = dir / "bus.log", inputs = dir / "inputs.lcmlog";
+  std::ostringstream record;
+  record << kNetns << "lcm-logger -f " << inputs << " & L=$!; sleep 0.5; " << kBin << "wtim-plant --config " << plant
+         << " --log " << bus << " --duration 30; sleep 0.3; kill -INT $L; wait $L'";
+  const ShellResult rec = shell(record.str(), dir);
+  ASSERT_EQ(rec.exit_code, 0) << rec.out;
+
+  const std::string replay = kBin + "wtim-node --config " + kData + "node/sim.toml --lcm-url memq:// --replay " +
+                             bus.string() + " --replay-lcm " + inputs.string();
+  const ShellResult a = shell(replay, dir), b = shell(replay, dir);
+  ASSERT_EQ(a.exit_code, 0) << a.out;
+  // Same logs, same estimates: the replay runs on recorded time.
+  const auto estimates = [](const std::string& s) { return s.substr(0, s.find("summary:")); };
+  EXPECT_EQ(estimates(a.out), estimates(b.out));
+  const plant::PlantConfig truth = plant::load_plant_config(plant);
+  const Params<double>& p = truth.truth.params;
+  EXPECT_NEAR(last_estimate(a.out, "phi"), p[Param::kFrictionAngle] * 180.0 / kPi, 1.5) << a.out;
+  EXPECT_NEAR(last_estimate(a.out, "K") * 1e-3, p[Param::kShearModulus], 0.15 * p[Param::kShearModulus]);
+  EXPECT_NEAR(last_estimate(a.out, "c"), p[Param::kCohesion], std::max(300.0, 0.3 * p[Param::kCohesion]));
+
+  // A damaged log: the bad line is named, skipped and the exit code says so.
+  const fs::path damaged = dir / "damaged.log";
+  fs::copy_file(bus, damaged);
+  std::ofstream(damaged, std::ios::app) << "(1.0) can0 12G#00\n";
+  const ShellResult d = shell(kBin + "wtim-node --config " + kData + "node/sim.toml --lcm-url memq:// --quiet --replay " +
+                                  damaged.string(),
+                              dir);
+  EXPECT_EQ(d.exit_code, 3) << d.out;
+  EXPECT_NE(d.out.find("damaged.log:"), std::string::npos) << d.out;
+  EXPECT_NE(d.out.find("skipped"), std::string::npos) << d.out;
+}
+
+TEST(NodeCalibration, TheLiftedPlantsDrivetrainLossIsRecovered) {
+  const fs::path dir = scratch("calibration");
+  const ShellResult r = shell(kBin + "wtim-node --sim --calibrate-drivetrain", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const ConfigReader plant = ConfigReader::from_file(kData + "plant/rover4_rear_heavy.toml");
+  const double tc = plant.number("plant.effects.drivetrain_friction.coulomb_Nm");
+  const double bv = plant.number("plant.effects.drivetrain_friction.viscous_Nm_s");
+  // The plant's current noise scatters the means; 15 % is several sigmas
+  // of the printed fit at the default sweep.
+  constexpr double kRelTol = 0.15;
+  EXPECT_NEAR(toml_number(r.out, "coulomb_Nm"), tc, kRelTol * tc) << r.out;
+  EXPECT_NEAR(toml_number(r.out, "viscous_Nm_s"), bv, kRelTol * bv) << r.out;
+  EXPECT_NE(r.out.find("[effects.drivetrain_friction]"), std::string::npos);
+  // The printed table is a valid config fragment.
+  const ConfigReader fragment = ConfigReader::from_string(r.out, "calibration");
+  EXPECT_TRUE(fragment.has("effects.drivetrain_friction.coulomb_Nm"));
+}
+
+}  // namespace
+}  // namespace wtim::node
