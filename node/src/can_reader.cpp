@@ -65,7 +65,6 @@ void CanReader::run() {
     send_pending();
     request_iq(realtime_ns());
     publish_stats();
-    if (probe_ != nullptr) probe_(probe_user_);
   }
 }
 

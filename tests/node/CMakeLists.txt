@@ -14,3 +14,7 @@ wtim_add_gtest(NAME node_convergence_test
   LIBS wtim_node_test_support
   LABELS slow)
 add_subdirectory(e2e)
+# ASan owns malloc: the allocation test is left out of sanitizer builds.
+if(NOT WTIM_SANITIZE)
+  add_subdirectory(alloc)
+endif()

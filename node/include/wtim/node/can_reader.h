@@ -34,9 +34,6 @@ class CanReader {
   using MeasurementQueue =
       boost::lockfree::spsc_queue<drivers::WheelMeasurement, boost::lockfree::capacity<kQueueCapacity>>;
   using SendQueue = boost::lockfree::spsc_queue<drivers::CanFrame, boost::lockfree::capacity<kSendCapacity>>;
-  /// Called on the reader thread once per loop iteration (tests count its
-  /// allocations with it).
-  using IterationProbe = void (*)(void* user);
 
   CanReader(const NodeConfig& config, drivers::FdTransport* transport);
   ~CanReader();
@@ -53,7 +50,6 @@ class CanReader {
   bool send(const drivers::CanFrame& frame);
   CanStats stats() const;
   ReaderCounters counters() const;
-  void set_iteration_probe(IterationProbe probe, void* user) { probe_ = probe, probe_user_ = user; }
 
  private:
   void run();
@@ -77,8 +73,6 @@ class CanReader {
   std::uint64_t send_failures_ = 0;
   bool end_of_stream_ = false;
   std::int64_t next_iq_request_ns_ = 0;
-  IterationProbe probe_ = nullptr;
-  void* probe_user_ = nullptr;
 };
 
 /// CLOCK_REALTIME [ns], the clock of kernel receive timestamps.
