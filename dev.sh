@@ -27,6 +27,8 @@ PACKAGES=(
   python3 python3-matplotlib python3-numpy
   # drivers: can-utils for candump-log interoperability tests
   can-utils
+  # node: ip(8) for a private network namespace with a multicast route (LCM udpm)
+  iproute2
   # lcmtypes: lcm-gen, the library, lcm-logger, and the jar for lcm-spy
   liblcm-dev liblcm-bin liblcm-java default-jdk-headless libjchart2d-java
   # mcu: Cortex-M7 cross build and QEMU
@@ -54,6 +56,18 @@ install_packages() {
   fi
 }
 
+# wtim-node publishes on LCM's default udpm, which needs a multicast route.
+# Without one (CI machines, containers) it runs in a private network
+# namespace that has one, as ../shared/notes/vcan-under-qemu.md describes.
+run_node_sim() {
+  local node="$BUILD_DIR/bin/wtim-node"
+  if ip route get 239.255.76.67 > /dev/null 2>&1; then
+    "$node" --sim "$@"
+  else
+    unshare -rn sh -c 'ip link set lo up && ip route add 224.0.0.0/4 dev lo && exec "$0" --sim "$@"' "$node" "$@"
+  fi
+}
+
 configure_and_build() {
   local dir=$1
   shift
@@ -68,6 +82,12 @@ case "${1:-}" in
   run)
     install_packages
     configure_and_build "$BUILD_DIR"
+    echo "== wtim-node --sim: the onboard estimator on the built-in rover (data/node/sim.toml), 40 s"
+    mkdir -p out/node
+    run_node_sim --duration 40 --estimates-csv out/node/estimates.csv
+    /usr/bin/python3 tools/wtim-node/plot_estimates.py --csv out/node/estimates.csv \
+      --plant data/plant/rover4_rear_heavy.toml --out out/node/estimates.png
+    echo "   plot: out/node/estimates.png"
     echo "== wtim eval on the embedded default (paper Table III soil, Table IV wheel A, W = 64.68 N, s = 0.3, beta = 8 deg)"
     "$BUILD_DIR/bin/wtim" eval --config data/paper/table4_fjs1_wheel_a.toml --load 64.68 --slip 0.3 --slip-angle 8
     echo "== the paper's Section 4.1 and 4.2 curves"

@@ -11,11 +11,17 @@
 
 namespace wtim::node {
 
-/// Forwards to LCM, prints soil estimates, and records their latency.
+/// Forwards to LCM, prints soil estimates (and writes them as CSV rows when
+/// `csv` is given), and records their latency.
 class MonitoredSink : public MessageSink {
  public:
-  MonitoredSink(LcmBus* bus, bool print, std::ostream& out, RunSummary* s)
-      : bus_(bus), print_(print), out_(out), summary_(s) {}
+  MonitoredSink(LcmBus* bus, bool print, std::ostream& out, RunSummary* s, std::ostream* csv = nullptr)
+      : bus_(bus), print_(print), out_(out), summary_(s), csv_(csv) {
+    if (csv_ != nullptr) {
+      *csv_ << "time_s,sequence,cohesion_Pa,cohesion_std_Pa,friction_angle_deg,friction_angle_std_deg,"
+               "shear_modulus_m,shear_modulus_std_m,terrain_class_id,terrain_class_confidence,quality_flags\n";
+    }
+  }
   void publish(const wheel_state_t& m) override { bus_->publish(m); }
   void publish(const traction_ff_t& m) override { bus_->publish(m); }
   void publish(const health_t& m) override { bus_->publish(m); }
@@ -23,6 +29,7 @@ class MonitoredSink : public MessageSink {
     bus_->publish(m);
     summary_->estimate_latency_s.push_back(utime_to_s(m.utime) - utime_to_s(m.estimate_utime));
     if (print_) print(m);
+    if (csv_ != nullptr) write_row(m);
   }
 
  private:
@@ -36,10 +43,18 @@ class MonitoredSink : public MessageSink {
          << std::setprecision(2) << m.terrain_class_confidence << "), " << (converged ? "converged" : "settling")
          << ", flags 0x" << std::hex << m.quality_flags << std::dec << "\n";
   }
+  void write_row(const soil_estimate_t& m) {
+    constexpr double kDeg = 180.0 / kPi;
+    *csv_ << std::setprecision(10) << utime_to_s(m.utime) << "," << m.sequence << "," << m.cohesion_Pa << ","
+          << m.cohesion_sigma_Pa << "," << m.friction_angle_rad * kDeg << "," << m.friction_angle_sigma_rad * kDeg
+          << "," << m.shear_modulus_m << "," << m.shear_modulus_sigma_m << "," << m.terrain_class_id << ","
+          << m.terrain_class_confidence << "," << m.quality_flags << "\n";
+  }
   LcmBus* bus_;
   bool print_;
   std::ostream& out_;
   RunSummary* summary_;
+  std::ostream* csv_;
 };
 
 }  // namespace wtim::node

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
 #include <cmath>
 #include <iomanip>
 #include <memory>
@@ -84,7 +85,15 @@ int run_node(const NodeConfig& config, const RunOptions& options, std::ostream& 
   }
   CanSide can;
   if (!open_can(config, options, &can, err)) return 1;
-  MonitoredSink sink(&bus, options.print_estimates, out, &summary);
+  std::ofstream csv;
+  if (!options.estimates_csv.empty()) {
+    csv.open(options.estimates_csv);
+    if (!csv) {
+      err << "wtim-node: --estimates-csv: cannot write '" << options.estimates_csv << "'\n";
+      return 1;
+    }
+  }
+  MonitoredSink sink(&bus, options.print_estimates, out, &summary, csv.is_open() ? &csv : nullptr);
   EstimationLoop loop;
   if (!loop.init(config, &sink, &error)) {
     err << "wtim-node: " << error << "\n";

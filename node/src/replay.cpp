@@ -101,7 +101,15 @@ int run_replay(const NodeConfig& live_config, const ReplayOptions& replay, const
     err << "wtim-node: " << error << "\n";
     return 1;
   }
-  MonitoredSink sink(&bus, options.print_estimates, out, &summary);
+  std::ofstream csv;
+  if (!options.estimates_csv.empty()) {
+    csv.open(options.estimates_csv);
+    if (!csv) {
+      err << "wtim-node: --estimates-csv: cannot write '" << options.estimates_csv << "'\n";
+      return 1;
+    }
+  }
+  MonitoredSink sink(&bus, options.print_estimates, out, &summary, csv.is_open() ? &csv : nullptr);
   EstimationLoop loop;
   if (!loop.init(config, &sink, &error)) {
     err << "wtim-node: " << error << "\n";

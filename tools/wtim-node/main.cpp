@@ -52,6 +52,8 @@ int main(int argc, char** argv) {
   app.add_option("--lcm-url", options.lcm_url,
                  "LCM provider URL; default [node] lcm_url, else udpm://239.255.76.67:7667?ttl=0");
   app.add_flag("--quiet", quiet, "do not print each soil estimate");
+  app.add_option("--estimates-csv", options.estimates_csv,
+                 "write every published soil estimate to this CSV (time_s, c, phi, K with their std, class, flags)");
   wtim::node::ReplayOptions replay;
   auto* replay_opt = app.add_option("--replay", replay.can_log,
                                     "replay a candump -L log of the CAN bus instead of reading CAN (time-aligned, "

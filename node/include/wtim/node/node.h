@@ -20,6 +20,7 @@ struct RunOptions {
   double duration_s = 0.0;          ///< 0: until stopped
   std::string lcm_url;              ///< overrides [node] lcm_url when not empty
   bool print_estimates = true;      ///< one line per published soil estimate
+  std::string estimates_csv;        ///< also write every soil estimate to this CSV, if set
   const std::atomic<bool>* stop = nullptr;  ///< set by SIGINT/SIGTERM
 };
 
