@@ -33,14 +33,16 @@ FitInput fit_input(const test::AccuracyCase& c, const ModelConfig& truth, const 
 }
 
 // One online update (innovation check + budgeted solve) with a full
-// 200-sample window, 10 new samples since the last one.
+// 200-sample window, 10 new samples since the last one.  Arg 1 is the
+// estimator's grid (0: the config's [8, 4]; 1: [4, 2], the data stay [8, 4]).
 void BM_OnlineUpdate200(benchmark::State& state) {
   const test::AccuracyCase c = test::accuracy_cases()[static_cast<std::size_t>(state.range(0))];
   const ModelConfig truth = test::paper_config(c.file);
   const std::vector<FitSample> stream =
       test::shuffled_stream(truth, test::accuracy_spec(c, 1), 20, 0.0, kSampleInterval_s);
   OnlineEstimator est;
-  const ModelConfig start = test::generic_start(truth, c.shear_param);
+  ModelConfig start = test::generic_start(truth, c.shear_param);
+  if (state.range(1) != 0) start.options.grid = GridSize{4, 2};
   const FreeParameters free = FreeParameters::parse(c.free);
   est.init(start, free, weak_prior(free, start.params), NoiseConfig{}, test::iteration_bounded_settings());
   // The drive repeats the stream with time moving on: a wrapped stream with
@@ -60,20 +62,30 @@ void BM_OnlineUpdate200(benchmark::State& state) {
     feed_until_due();
     est.update();
   }
+  double updates = 0.0, trusted = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
     feed_until_due();
     state.ResumeTiming();
     benchmark::DoNotOptimize(est.update());
+    state.PauseTiming();
+    updates += 1.0;
+    trusted += est.estimate().trusted() ? 1.0 : 0.0;
+    state.ResumeTiming();
   }
   state.counters["window"] = est.estimate().window_samples;
-  state.counters["trusted"] = est.estimate().trusted() ? 1 : 0;
+  state.counters["trusted_fraction"] = trusted / updates;
   state.counters["iterations"] = est.estimate().iterations;
   state.counters["jacobians"] = est.estimate().jacobian_evaluations;
   state.counters["ceres_ms"] = 1e3 * est.estimate().solver_time_s;
-  state.SetLabel(c.name);
+  state.SetLabel(c.name + (state.range(1) != 0 ? ", grid [4, 2]" : ""));
 }
-BENCHMARK(BM_OnlineUpdate200)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly();
+BENCHMARK(BM_OnlineUpdate200)
+    ->ArgsProduct({{0, 1, 2}, {0}})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly();
 
 // A batch fit of 1000 samples from the generic start.
 void BM_BatchFit1000(benchmark::State& state) {

@@ -199,21 +199,13 @@ bool OnlineEstimator::update() {
   }
   ++solves_since_multi_start_;
   initialise_sinkages(model_, theta_.data(), samples_.data(), n, sinkage_.data());
-  const std::array<double, kMaxFreeParams> before = theta_;
   const bool tracking = estimate_.valid && !tracking_stalled_;
   const SolveOutcome o = solve_window(model_, prior_, tracking ? settings_.budget : settings_.acquisition_budget,
                                       samples_.data(), n, theta_.data(), sinkage_.data(), memo_of_.data());
   scatter(n);
-  bool small_step = estimate_.valid;  // needs a posterior sigma from the last solve
-  for (int i = 0; i < model_.free.size() && small_step; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    small_step = std::abs(theta_[k] - before[k]) <= settings_.converged_step_sigmas * estimate_.std_si[k];
-  }
   // A rejected step did not move theta: that is not "settled".
   tracking_stalled_ = tracking && o.successful_steps == 0 && !o.converged;
-  const bool settled = o.usable && !tracking_stalled_ &&
-                       (small_step || o.initial_cost - o.final_cost <= settings_.converged_cost_change);
-  refresh_estimate(n, o.iterations, o.converged || settled);
+  refresh_estimate(n, o, o.usable && !tracking_stalled_);
   estimate_.jacobian_evaluations = o.jacobian_evaluations;
   estimate_.solver_time_s = o.solver_time_s;
   since_solve_ = 0;
@@ -221,12 +213,29 @@ bool OnlineEstimator::update() {
   return true;
 }
 
-void OnlineEstimator::refresh_estimate(int n, int iterations, bool converged) {
-  int failed = 0;
-  const Eigen::MatrixXd info =
-      marginal_information(model_, samples_.data(), n, theta_.data(), sinkage_.data(), &failed, memo_of_.data());
-  const Posterior post = analyse_posterior(info, prior_, settings_.identifiable_ratio);
-  const ResidualTable res = residual_table(model_, theta_.data(), samples_.data(), n, sinkage_.data());
+bool OnlineEstimator::near_optimum(const MarginalQuadratic& q, const Posterior& post) const {
+  // One more Gauss-Newton step from here: delta = -(H + P^-1)^-1 (g + P^-1 (theta - mu)),
+  // predicted to lower the cost by delta^T (H + P^-1) delta / 2 = -g_total^T delta / 2.
+  const int k = model_.free.size();
+  Eigen::VectorXd g_total = q.gradient;
+  for (int i = 0; i < k; ++i) {
+    const auto j = static_cast<std::size_t>(i);
+    g_total[i] += (theta_[j] - prior_.mean_si[j]) / (prior_.std_si[j] * prior_.std_si[j]);
+  }
+  const Eigen::VectorXd delta = -post.covariance_si * g_total;
+  bool small_step = true;
+  for (int i = 0; i < k; ++i) small_step = small_step && std::abs(delta[i]) <= settings_.converged_step_sigmas * post.std_si[i];
+  return small_step || -0.5 * g_total.dot(delta) <= settings_.converged_cost_change;
+}
+
+void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable) {
+  const MarginalQuadratic q =
+      marginal_quadratic(model_, samples_.data(), n, theta_.data(), sinkage_.data(), memo_of_.data());
+  const Posterior post = analyse_posterior(q.information, prior_, settings_.identifiable_ratio);
+  const bool converged = o.converged || (usable && near_optimum(q, post));
+  const int iterations = o.iterations;
+  const ResidualTable res =
+      residual_table(model_, theta_.data(), samples_.data(), n, sinkage_.data(), memo_of_.data());
   const int k = model_.free.size();
   estimate_.value_si = theta_;
   estimate_.covariance_si.setZero();

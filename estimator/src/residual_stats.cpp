@@ -8,28 +8,52 @@
 
 namespace wtim::estimator {
 
+namespace {
+/// One sample's residuals, prediction - measurement by channel, into the table.
+void add_sample(const FitSample& s, const std::array<double, kNumChannels>& raw, double equilibrium_error_N,
+                ResidualTable* t) {
+  t->max_equilibrium_error_N = std::max(t->max_equilibrium_error_N, equilibrium_error_N);
+  for (int c = 0; c < kNumChannels; ++c) {
+    if (!s.has(c)) continue;
+    const auto k = static_cast<std::size_t>(c);
+    t->raw[k].push_back(raw[k]);
+    t->normalised[k].push_back(raw[k] / s.sigma[k]);
+    t->chi2 += (raw[k] / s.sigma[k]) * (raw[k] / s.sigma[k]);
+    ++t->measurements;
+  }
+}
+
+/// The memo holds the cost's residuals: r_0 = (F_z - W) / (rel_sigma W), and
+/// huber(raw_c / sigma_c), which inverts exactly.
+void add_memoised(const FitModel& m, const FitSample& s, const JacobianMemo& memo, ResidualTable* t) {
+  std::array<double, kNumChannels> raw{};
+  for (int c = 0; c < kNumChannels; ++c) {
+    const auto k = static_cast<std::size_t>(c);
+    raw[k] = huber_inverse(memo.residual[k + 1], m.residual.huber_threshold) * s.sigma[k];
+  }
+  add_sample(s, raw, std::abs(memo.residual[0]) * m.residual.equilibrium_rel_sigma * s.load_N, t);
+}
+}  // namespace
+
 ResidualTable residual_table(const FitModel& m, const double* theta, const FitSample* samples, int n,
-                             const double* sinkage_m) {
+                             const double* sinkage_m, JacobianMemo* const* memo) {
   ResidualTable t;
   const Params<double> p = m.with(theta);
   for (int i = 0; i < n; ++i) {
     const FitSample& s = samples[i];
+    if (memo != nullptr && memo[i]->matches(theta, m.free.size(), sinkage_m[i], s.sigma)) {
+      add_memoised(m, s, *memo[i], &t);
+      continue;
+    }
     WheelOutput<double> out;
     if (!evaluate_at_sinkage(p, m.options, sinkage_m[i], s.slip, s.slip_angle_rad, &out).ok()) {
       ++t.failed;
       continue;
     }
-    t.max_equilibrium_error_N = std::max(t.max_equilibrium_error_N, std::abs(out.wrench.force_N.z() - s.load_N));
     const std::array<double, kNumChannels> pred = predicted_channels(p, m.options, out, s);
-    for (int c = 0; c < kNumChannels; ++c) {
-      if (!s.has(c)) continue;
-      const auto k = static_cast<std::size_t>(c);
-      const double r = pred[k] - s.value[k];
-      t.raw[k].push_back(r);
-      t.normalised[k].push_back(r / s.sigma[k]);
-      t.chi2 += (r / s.sigma[k]) * (r / s.sigma[k]);
-      ++t.measurements;
-    }
+    std::array<double, kNumChannels> raw{};
+    for (int c = 0; c < kNumChannels; ++c) raw[static_cast<std::size_t>(c)] = pred[static_cast<std::size_t>(c)] - s.value[static_cast<std::size_t>(c)];
+    add_sample(s, raw, std::abs(out.wrench.force_N.z() - s.load_N), &t);
   }
   return t;
 }

@@ -112,29 +112,40 @@ SolveOutcome solve_window(const FitModel& m, const Prior& prior, const SolverBud
   return out;
 }
 
-Eigen::MatrixXd marginal_information(const FitModel& m, const FitSample* samples, int n, const double* theta,
-                                     const double* sinkage_m, int* failed, JacobianMemo* const* memo) {
+MarginalQuadratic marginal_quadratic(const FitModel& m, const FitSample* samples, int n, const double* theta,
+                                     const double* sinkage_m, JacobianMemo* const* memo) {
   const int k = m.free.size();
-  Eigen::MatrixXd info = Eigen::MatrixXd::Zero(k, k);
+  MarginalQuadratic q{Eigen::MatrixXd::Zero(k, k), Eigen::VectorXd::Zero(k), 0};
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> j_theta(kSampleResiduals, k);
   Eigen::VectorXd j_h(kSampleResiduals);
-  std::array<double, kSampleResiduals> residual{};
-  *failed = 0;
+  Eigen::VectorXd residual(kSampleResiduals);
   for (int i = 0; i < n; ++i) {
     std::unique_ptr<ceres::CostFunction> cost(make_window_cost(m, samples[i], memo != nullptr ? memo[i] : nullptr));
     const double* blocks[2] = {theta, &sinkage_m[i]};
     double* jacobians[2] = {j_theta.data(), j_h.data()};
     if (!cost->Evaluate(blocks, residual.data(), jacobians)) {
-      ++*failed;
+      ++q.failed;
       continue;
     }
-    // Eliminate the sample's own sinkage: I = Jt^T Jt - (Jt^T jh)(jh^T Jt) / (jh^T jh).
+    // Eliminate the sample's own sinkage: I = Jt^T Jt - (Jt^T jh)(jh^T Jt) / (jh^T jh),
+    // g = Jt^T r - (Jt^T jh)(jh^T r) / (jh^T jh).
     const double hh = j_h.squaredNorm();
     const Eigen::VectorXd th = j_theta.transpose() * j_h;
-    info += j_theta.transpose() * j_theta;
-    if (hh > 0.0) info -= th * th.transpose() / hh;
+    q.information += j_theta.transpose() * j_theta;
+    q.gradient += j_theta.transpose() * residual;
+    if (hh > 0.0) {
+      q.information -= th * th.transpose() / hh;
+      q.gradient -= th * (j_h.dot(residual) / hh);
+    }
   }
-  return info;
+  return q;
+}
+
+Eigen::MatrixXd marginal_information(const FitModel& m, const FitSample* samples, int n, const double* theta,
+                                     const double* sinkage_m, int* failed, JacobianMemo* const* memo) {
+  MarginalQuadratic q = marginal_quadratic(m, samples, n, theta, sinkage_m, memo);
+  *failed = q.failed;
+  return std::move(q.information);
 }
 
 }  // namespace wtim::estimator

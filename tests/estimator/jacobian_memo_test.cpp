@@ -9,6 +9,7 @@
 
 #include "synthetic_data.h"
 #include "wtim/estimator/jacobian_memo.h"
+#include "wtim/estimator/residual_stats.h"
 #include "wtim/estimator/window_solver.h"
 
 namespace wtim::estimator {
@@ -91,6 +92,7 @@ struct TwoSolves {
   std::array<double, kMaxFreeParams> theta{};
   std::vector<double> sinkage_m;
   Eigen::MatrixXd information;
+  ResidualTable residuals;
   SolveOutcome second;
 };
 
@@ -114,6 +116,7 @@ TwoSolves two_solves(const Fjs1Window& w, std::vector<JacobianMemo>* memo) {
   int failed = 0;
   r.information =
       marginal_information(w.model, samples.data(), n, r.theta.data(), r.sinkage_m.data(), &failed, use);
+  r.residuals = residual_table(w.model, r.theta.data(), samples.data(), n, r.sinkage_m.data(), use);
   return r;
 }
 
@@ -128,6 +131,26 @@ TEST(JacobianMemo, AMemoisedWindowSolveIsBitIdenticalToAPlainOne) {
   EXPECT_EQ(plain.sinkage_m, memoised.sinkage_m);
   EXPECT_EQ(plain.information, memoised.information);
   EXPECT_EQ(plain.second.final_cost, memoised.second.final_cost);
+  // Residuals recovered from the memo (the Huber form inverted) equal a model evaluation's.
+  constexpr double kRoundoffRel = 1e-12;
+  EXPECT_EQ(plain.residuals.measurements, memoised.residuals.measurements);
+  EXPECT_NEAR(memoised.residuals.chi2, plain.residuals.chi2, kRoundoffRel * plain.residuals.chi2);
+  EXPECT_NEAR(memoised.residuals.max_equilibrium_error_N, plain.residuals.max_equilibrium_error_N, 1e-12);
+  for (int c = 0; c < kNumChannels; ++c) {
+    const auto k = static_cast<std::size_t>(c);
+    ASSERT_EQ(memoised.residuals.raw[k].size(), plain.residuals.raw[k].size());
+    for (std::size_t i = 0; i < plain.residuals.raw[k].size(); ++i) {
+      EXPECT_NEAR(memoised.residuals.normalised[k][i], plain.residuals.normalised[k][i], kRoundoffRel * 100.0);
+    }
+  }
+}
+
+TEST(JacobianMemo, HuberInverseUndoesTheRobustResidual) {
+  constexpr double kThreshold = 3.0;
+  for (double r : {-40.0, -3.5, -3.0, -0.2, 0.0, 1.0, 2.999, 3.0001, 12.0, 1e4}) {
+    EXPECT_NEAR(huber_inverse(huber_residual(r, kThreshold), kThreshold), r, 1e-12 * std::max(1.0, std::abs(r)));
+  }
+  EXPECT_EQ(huber_inverse(7.0, 0.0), 7.0);  // robust loss off
 }
 
 }  // namespace

@@ -25,9 +25,11 @@
 #include "wtim/estimator/change_detector.h"
 #include "wtim/estimator/fit_model.h"
 #include "wtim/estimator/noise_model.h"
+#include "wtim/estimator/posterior.h"
 #include "wtim/estimator/prior.h"
 #include "wtim/estimator/sample_gate.h"
 #include "wtim/estimator/sample_window.h"
+#include "wtim/estimator/window_solver.h"
 
 namespace wtim::estimator {
 
@@ -52,11 +54,13 @@ struct OnlineSettings {
   ChangeSettings change;
   double identifiable_ratio = 0.25;
   /// A budgeted solve that stops on its iteration limit still counts as
-  /// converged when it lowered the cost (1/2 chi^2) by at most this much: a
-  /// step of d sigma along the data's best direction lowers it by d^2 / 2,
-  /// so 0.1 means the estimate moved by less than about half a sigma.
+  /// converged when one more Gauss-Newton step, predicted from the Jacobian
+  /// at the solution, would lower the cost (1/2 chi^2) by at most this much:
+  /// a step of d sigma lowers it by d^2 / 2, so 0.1 means the estimate is
+  /// within about half a sigma of the window's optimum.
   double converged_cost_change = 0.1;
-  /// Or when no free parameter moved by more than this many posterior sigmas.
+  /// Or when that step would move no free parameter by more than this many
+  /// posterior sigmas.
   double converged_step_sigmas = 0.5;
   /// Multi-start (see multi_start.h) on the first solve after init, reset or
   /// a change, and again every `multi_start_every` solves while the window's
@@ -72,7 +76,7 @@ struct OnlineEstimate {
   Eigen::Matrix<double, kMaxFreeParams, kMaxFreeParams> covariance_si =
       Eigen::Matrix<double, kMaxFreeParams, kMaxFreeParams>::Zero();
   bool valid = false;                  ///< at least one solve since init, reset or change
-  bool converged = false;              ///< the last solve converged, or barely moved the cost
+  bool converged = false;              ///< the last solve converged, or ended near the window's optimum
   bool excitation_sufficient = false;  ///< every free parameter identifiable from the window
   bool residual_consistent = false;    ///< chi-square of the window matches the noise
   double chi2_per_dof = 0.0;
@@ -120,7 +124,10 @@ class OnlineEstimator {
   void restart_after_change();
   int gather();
   void scatter(int n);
-  void refresh_estimate(int n, int iterations, bool converged);
+  void refresh_estimate(int n, const SolveOutcome& o, bool usable);
+  /// Whether one more Gauss-Newton step would move theta by at most
+  /// converged_step_sigmas, or lower the cost by at most converged_cost_change.
+  bool near_optimum(const MarginalQuadratic& q, const Posterior& post) const;
 
   FitModel model_;
   Prior prior_;

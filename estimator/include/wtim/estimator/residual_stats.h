@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "wtim/estimator/fit_model.h"
+#include "wtim/estimator/jacobian_memo.h"
 #include "wtim/estimator/noise_model.h"
 
 namespace wtim::estimator {
@@ -26,9 +27,11 @@ struct ResidualTable {
   }
 };
 
-/// The model at (theta, sinkage_m[i]) against each sample.
+/// The model at (theta, sinkage_m[i]) against each sample.  With `memo`
+/// (n pointers, jacobian_memo.h), a sample whose memo is at this point gives
+/// its residuals from there instead of a model evaluation.
 ResidualTable residual_table(const FitModel& m, const double* theta, const FitSample* samples, int n,
-                             const double* sinkage_m);
+                             const double* sinkage_m, JacobianMemo* const* memo = nullptr);
 
 std::array<ChannelReport, kNumChannels> channel_reports(const ResidualTable& res, const std::vector<FitSample>& samples,
                                                         const std::array<NoiseSource, kNumChannels>& source);

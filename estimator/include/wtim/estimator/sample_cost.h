@@ -44,6 +44,14 @@ T huber_residual(const T& r, double threshold) {
   return value_of(r) < 0.0 ? T(-m) : m;
 }
 
+/// The inverse of huber_residual: the normalised residual r whose robust
+/// form is m (|r| = (m^2 + d^2) / (2 d) beyond the threshold d).
+inline double huber_inverse(double m, double threshold) {
+  if (!(threshold > 0.0) || std::abs(m) <= threshold) return m;
+  const double r = (m * m + threshold * threshold) / (2.0 * threshold);
+  return m < 0.0 ? -r : r;
+}
+
 /// omega of the sample's wheel [rad/s]: its own, else the nominal of
 /// single_wheel_state (r omega = V driving, (1 + s) V skidding).
 template <typename T>

@@ -44,6 +44,17 @@ int initialise_sinkages(const FitModel& m, const double* theta, const FitSample*
 SolveOutcome solve_window(const FitModel& m, const Prior& prior, const SolverBudget& budget, const FitSample* samples,
                           int n, double* theta, double* sinkage_m, JacobianMemo* const* memo = nullptr);
 
+/// The Gauss-Newton model of the data cost in theta at a point, the sinkages
+/// marginalised: information J^T J and gradient J^T r, both Schur
+/// complements of each sample's 1-D sinkage block (SI units).
+struct MarginalQuadratic {
+  Eigen::MatrixXd information;
+  Eigen::VectorXd gradient;
+  int failed = 0;  ///< samples whose model evaluation failed (left out)
+};
+MarginalQuadratic marginal_quadratic(const FitModel& m, const FitSample* samples, int n, const double* theta,
+                                     const double* sinkage_m, JacobianMemo* const* memo = nullptr);
+
 /// The data's information about theta with the sinkages marginalised
 /// (Schur complement of each sample's 1-D sinkage block), J^T J in SI units.
 /// Samples whose model evaluation fails are skipped and counted.  With
