@@ -101,7 +101,6 @@ SamplePrediction EstimationLoop::predict(const WheelSample& s) {
 void EstimationLoop::on_measurement(const drivers::WheelMeasurement& m) {
   const std::size_t w = m.wheel_index;
   const WheelSample s = build_sample(m, *inputs_, *config_, stale_[w]);
-  newest_sample_s_ = std::max(newest_sample_s_, m.time_s);
   if (s.flags & kFlagMisaligned) ++counters_.misaligned_samples;
   if (s.flags & kFlagStale) ++counters_.stale_samples;
   if (!s.usable()) {  // reported one by one, so that a subscriber sees why
@@ -112,6 +111,8 @@ void EstimationLoop::on_measurement(const drivers::WheelMeasurement& m) {
   if (!averagers_[w].add(s, &block)) return;
   if (estimator_.push(block.fit) == estimator::PushResult::kAccepted) {
     ++counters_.samples_used;
+    // The estimate's age is that of the newest CAN frame it contains.
+    newest_sample_s_ = std::max(newest_sample_s_, block.fit.time_s);
   } else {
     ++counters_.gate_rejects;
   }

@@ -161,7 +161,7 @@ void print_summary(const RunSummary& s, std::ostream& out) {
       << s.frames_received << " CAN frames, " << s.measurements << " wheel samples, " << s.samples_used
       << " used; " << s.soil_estimates << " soil estimates, " << s.messages_published << " LCM messages ("
       << s.publish_failures << " failed); " << s.queue_overflows << " queue overflows\n"
-      << std::setprecision(2) << "latency newest sample -> estimate published: p50 "
+      << std::setprecision(2) << "latency, newest CAN frame in an estimate -> its publication: p50 "
       << 1e3 * s.latency_percentile_s(0.5) << " ms, p99 " << 1e3 * s.latency_percentile_s(0.99) << " ms\n";
 }
 

@@ -35,7 +35,8 @@ struct RunSummary {
   std::uint64_t messages_published = 0;
   std::uint64_t publish_failures = 0;
   std::uint64_t queue_overflows = 0;
-  /// Newest sample in an estimate to its publication [s], every estimate.
+  /// From the newest CAN frame an estimate contains to its publication [s],
+  /// every estimate: the block still open, the queue, and the solve.
   std::vector<double> estimate_latency_s;
   double latency_percentile_s(double p) const;
 };
