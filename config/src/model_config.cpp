@@ -113,14 +113,21 @@ const char* paper_effect_switch(const std::string& name) {
   return nullptr;
 }
 
-/// [effects.<name>] switches a registered effect on; its keys are its parameters.
+/// Every effect parameter starts at its default, so that a config that
+/// switches no effect still holds valid values.
 void read_effects(const ConfigReader& r, Params<double>* p, ModelOptions* opt) {
   RegisteredEffects::for_each([&](auto effect, int /*index*/, int offset) {
     for (std::size_t k = 0; k < decltype(effect)::kParams.size(); ++k) {
       p->values[kNumCoreParams + offset + static_cast<int>(k)] = decltype(effect)::kParams[k].default_value;
     }
   });
-  for (const std::string& name : r.table_keys("effects")) {
+  read_effect_tables(r, "", p, opt);
+}
+
+}  // namespace
+
+void read_effect_tables(const ConfigReader& r, const std::string& prefix, Params<double>* p, ModelOptions* opt) {
+  for (const std::string& name : r.table_keys(prefix + "effects")) {
     bool found = false;
     std::string known;
     RegisteredEffects::for_each([&](auto effect, int index, int offset) {
@@ -131,19 +138,18 @@ void read_effects(const ConfigReader& r, Params<double>* p, ModelOptions* opt) {
       opt->effects |= 1u << index;
       for (std::size_t k = 0; k < E::kParams.size(); ++k) {
         p->values[kNumCoreParams + offset + static_cast<int>(k)] =
-            r.number_or(E::kParams[k].path, E::kParams[k].default_value);
+            r.number_or(prefix + E::kParams[k].path, E::kParams[k].default_value);
       }
     });
     if (found) continue;
+    const std::string key = prefix + "effects." + name;
     if (const char* sw = paper_effect_switch(name)) {
-      throw ConfigError(r.source() + ": key 'effects." + name + "': the paper's effect '" + name + "' is switched by " +
-                        sw + ", not by an [effects] table");
+      throw ConfigError(r.source() + ": key '" + key + "': the paper's effect '" + name + "' is switched by " + sw +
+                        ", not by an [effects] table");
     }
-    throw ConfigError(r.source() + ": key 'effects." + name + "' is not a registered effect (known: " + known + ")");
+    throw ConfigError(r.source() + ": key '" + key + "' is not a registered effect (known: " + known + ")");
   }
 }
-
-}  // namespace
 
 double config_value(const Params<double>& p, Param id) { return p[id] / param_info(id).config_to_si; }
 

@@ -3,9 +3,13 @@
 // Shared by the live run and the replay.
 #pragma once
 
+#include <fstream>
 #include <iomanip>
+#include <memory>
+#include <string>
 #include <ostream>
 
+#include "wtim/node/estimation_loop.h"
 #include "wtim/node/lcm_bus.h"
 #include "wtim/node/node.h"
 
@@ -55,6 +59,38 @@ class MonitoredSink : public MessageSink {
   std::ostream& out_;
   RunSummary* summary_;
   std::ostream* csv_;
+};
+
+/// What the live run and the replay share: LCM, the optional estimates CSV,
+/// the monitored sink and the estimation loop, set up in that order.
+struct NodeOutputs {
+  LcmBus bus;
+  std::ofstream csv;
+  std::unique_ptr<MonitoredSink> sink;
+  EstimationLoop loop;
+
+  /// False, with the reason on `err`, when any part cannot be set up.
+  bool open(const NodeConfig& config, const RunOptions& options, std::ostream& out, std::ostream& err,
+            RunSummary* summary) {
+    std::string error;
+    if (!bus.open(options.lcm_url.empty() ? config.lcm_url : options.lcm_url, &error)) {
+      err << "wtim-node: " << error << "\n";
+      return false;
+    }
+    if (!options.estimates_csv.empty()) {
+      csv.open(options.estimates_csv);
+      if (!csv) {
+        err << "wtim-node: --estimates-csv: cannot write '" << options.estimates_csv << "'\n";
+        return false;
+      }
+    }
+    sink = std::make_unique<MonitoredSink>(&bus, options.print_estimates, out, summary, csv.is_open() ? &csv : nullptr);
+    if (!loop.init(config, sink.get(), &error)) {
+      err << "wtim-node: " << error << "\n";
+      return false;
+    }
+    return true;
+  }
 };
 
 }  // namespace wtim::node

@@ -77,28 +77,12 @@ int run_node(const NodeConfig& config, const RunOptions& options, std::ostream& 
              RunSummary* summary_out) {
   RunSummary local;
   RunSummary& summary = summary_out != nullptr ? *summary_out : local;
-  LcmBus bus;
-  std::string error;
-  if (!bus.open(options.lcm_url.empty() ? config.lcm_url : options.lcm_url, &error)) {
-    err << "wtim-node: " << error << "\n";
-    return 1;
-  }
+  NodeOutputs outputs;
+  if (!outputs.open(config, options, out, err, &summary)) return 1;
+  LcmBus& bus = outputs.bus;
+  EstimationLoop& loop = outputs.loop;
   CanSide can;
   if (!open_can(config, options, &can, err)) return 1;
-  std::ofstream csv;
-  if (!options.estimates_csv.empty()) {
-    csv.open(options.estimates_csv);
-    if (!csv) {
-      err << "wtim-node: --estimates-csv: cannot write '" << options.estimates_csv << "'\n";
-      return 1;
-    }
-  }
-  MonitoredSink sink(&bus, options.print_estimates, out, &summary, csv.is_open() ? &csv : nullptr);
-  EstimationLoop loop;
-  if (!loop.init(config, &sink, &error)) {
-    err << "wtim-node: " << error << "\n";
-    return 1;
-  }
   bus.subscribe_inputs(&loop);
   CanReader reader(config, can.transport);
   if (!reader.start()) {

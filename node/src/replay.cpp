@@ -95,26 +95,10 @@ int run_replay(const NodeConfig& live_config, const ReplayOptions& replay, const
       return 1;
     }
   }
-  LcmBus bus;
-  std::string error;
-  if (!bus.open(options.lcm_url.empty() ? config.lcm_url : options.lcm_url, &error)) {
-    err << "wtim-node: " << error << "\n";
-    return 1;
-  }
-  std::ofstream csv;
-  if (!options.estimates_csv.empty()) {
-    csv.open(options.estimates_csv);
-    if (!csv) {
-      err << "wtim-node: --estimates-csv: cannot write '" << options.estimates_csv << "'\n";
-      return 1;
-    }
-  }
-  MonitoredSink sink(&bus, options.print_estimates, out, &summary, csv.is_open() ? &csv : nullptr);
-  EstimationLoop loop;
-  if (!loop.init(config, &sink, &error)) {
-    err << "wtim-node: " << error << "\n";
-    return 1;
-  }
+  NodeOutputs outputs;
+  if (!outputs.open(config, options, out, err, &summary)) return 1;
+  LcmBus& bus = outputs.bus;
+  EstimationLoop& loop = outputs.loop;
   CanFrontEnd front_end(config);
   MergedLogs logs(can_in, lcm_log.get());
   const auto wall_t0 = std::chrono::steady_clock::now();

@@ -60,25 +60,7 @@ std::vector<std::pair<std::string, PlantWheel>> read_wheels(const ConfigReader& 
 
 /// [plant.effects.<name>]: effects only the truth has, on top of the base's.
 void read_truth_effects(const ConfigReader& r, ModelConfig* truth) {
-  for (const std::string& name : r.table_keys("plant.effects")) {
-    bool found = false;
-    std::string known;
-    RegisteredEffects::for_each([&](auto effect, int index, int offset) {
-      using E = decltype(effect);
-      known += std::string(known.empty() ? "" : ", ") + E::kName;
-      if (name != E::kName) return;
-      found = true;
-      truth->options.effects |= 1u << index;
-      for (std::size_t k = 0; k < E::kParams.size(); ++k) {
-        truth->params.values[kNumCoreParams + offset + static_cast<int>(k)] =
-            r.number_or(std::string("plant.") + E::kParams[k].path, E::kParams[k].default_value);
-      }
-    });
-    if (!found) {
-      throw ConfigError(r.source() + ": key 'plant.effects." + name + "' is not a registered effect (known: " + known +
-                        ")");
-    }
-  }
+  read_effect_tables(r, "plant.", &truth->params, &truth->options);
   const Status st = validate_params(truth->params, truth->options);
   if (!st.ok()) fail(r, std::string("plant.") + st.field, st.value, st.reason);
 }

@@ -19,6 +19,8 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "shell_support.h"
+
 #include "wtim/health_t.hpp"
 #include "wtim/node/channels.h"
 #include "wtim/node/node_config.h"
@@ -34,51 +36,23 @@ namespace fs = std::filesystem;
 
 constexpr double kRunSeconds = 30.0;
 const std::string kNode = std::string(WTIM_BINARY_DIR) + "/bin/wtim-node";
-/// A private network in which udpm works (see ../shared/notes/vcan-under-qemu.md).
-const std::string kNetns = "unshare -rn sh -c 'ip link set lo up && ip route add 224.0.0.0/4 dev lo && ";
 
 const std::string kLoggerUrl = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
 
-bool tools_required() {
-  const char* v = std::getenv("WTIM_REQUIRE_TOOLS");
-  return v != nullptr && std::string(v) == "1";
-}
-
-bool have(const std::string& program) {
-  return std::system(("command -v " + program + " > /dev/null 2>&1").c_str()) == 0;
-}
-
-bool private_network_works() { return std::system("unshare -rn true > /dev/null 2>&1") == 0; }
-
 #define REQUIRE_TOOLS()                                                                                \
   do {                                                                                                 \
-    const bool ok = have("lcm-logger") && have("ip") && private_network_works();                      \
-    if (!ok && tools_required()) FAIL() << "lcm-logger, ip or unshare -rn missing, WTIM_REQUIRE_TOOLS=1"; \
-    if (!ok) GTEST_SKIP() << "needs lcm-logger (liblcm-bin), iproute2 and unshare -rn (WTIM_REQUIRE_TOOLS=1 to fail)"; \
+    if (!test::lcm_tools_available() && test::tools_required()) {                                       \
+      FAIL() << "lcm-logger, ip or unshare -rn missing, WTIM_REQUIRE_TOOLS=1";                          \
+    }                                                                                                  \
+    if (!test::lcm_tools_available()) {                                                                \
+      GTEST_SKIP() << "needs lcm-logger (liblcm-bin), iproute2 and unshare -rn (WTIM_REQUIRE_TOOLS=1 to fail)"; \
+    }                                                                                                  \
   } while (0)
 
-struct ShellResult {
-  int exit_code = -1;
-  std::string out;
-};
-
-ShellResult shell(const std::string& command, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt";
-  const int status = std::system((command + " > " + out.string() + " 2>&1").c_str());
-  ShellResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(out);
-  std::stringstream s;
-  s << in.rdbuf();
-  r.out = s.str();
-  return r;
-}
-
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("wtim_node_e2e_" + name + "_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
+using test::kNetns;
+using test::scratch;
+using test::shell;
+using test::ShellResult;
 
 struct Log {
   std::vector<soil_estimate_t> estimates;

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 
+#include "shell_support.h"
 #include "wtim/config/config_reader.h"
 #include "wtim/plant/plant_config.h"
 
@@ -24,38 +25,10 @@ namespace fs = std::filesystem;
 
 const std::string kBin = std::string(WTIM_BINARY_DIR) + "/bin/";
 const std::string kData = std::string(WTIM_SOURCE_DIR) + "/data/";
-const std::string kNetns = "unshare -rn sh -c 'ip link set lo up && ip route add 224.0.0.0/4 dev lo && ";
-
-struct ShellResult {
-  int exit_code = -1;
-  std::string out;
-};
-
-ShellResult shell(const std::string& command, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt";
-  const int status = std::system((command + " > " + out.string() + " 2>&1").c_str());
-  ShellResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(out);
-  std::stringstream s;
-  s << in.rdbuf();
-  r.out = s.str();
-  return r;
-}
-
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("wtim_node_tools_" + name + "_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
-
-bool tools_available() {
-  return std::system("command -v lcm-logger > /dev/null && unshare -rn true > /dev/null 2>&1") == 0;
-}
-bool tools_required() {
-  const char* v = std::getenv("WTIM_REQUIRE_TOOLS");
-  return v != nullptr && std::string(v) == "1";
-}
+using test::kNetns;
+using test::scratch;
+using test::shell;
+using test::ShellResult;
 
 /// The last printed estimate's value of `key` ("c", "phi", "K").
 double last_estimate(const std::string& out, const std::string& key) {
@@ -72,8 +45,8 @@ double toml_number(const std::string& out, const std::string& key) {
 }
 
 TEST(NodeReplay, ARecordedRunReplaysDeterministicallyToThePlantSoil) {
-  if (!tools_available()) {
-    if (tools_required()) FAIL() << "lcm-logger or unshare -rn missing, WTIM_REQUIRE_TOOLS=1";
+  if (!test::lcm_tools_available()) {
+    if (test::tools_required()) FAIL() << "lcm-logger or unshare -rn missing, WTIM_REQUIRE_TOOLS=1";
     GTEST_SKIP() << "needs lcm-logger (liblcm-bin) and unshare -rn (WTIM_REQUIRE_TOOLS=1 to fail)";
   }
   const fs::path dir = scratch("replay");

@@ -22,6 +22,11 @@ ModelConfig read_model_config(const ConfigReader& reader);
 /// Reads a file that holds only a model: any other key is an error.
 ModelConfig load_model_config(const std::string& path);
 
+/// Reads the [<prefix>effects.<name>] tables: each switches a registered
+/// effect on in `opt` and sets its parameters (a key left out keeps the
+/// effect's default).  `prefix` is "" for a model, "plant." for the plant's
+/// truth-only effects.  Throws ConfigError naming an unknown effect.
+void read_effect_tables(const ConfigReader& r, const std::string& prefix, Params<double>* p, ModelOptions* opt);
 /// The value of a parameter as written in a config (degrees for angles).
 double config_value(const Params<double>& p, Param id);
 
