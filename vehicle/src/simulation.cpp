@@ -171,9 +171,12 @@ Simulation::Simulation(const VehicleSpec& spec)
   for (const WheelMount& w : spec.wheels) {
     wheel_body_.push_back(id_of(m_, mjOBJ_BODY, "wheel_" + w.name));
     wheel_dof_.push_back(m_->jnt_dofadr[id_of(m_, mjOBJ_JOINT, "spin_" + w.name)]);
+    wheel_qpos_.push_back(m_->jnt_qposadr[id_of(m_, mjOBJ_JOINT, "spin_" + w.name)]);
     wheel_actuator_.push_back(id_of(m_, mjOBJ_ACTUATOR, "motor_" + w.name));
   }
   results_.resize(spec.wheels.size());
+  spin_before_rad_s_.assign(spec.wheels.size(), 0.0);
+  applied_torque_Nm_.assign(spec.wheels.size(), 0.0);
   event_counts_.assign(spec.wheels.size(), {});
 
   // Start pose: wheel centres at the static sinkage over the start point,
@@ -202,21 +205,38 @@ Simulation::~Simulation() {
 
 double Simulation::time_s() const { return d_->time; }
 double Simulation::wheel_speed_rad_s(int i) const { return d_->qvel[wheel_dof_[static_cast<std::size_t>(i)]]; }
+double Simulation::wheel_angle_rad(int i) const { return d_->qpos[wheel_qpos_[static_cast<std::size_t>(i)]]; }
+Eigen::Vector3d Simulation::wheel_centre_velocity_m_s(int i) const {
+  mjtNum vel[6];
+  mj_objectVelocity(m_, d_, mjOBJ_XBODY, wheel_body_[static_cast<std::size_t>(i)], vel, 0);
+  return Eigen::Vector3d(vel[3], vel[4], vel[5]);
+}
 double Simulation::wheel_command_rad_s(int i) const { return d_->ctrl[wheel_actuator_[static_cast<std::size_t>(i)]]; }
 double Simulation::motor_torque_Nm(int i) const {
   return d_->actuator_force[wheel_actuator_[static_cast<std::size_t>(i)]];
 }
 int Simulation::engine_contacts() const { return d_->ncon; }
 
-void Simulation::step() { step(spec_.drive.left_at(d_->time), spec_.drive.right_at(d_->time)); }
+void Simulation::step() {
+  step(spec_.drive.left_at(d_->time), spec_.drive.right_at(d_->time), spec_.drive.split_at(d_->time));
+}
 
-void Simulation::step(double left_rad_s, double right_rad_s) {
+void Simulation::step(double left_rad_s, double right_rad_s, double split_rad_s) {
   for (std::size_t i = 0; i < wheel_actuator_.size(); ++i) {
-    d_->ctrl[wheel_actuator_[i]] = spec_.wheels[i].side > 0 ? left_rad_s : right_rad_s;
+    const WheelMount& w = spec_.wheels[i];
+    d_->ctrl[wheel_actuator_[i]] = (w.side > 0 ? left_rad_s : right_rad_s) + w.split_share * split_rad_s;
+    spin_before_rad_s_[i] = d_->qvel[wheel_dof_[i]];
   }
   mj_step1(m_, d_);  // positions, velocities: xpos, xmat, cvel of this step
   apply_wheel_wrenches();
   mj_step2(m_, d_);  // actuation, acceleration (uses xfrc_applied), integration
+  for (std::size_t i = 0; i < wheel_actuator_.size(); ++i) {
+    const double force = d_->actuator_force[wheel_actuator_[i]];
+    // A clamped force has no velocity derivative in the implicit step.
+    const bool clamped = std::abs(force) >= spec_.motor_torque_limit_Nm;
+    const double change = d_->qvel[wheel_dof_[i]] - spin_before_rad_s_[i];
+    applied_torque_Nm_[i] = clamped ? force : force - spec_.motor_gain_N_m_s * change;
+  }
 }
 
 void Simulation::apply_wheel_wrenches() {

@@ -1,6 +1,7 @@
 #include "wtim/vehicle/vehicle_spec.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <set>
 #include <stdexcept>
@@ -65,6 +66,15 @@ class Table {
     if (out.size() < min_size) fail(key, "needs at least " + std::to_string(min_size) + " numbers");
     return out;
   }
+  bool boolean_or(const std::string& key, bool fallback) const {
+    const toml::node* n = get(key);
+    if (n == nullptr) return fallback;
+    if (auto v = n->value<bool>()) return *v;
+    fail(key, "must be true or false");
+  }
+  std::string string_or(const std::string& key, const std::string& fallback) const {
+    return get(key) == nullptr ? fallback : string(key);
+  }
   std::vector<double> numbers_or(const std::string& key, std::vector<double> fallback) const {
     return get(key) == nullptr ? fallback : numbers(key, 1);
   }
@@ -93,10 +103,58 @@ void check_increasing(const std::vector<double>& x, const std::string& what, con
   }
 }
 
+/// A value that must be > 0 (or >= 0 when `zero_ok`), else the key and value are named.
+constexpr double kRequired = -1.0;
+
+/// `fallback` == kRequired: the key must be given.
+double positive(const Table& t, const std::string& key, double fallback, bool zero_ok = false) {
+  const double v = fallback == kRequired ? t.number(key) : t.number_or(key, fallback);
+  if (!(zero_ok ? v >= 0.0 : v > 0.0) || !std::isfinite(v)) {
+    t.fail(key, "= " + std::to_string(v) + " must be " + (zero_ok ? ">= 0" : "> 0"));
+  }
+  return v;
+}
+
+HilSpec read_hil(const toml::table& table, std::size_t num_wheels, const std::string& source) {
+  const Table t(table, "hil.", source);
+  HilSpec h;
+  h.enabled = true;
+  for (double id : t.numbers("node_ids", 1)) {
+    if (!(id >= 0 && id <= 63 && id == std::floor(id))) t.fail("node_ids", "entry " + std::to_string(id) + " is not an ODrive node id 0..63");
+    h.node_ids.push_back(static_cast<int>(id));
+  }
+  if (h.node_ids.size() != num_wheels) {
+    t.fail("node_ids", "has " + std::to_string(h.node_ids.size()) + " entries for " + std::to_string(num_wheels) + " wheels");
+  }
+  h.torque_constant_Nm_per_A = positive(t, "torque_constant_Nm_per_A", kRequired);
+  h.gear_ratio = positive(t, "gear_ratio", kRequired);
+  h.efficiency = positive(t, "efficiency", kRequired);
+  if (h.efficiency > 1.0) t.fail("efficiency", "= " + std::to_string(h.efficiency) + " must be in (0, 1]");
+  h.encoder_hz = positive(t, "encoder_hz", h.encoder_hz);
+  h.iq_hz = positive(t, "iq_hz", h.iq_hz);
+  h.heartbeat_hz = positive(t, "heartbeat_hz", h.heartbeat_hz);
+  h.inputs_hz = positive(t, "inputs_hz", h.inputs_hz);
+  h.epoch_s = positive(t, "epoch_s", h.epoch_s);
+  h.load_sensor = t.boolean_or("load_sensor", h.load_sensor);
+  h.sinkage_sensor = t.boolean_or("sinkage_sensor", h.sinkage_sensor);
+  h.velocity_noise_rev_s = positive(t, "velocity_noise_rev_s", 0.0, true);
+  h.current_noise_A = positive(t, "current_noise_A", 0.0, true);
+  h.ground_speed_noise_m_s = positive(t, "ground_speed_noise_m_s", 0.0, true);
+  h.load_noise_N = positive(t, "load_noise_N", 0.0, true);
+  h.sinkage_noise_m = positive(t, "sinkage_noise_m", 0.0, true);
+  h.seed = static_cast<std::uint64_t>(positive(t, "seed", 1.0, true));
+  h.interface = t.string_or("interface", h.interface);
+  t.reject_unknown();
+  return h;
+}
+
 }  // namespace
 
 double DriveProfile::left_at(double t_s) const { return interpolate(time_s, left_rad_s, t_s); }
 double DriveProfile::right_at(double t_s) const { return interpolate(time_s, right_rad_s, t_s); }
+double DriveProfile::split_at(double t_s) const {
+  return split_rad_s.empty() ? 0.0 : interpolate(time_s, split_rad_s, t_s);
+}
 double TerrainProfile::slope_deg_at(double x_m) const { return interpolate(slope_x_m, slope_deg, x_m); }
 
 VehicleSpec load_vehicle_spec(const std::string& path) {
@@ -130,6 +188,8 @@ VehicleSpec load_vehicle_spec(const std::string& path) {
         w.name = std::string(side > 0 ? "l" : "r") + std::to_string(i + 1);
         w.position_m = Eigen::Vector3d(axles[i], side * track / 2, wheel_z);
         w.side = side;
+        w.split_share = axles.size() > 1 ? 1.0 - 2.0 * static_cast<double>(i) / static_cast<double>(axles.size() - 1)
+                                         : 0.0;
         s.wheels.push_back(w);
       }
     }
@@ -146,6 +206,10 @@ VehicleSpec load_vehicle_spec(const std::string& path) {
     s.drive.time_s = d.numbers("time_s", 1);
     s.drive.left_rad_s = d.numbers("left_rad_s", 1);
     s.drive.right_rad_s = d.numbers("right_rad_s", 1);
+    s.drive.split_rad_s = d.numbers_or("split_rad_s", {});
+    if (!s.drive.split_rad_s.empty() && s.drive.split_rad_s.size() != s.drive.time_s.size()) {
+      d.fail("split_rad_s", "must have as many entries as time_s");
+    }
     if (s.drive.left_rad_s.size() != s.drive.time_s.size() || s.drive.right_rad_s.size() != s.drive.time_s.size()) {
       d.fail("left_rad_s", "and right_rad_s must have as many entries as time_s");
     }
@@ -199,9 +263,10 @@ VehicleSpec load_vehicle_spec(const std::string& path) {
     }
     sim.reject_unknown();
   }
+  if (const toml::table* hil = root["hil"].as_table()) s.hil = read_hil(*hil, s.wheels.size(), path);
   for (const auto& [k, v] : root) {
     const std::string key(k.str());
-    if (key != "vehicle" && key != "drive" && key != "terrain" && key != "start" && key != "sim") {
+    if (key != "vehicle" && key != "drive" && key != "terrain" && key != "start" && key != "sim" && key != "hil") {
       throw std::runtime_error(path + ": unknown table [" + key + "]");
     }
     (void)v;

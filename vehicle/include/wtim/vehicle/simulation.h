@@ -50,16 +50,26 @@ class Simulation {
 
   /// One physics step of spec.timestep_s, commanding the drive profile.
   void step();
-  /// As step(), with explicit wheel-speed commands per side [rad/s].
-  void step(double left_rad_s, double right_rad_s);
+  /// As step(), with explicit wheel-speed commands per side [rad/s] and a
+  /// front-to-rear split (see DriveProfile).
+  void step(double left_rad_s, double right_rad_s, double split_rad_s = 0.0);
 
   double time_s() const;
   int num_wheels() const { return static_cast<int>(wheel_body_.size()); }
   const VehicleSpec& spec() const { return spec_; }
   const WheelResult& wheel(int i) const { return results_[static_cast<std::size_t>(i)]; }
   double wheel_speed_rad_s(int i) const;
+  double wheel_angle_rad(int i) const;  ///< hinge angle since the start
+  Eigen::Vector3d wheel_centre_velocity_m_s(int i) const;  ///< Sigma_0
   double wheel_command_rad_s(int i) const;
   double motor_torque_Nm(int i) const;  ///< actuator force on the hinge
+  /// The torque the servo applied over the last step [N m].  The implicit
+  /// integrator applies the actuator force at the step's start velocity plus
+  /// its velocity derivative (-kv) times the velocity change, so at 1 kHz and
+  /// kv = 200 N m s/rad the two differ by 0.2 s x the wheel's angular
+  /// acceleration: 17 times the wheel's own inertia torque on the rover.
+  /// This is what a drive's current would carry.
+  double applied_motor_torque_Nm(int i) const { return applied_torque_Nm_[static_cast<std::size_t>(i)]; }
   long event_count(int wheel, WheelEvent e) const {
     return event_counts_[static_cast<std::size_t>(wheel)][static_cast<std::size_t>(e)];
   }
@@ -89,8 +99,9 @@ class Simulation {
   mjModel_* m_ = nullptr;
   mjData_* d_ = nullptr;
   int chassis_body_ = -1;
-  std::vector<int> wheel_body_, wheel_dof_, wheel_actuator_;
+  std::vector<int> wheel_body_, wheel_dof_, wheel_qpos_, wheel_actuator_;
   std::vector<WheelResult> results_;
+  std::vector<double> spin_before_rad_s_, applied_torque_Nm_;
   std::vector<std::array<long, kNumWheelEvents>> event_counts_;
   bool timing_ = false;
   double wtim_wall_s_ = 0.0;
