@@ -23,3 +23,16 @@ target_include_directories(wtim_vehicle PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(wtim_vehicle PUBLIC wtim::firmware wtim::config PUBLIC wtim_mujoco PRIVATE
                       $<BUILD_INTERFACE:wtim_warnings>)
+
+# Scenario 3 (issue 7): the rover as the plant of the onboard node.  Its
+# drives' frames (plant's drivetrain inverse and cyclic schedule, drivers'
+# ODrive encoders and candump writer) and its other sensors' LCM messages
+# (the node's channel names and types).  Needs LCM, hence the node.
+if(TARGET wtim::node AND TARGET wtim::plant)
+  add_library(wtim_vehicle_hil src/hil_drives.cpp src/hil_inputs.cpp src/hil_logs.cpp)
+  add_library(wtim::vehicle_hil ALIAS wtim_vehicle_hil)
+  target_link_libraries(wtim_vehicle_hil PUBLIC wtim::vehicle wtim::plant wtim::drivers wtim::lcmtypes
+                        PRIVATE wtim::node $<BUILD_INTERFACE:wtim_warnings>)
+else()
+  message(STATUS "wtim: no onboard node (LCM): the vehicle's HIL scenario rover4-hil is skipped")
+endif()

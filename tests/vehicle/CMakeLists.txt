@@ -13,3 +13,10 @@ if(NOT WTIM_SANITIZE)
   wtim_add_gtest(NAME vehicle_alloc_test SOURCES allocation_test.cpp LIBS wtim::vehicle wtim_test_allocation_hook
                  LABELS unit alloc)
 endif()
+
+# Scenario 3: the rover as the plant of the onboard node (needs LCM and the node).
+if(TARGET wtim::vehicle_hil)
+  wtim_add_gtest(NAME vehicle_hil_replay_test SOURCES hil_replay_test.cpp LIBS wtim::vehicle LABELS slow)
+  add_dependencies(vehicle_hil_replay_test wtim-vehicle wtim-node)
+  wtim_add_gtest(NAME vehicle_hil_test SOURCES hil_test.cpp LIBS wtim::vehicle_hil)
+endif()

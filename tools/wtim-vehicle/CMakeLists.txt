@@ -14,3 +14,7 @@ target_compile_definitions(wtim-vehicle PRIVATE
   WTIM_VEHICLE_DATA_DIR="${PROJECT_SOURCE_DIR}/data/vehicle"
   WTIM_VEHICLE_PYTHON="${WTIM_VEHICLE_PYTHON}"
   WTIM_VEHICLE_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_vehicle.py")
+if(TARGET wtim::vehicle_hil)
+  target_link_libraries(wtim-vehicle PRIVATE wtim::vehicle_hil)
+  target_compile_definitions(wtim-vehicle PRIVATE WTIM_VEHICLE_HIL=1)
+endif()

@@ -1,9 +1,12 @@
 // wtim-vehicle: the paper's Section 4.3 vehicle simulations (issue 7).
 //
-//   wtim-vehicle --scenario ugv8|rover4-slope --duration S --out DIR
+//   wtim-vehicle --scenario ugv8|rover4-slope|rover4-hil --duration S --out DIR
 //
 // writes DIR/trajectory.csv, DIR/wheel_forces.csv, DIR/summary.txt,
 // DIR/model.xml (the MJCF as loaded) and DIR/*.png (python3-matplotlib).
+// A scenario with a [hil] table (rover4-hil) also writes what the rover's
+// drives and sensors would send the onboard node: DIR/bus.log (candump -L)
+// and DIR/inputs.lcmlog (LCM log), for `wtim-node --replay`.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,12 +16,18 @@
 #include <iomanip>
 #include <iostream>
 #include <sstream>
+#include <memory>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "wtim/vehicle/drawbar_pull.h"
 #include "wtim/vehicle/simulation.h"
+#ifdef WTIM_VEHICLE_HIL
+#include "wtim/vehicle/hil_logs.h"
+#endif
 
 namespace {
 
@@ -30,6 +39,12 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
+#ifdef WTIM_VEHICLE_HIL
+const std::vector<std::string> kScenarios{"ugv8", "rover4-slope", "rover4-hil"};
+#else
+const std::vector<std::string> kScenarios{"ugv8", "rover4-slope"};
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -37,7 +52,7 @@ int main(int argc, char** argv) {
   std::string scenario = "ugv8", out_dir, config;
   double duration_s = 20.0, log_interval_s = 0.01;
   bool no_plots = false;
-  app.add_option("--scenario", scenario, "ugv8 | rover4-slope")->check(CLI::IsMember({"ugv8", "rover4-slope"}));
+  app.add_option("--scenario", scenario, "ugv8 | rover4-slope | rover4-hil")->check(CLI::IsMember(kScenarios));
   app.add_option("--duration", duration_s, "simulated time [s]")->check(CLI::PositiveNumber);
   app.add_option("--out", out_dir, "output directory")->required();
   app.add_option("--config", config, "scenario TOML (default: data/vehicle/<scenario>.toml)");
@@ -61,12 +76,23 @@ int main(int argc, char** argv) {
               "wheel_speed_rad_s,motor_torque_Nm,status,events\n";
 
     const double dt = spec.timestep_s;
+#ifdef WTIM_VEHICLE_HIL
+    std::unique_ptr<wtim::vehicle::HilLogs> hil;
+    if (spec.hil.enabled) {
+      hil = std::make_unique<wtim::vehicle::HilLogs>(spec, out_dir + "/bus.log", out_dir + "/inputs.lcmlog");
+    }
+#else
+    if (spec.hil.enabled) throw std::runtime_error("[hil] needs the onboard node (LCM), which this build lacks");
+#endif
     const long steps = std::lround(duration_s / dt);
     const long every = std::max(1L, std::lround(log_interval_s / dt));
     sim.set_timing(true);
     const auto wall0 = std::chrono::steady_clock::now();
     for (long k = 1; k <= steps; ++k) {
       sim.step();
+#ifdef WTIM_VEHICLE_HIL
+      if (hil) hil->record(sim);
+#endif
       if (k % every != 0) continue;
       const wtim::vehicle::ChassisState c = sim.chassis();
       double slip_sum = 0;
@@ -113,6 +139,15 @@ int main(int argc, char** argv) {
           << " deg; single-wheel prediction atan(max DP/W) " << p.slope_rad * kRadToDeg << " deg (max DP/W "
           << p.max_dp_over_w << " at slip " << p.slip_at_max << ", load " << p.normal_load_N << " N)\n";
     }
+#ifdef WTIM_VEHICLE_HIL
+    if (hil) {
+      const wtim::vehicle::HilLogCounts n = hil->counts();
+      sum << "hil: " << n.frames_written << " CAN frames in bus.log (" << n.frames_refused << " refused), "
+          << n.lcm_events << " LCM events in inputs.lcmlog (" << n.lcm_failures << " failed), clock "
+          << std::setprecision(12) << spec.hil.epoch_s << std::setprecision(6) << " s + simulated time\n";
+      if (n.frames_refused != 0 || n.lcm_failures != 0) throw std::runtime_error("the HIL logs are incomplete");
+    }
+#endif
     sum << "engine (chassis) contacts at the end: " << sim.engine_contacts() << "\n";
     sum << "wheel events (steps):\n";
     for (int i = 0; i < sim.num_wheels(); ++i) {
