@@ -19,4 +19,8 @@ if(TARGET wtim::vehicle_hil)
   wtim_add_gtest(NAME vehicle_hil_replay_test SOURCES hil_replay_test.cpp LIBS wtim::vehicle LABELS slow)
   add_dependencies(vehicle_hil_replay_test wtim-vehicle wtim-node)
   wtim_add_gtest(NAME vehicle_hil_test SOURCES hil_test.cpp LIBS wtim::vehicle_hil)
+  if(NOT WTIM_SANITIZE)
+    wtim_add_gtest(NAME vehicle_hil_alloc_test SOURCES hil_allocation_test.cpp
+                   LIBS wtim::vehicle_hil wtim_test_allocation_hook LABELS unit alloc)
+  endif()
 endif()
