@@ -238,6 +238,14 @@ TEST(HilSpecReader, BadKeysAreNamedWithTheirValue) {
   EXPECT_NE(hil_error("[hil]\nnode_ids = [1, 2, 3, 4]\n" + drives + "drawbar_sensor = true\n")
                 .find("hil.drawbar_sensor is not a known key"),
             std::string::npos);
+  EXPECT_NE(hil_error("[hil]\nnode_ids = [1, 2, 3, 4]\n" + drives + "seed = 1.5\n").find("hil.seed = 1.5"),
+            std::string::npos);
+  EXPECT_NE(hil_error("[hil]\nnode_ids = [1, 2, 3, 4]\n" + drives + "interface = \"can 0\"\n")
+                .find("hil.interface = 'can 0'"),
+            std::string::npos);
+  EXPECT_NE(hil_error("[hil]\nnode_ids = [1, 2, 3, 4]\n" + drives + "load_sensor = 1\n")
+                .find("hil.load_sensor must be true or false"),
+            std::string::npos);
   EXPECT_EQ(hil_error("[hil]\nnode_ids = [1, 2, 3, 4]\n" + drives), "");
 }
 

@@ -69,7 +69,8 @@ class Table {
   bool boolean_or(const std::string& key, bool fallback) const {
     const toml::node* n = get(key);
     if (n == nullptr) return fallback;
-    if (auto v = n->value<bool>()) return *v;
+    // as_boolean, not value<bool>: toml++ would read an integer as a bool.
+    if (const toml::value<bool>* v = n->as_boolean()) return v->get();
     fail(key, "must be true or false");
   }
   std::string string_or(const std::string& key, const std::string& fallback) const {
@@ -142,8 +143,14 @@ HilSpec read_hil(const toml::table& table, std::size_t num_wheels, const std::st
   h.ground_speed_noise_m_s = positive(t, "ground_speed_noise_m_s", 0.0, true);
   h.load_noise_N = positive(t, "load_noise_N", 0.0, true);
   h.sinkage_noise_m = positive(t, "sinkage_noise_m", 0.0, true);
-  h.seed = static_cast<std::uint64_t>(positive(t, "seed", 1.0, true));
+  const double seed = positive(t, "seed", 1.0, true);
+  if (seed != std::floor(seed) || seed > 9.0e15) t.fail("seed", "= " + std::to_string(seed) + " must be a whole number");
+  h.seed = static_cast<std::uint64_t>(seed);
   h.interface = t.string_or("interface", h.interface);
+  // candump -L writes "name" between spaces, at most IFNAMSIZ - 1 characters.
+  if (h.interface.empty() || h.interface.size() > 15 || h.interface.find_first_of(" \t") != std::string::npos) {
+    t.fail("interface", "= '" + h.interface + "' must be 1 to 15 characters without spaces");
+  }
   t.reject_unknown();
   return h;
 }
