@@ -16,7 +16,7 @@ endif()
 
 # Scenario 3: the rover as the plant of the onboard node (needs LCM and the node).
 if(TARGET wtim::vehicle_hil)
-  wtim_add_gtest(NAME vehicle_hil_replay_test SOURCES hil_replay_test.cpp LIBS wtim::vehicle LABELS slow)
+  wtim_add_gtest(NAME vehicle_hil_replay_test SOURCES hil_replay_test.cpp LIBS wtim::vehicle wtim::node LABELS slow)
   add_dependencies(vehicle_hil_replay_test wtim-vehicle wtim-node)
   wtim_add_gtest(NAME vehicle_hil_test SOURCES hil_test.cpp LIBS wtim::vehicle_hil)
   if(NOT WTIM_SANITIZE)

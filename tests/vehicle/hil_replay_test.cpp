@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "wtim/config/model_config.h"
+#include "wtim/node/node_config.h"
 #include "wtim/vehicle/vehicle_spec.h"
 
 namespace wtim::vehicle {
@@ -69,11 +70,41 @@ TEST(RoverAsHilPlant, NodeReplayLandsOnTheTruthSoilWithoutADrawbarSensor) {
                 " > " + dir + "/node.txt 2>&1"),
             0)
       << "replay reports malformed log lines (exit 3) or fails";
+  // Every frame reached the node, every speed/torque pair became a sample,
+  // and nearly every block mean of them was used: the two logs' clocks and
+  // the ground speed line up (a misaligned sample is not used).
+  const wtim::node::NodeConfig node_config =
+      wtim::node::load_node_config(WTIM_SOURCE_DIR "/data/vehicle/rover4-hil-node.toml");
+  const VehicleSpec spec = load_vehicle_spec(WTIM_SOURCE_DIR "/data/vehicle/rover4-hil.toml");
+  long frames = 0, samples = 0, used = 0;
+  {
+    std::ifstream in(dir + "/node.txt");
+    for (std::string line; std::getline(in, line);) {
+      const std::size_t at = line.find("CAN frames, ");
+      if (line.rfind("summary:", 0) == 0 && at != std::string::npos) {
+        const std::size_t start = line.rfind(';', at) + 2;
+        std::sscanf(line.c_str() + start, "%ld CAN frames, %ld wheel samples, %ld used", &frames, &samples, &used);
+      }
+    }
+  }
+  long logged = 0;
+  {
+    std::ifstream in(dir + "/bus.log");
+    for (std::string line; std::getline(in, line);) ++logged;
+  }
+  const double wheels = static_cast<double>(spec.wheels.size());
+  const double expected_samples = wheels * spec.hil.iq_hz * kDurationS;
+  const double expected_blocks = wheels * node_config.sample_rate_hz * kDurationS;
+  constexpr double kUsedShare = 0.98;  // the start-up second has unusable samples
+  EXPECT_EQ(frames, logged);
+  EXPECT_NEAR(static_cast<double>(samples), expected_samples, wheels);
+  EXPECT_GT(static_cast<double>(used), kUsedShare * expected_blocks);
+  std::printf("node: %ld frames, %ld samples, %ld block means used of %.0f\n", frames, samples, used, expected_blocks);
+
   const std::vector<Estimate> estimates = read_estimates(csv);
   ASSERT_FALSE(estimates.empty()) << "no soil estimate in " << csv;
 
   // The truth is the scenario's soil file, read as the simulation reads it.
-  const VehicleSpec spec = load_vehicle_spec(WTIM_SOURCE_DIR "/data/vehicle/rover4-hil.toml");
   const Params<double> truth = load_model_config(spec.soil_file).params;
   const double c_truth = truth[Param::kCohesion];
   const double phi_truth_deg = truth[Param::kFrictionAngle] * 180.0 / kPi;
