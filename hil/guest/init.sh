@@ -63,7 +63,7 @@ mount -o bind /dev /newroot/dev || fail "bind /dev"
 mkdir -p /newroot/dev/pts /newroot/dev/shm
 mount -t devpts devpts /newroot/dev/pts
 mount -t tmpfs tmpfs /newroot/dev/shm
-mount -t tmpfs tmpfs /newroot/tmp || fail "mount /tmp"
+# /tmp stays the overlay's: the command sees the host's files there too.
 mount -t tmpfs tmpfs /newroot/run
 mkdir -p "/newroot$WTIM_HIL_RESULTS_HOST"
 mount -o bind /results "/newroot$WTIM_HIL_RESULTS_HOST" || fail "bind the results share at $WTIM_HIL_RESULTS_HOST"

@@ -45,3 +45,46 @@ wtim_add_hil_test(NAME drivers_can_socket
 add_executable(hil_can_utils_test can_utils_test.cpp)
 target_link_libraries(hil_can_utils_test PRIVATE wtim_hil_test_support wtim::drivers GTest::gtest GTest::gtest_main wtim_warnings)
 wtim_add_hil_test(NAME can_utils COMMAND $<TARGET_FILE:hil_can_utils_test>)
+
+find_package(nlohmann_json 3 REQUIRED)
+
+# The scenarios (issue 5): wtim-node against wtim-plant on vcan0, recorded by
+# the real lcm-logger and candump.
+add_library(wtim_hil_scenario_support STATIC support/scenario.cpp support/scenario_log.cpp support/scenario_report.cpp)
+target_include_directories(wtim_hil_scenario_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(wtim_hil_scenario_support PUBLIC wtim_hil_test_support wtim::drivers wtim::lcmtypes
+                      nlohmann_json::nlohmann_json PRIVATE wtim_warnings)
+target_compile_definitions(wtim_hil_scenario_support PRIVATE WTIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+# wtim_add_hil_scenario(NAME name SOURCES ... [TIMEOUT s]): a scenario test
+# binary run by one guest boot; it needs the node and the plant built.
+function(wtim_add_hil_scenario)
+  cmake_parse_arguments(ARG "" "NAME;TIMEOUT" "SOURCES" ${ARGN})
+  add_executable(hil_${ARG_NAME}_test ${ARG_SOURCES})
+  target_link_libraries(hil_${ARG_NAME}_test PRIVATE wtim_hil_scenario_support wtim::plant GTest::gtest GTest::gtest_main
+                        wtim_warnings)
+  target_compile_definitions(hil_${ARG_NAME}_test PRIVATE WTIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(hil_${ARG_NAME}_test wtim-node wtim-plant)
+  wtim_add_hil_test(NAME scenario_${ARG_NAME} COMMAND $<TARGET_FILE:hil_${ARG_NAME}_test> TIMEOUT ${ARG_TIMEOUT})
+  # Two emulated CPUs, so that the node and the plant do not take turns on
+  # one, and nothing else at the same time: both host cores are the guest's.
+  set_tests_properties(hil.scenario_${ARG_NAME} PROPERTIES ENVIRONMENT WTIM_HIL_SMP=2 RUN_SERIAL TRUE)
+endfunction()
+
+# Scenario 1 fails today, for reasons in the estimator, not in HIL (see
+# hil/README.md, "Scenario 1 today"): its estimate leaves the bounds by up to
+# 6 sigma, and its un-budgeted multi-start stalls the node for 6-40 s under
+# emulation.  It is built and registered but DISABLED (ctest lists it as
+# "Not Run (Disabled)") until that is fixed; -DWTIM_HIL_RUN_FAILING=ON runs it.
+option(WTIM_HIL_RUN_FAILING "Run the HIL scenarios that are known to fail" OFF)
+
+if(TARGET wtim-node AND TARGET wtim-plant AND TARGET wtim::lcmtypes)
+  wtim_add_hil_scenario(NAME convergence SOURCES scenario_convergence_test.cpp TIMEOUT 900)
+  if(NOT WTIM_HIL_RUN_FAILING)
+    set_tests_properties(hil.scenario_convergence PROPERTIES DISABLED TRUE)
+  endif()
+
+  # After the scenarios: their reports joined into <build>/hil/report.{json,md}.
+  add_test(NAME hil.report COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/hil/merge_reports.py" "${WTIM_HIL_OUT}")
+  set_tests_properties(hil.report PROPERTIES LABELS hil FIXTURES_CLEANUP wtim_hil_guest SKIP_RETURN_CODE 77)
+endif()

@@ -1,0 +1,89 @@
+#include "scenario_log.hpp"
+
+#include <lcm/lcm-cpp.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <fstream>
+
+#include "wtim/drivers/candump_log.hpp"
+
+namespace wtim::hil {
+namespace {
+
+// The node's channel names (node/channels.h), kept here as strings so that the
+// test reads what is on the wire, not what the node's headers say.
+constexpr const char* kSoilEstimateChannel = "WTIM_SOIL_ESTIMATE";
+constexpr const char* kHealthChannel = "WTIM_HEALTH";
+
+template <typename T>
+bool decode_into(const lcm::LogEvent& e, std::vector<T>* out) {
+  T m{};
+  if (m.decode(e.data, 0, e.datalen) < 0) return false;
+  out->push_back(m);
+  return true;
+}
+
+void read_bus(const std::filesystem::path& path, ScenarioLog* log, std::string* error) {
+  std::ifstream in(path);
+  if (!in) {
+    *error += "cannot read " + path.string() + "; ";
+    return;
+  }
+  drivers::CandumpReader reader(in);
+  drivers::CandumpRecord r;
+  for (;;) {
+    const auto outcome = reader.next(r);
+    if (outcome == drivers::CandumpReader::Outcome::kEnd) break;
+    if (outcome == drivers::CandumpReader::Outcome::kMalformed) continue;
+    if (log->bus_frames == 0) log->bus_start_ns = r.frame.timestamp_ns;
+    log->bus_end_ns = r.frame.timestamp_ns;
+    ++log->bus_frames;
+  }
+  log->bus_malformed_lines = reader.malformed();
+}
+
+}  // namespace
+
+ScenarioLog read_scenario_log(const ScenarioRun& run, std::string* error) {
+  ScenarioLog log;
+  error->clear();
+  lcm::LogFile file(run.lcm_log.string(), "r");
+  if (!file.good()) {
+    *error += "cannot read " + run.lcm_log.string() + "; ";
+  } else {
+    while (const lcm::LogEvent* e = file.readNextEvent()) {
+      ++log.lcm_events;
+      bool ok = true;
+      if (e->channel == kSoilEstimateChannel) ok = decode_into(*e, &log.estimates);
+      if (e->channel == kHealthChannel) ok = decode_into(*e, &log.healths);
+      if (!ok) *error += "undecodable " + e->channel + " message; ";
+    }
+  }
+  read_bus(run.candump_log, &log, error);
+  return log;
+}
+
+std::optional<std::int64_t> plant_frames_written(const std::filesystem::path& plant_out) {
+  std::ifstream in(plant_out);
+  const nlohmann::json summary = nlohmann::json::parse(in, nullptr, false);
+  if (summary.is_discarded()) return std::nullopt;
+  const nlohmann::json::json_pointer at("/bus/transport/frames_written");
+  if (!summary.contains(at) || !summary.at(at).is_number_integer()) return std::nullopt;
+  return summary.at(at).get<std::int64_t>();
+}
+
+std::optional<NodeLatency> node_latency(const std::filesystem::path& node_out) {
+  std::ifstream in(node_out);
+  std::string line;
+  const std::string key = "latency newest sample -> estimate published: p50 ";
+  while (std::getline(in, line)) {
+    const std::size_t at = line.find(key);
+    if (at == std::string::npos) continue;
+    NodeLatency l;
+    if (std::sscanf(line.c_str() + at + key.size(), "%lf ms, p99 %lf ms", &l.p50_ms, &l.p99_ms) == 2) return l;
+  }
+  return std::nullopt;
+}
+
+}  // namespace wtim::hil
