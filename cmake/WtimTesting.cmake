@@ -16,9 +16,11 @@ function(wtim_add_gtest)
     WTIM_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
   # PROPERTIES LABELS "a;b" would keep only "a": the list is applied from a
   # generated include, after discovery, instead.
-  gtest_discover_tests(${ARG_NAME} TEST_LIST _wtim_tests DISCOVERY_TIMEOUT 60)
+  # One list variable per executable: with a shared name, a target whose
+  # discovery had not run would label the tests of the one before it.
+  gtest_discover_tests(${ARG_NAME} TEST_LIST ${ARG_NAME}_TESTS DISCOVERY_TIMEOUT 60)
   set(labels_file "${CMAKE_CURRENT_BINARY_DIR}/${ARG_NAME}_labels.cmake")
   file(GENERATE OUTPUT "${labels_file}"
-       CONTENT "set_tests_properties(\${_wtim_tests} PROPERTIES LABELS \"${ARG_LABELS}\")\n")
+       CONTENT "if(${ARG_NAME}_TESTS)\n  set_tests_properties(\${${ARG_NAME}_TESTS} PROPERTIES LABELS \"${ARG_LABELS}\")\nendif()\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${labels_file}")
 endfunction()

@@ -24,7 +24,7 @@ int run_compare(const CompareFlags& f) {
   estimator::NoiseConfig noise;
   const ModelConfig model = load_model_config_with_estimator_tables(f.config, &noise);  // [priors] etc. checked
 
-  const MeasurementTable table = read_measurement_csv(f.data);
+  const MeasurementTable table = read_measurement_csv(f.data, SlipDerivation{model.params.radius_m()});
   for (const RejectedRow& row : table.rejected) std::cerr << "wtim compare: rejected " << row.reason << "\n";
   std::vector<estimator::FitSample> samples;
   for (const Measurement& m : table.rows) samples.push_back(estimator::to_fit_sample(m));

@@ -80,7 +80,7 @@ int run_diagnose(const DiagnoseFlags& f) {
     };
   }
 
-  const MeasurementTable table = read_measurement_csv(f.data);
+  const MeasurementTable table = read_measurement_csv(f.data, SlipDerivation{model.params.radius_m()});
   for (const RejectedRow& row : table.rejected) std::cerr << "wtim diagnose: rejected " << row.reason << "\n";
   std::vector<estimator::FitSample> samples;
   for (const Measurement& m : table.rows) samples.push_back(estimator::to_fit_sample(m));

@@ -55,7 +55,7 @@ int run_fit(const FitFlags& f) {
   read_online_settings(reader);  // [online] belongs to the same file; check it too
   reader.reject_unknown();
 
-  const MeasurementTable table = read_measurement_csv(f.data);
+  const MeasurementTable table = read_measurement_csv(f.data, SlipDerivation{input.model.params.radius_m()});
   report.rows_read = static_cast<int>(table.rows.size());
   report.rejected = table.rejected;
   report.notes.insert(report.notes.end(), table.notes.begin(), table.notes.end());
