@@ -6,7 +6,7 @@ target_link_libraries(wtim_node_test_support PUBLIC wtim::node PRIVATE wtim_warn
 target_compile_definitions(wtim_node_test_support PUBLIC WTIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 wtim_add_gtest(NAME node_test
-  SOURCES node_config_test.cpp robot_inputs_test.cpp pipeline_test.cpp calibration_test.cpp
+  SOURCES node_config_test.cpp robot_inputs_test.cpp pipeline_test.cpp calibration_test.cpp can_reader_test.cpp
   LIBS wtim_node_test_support
   LABELS unit)
 wtim_add_gtest(NAME node_convergence_test
