@@ -152,12 +152,13 @@ void OnlineEstimator::restart_after_change() {
   robust_sigma_.fill(0.0);
   for (int i = 0; i < model_.free.size(); ++i)
     theta_[static_cast<std::size_t>(i)] = prior_.mean_si[static_cast<std::size_t>(i)];
-  const std::uint64_t solves = estimate_.solves;
+  const OnlineEstimate before = estimate_;
   estimate_ = OnlineEstimate{};
   estimate_.size = model_.free.size();
   estimate_.value_si = theta_;
   estimate_.std_si = prior_.std_si;
-  estimate_.solves = solves;
+  estimate_.solves = before.solves;
+  estimate_.tracking_fallbacks = before.tracking_fallbacks;
 }
 
 int OnlineEstimator::gather() {
@@ -199,18 +200,39 @@ bool OnlineEstimator::update() {
   }
   ++solves_since_multi_start_;
   initialise_sinkages(model_, theta_.data(), samples_.data(), n, sinkage_.data());
-  const bool tracking = estimate_.valid && !tracking_stalled_;
-  const SolveOutcome o = solve_window(model_, prior_, tracking ? settings_.budget : settings_.acquisition_budget,
-                                      samples_.data(), n, theta_.data(), sinkage_.data(), memo_of_.data());
+  const SolveOutcome o = solve(n);
   scatter(n);
   // A rejected step did not move theta: that is not "settled".
-  tracking_stalled_ = tracking && o.successful_steps == 0 && !o.converged;
-  refresh_estimate(n, o, o.usable && !tracking_stalled_);
-  estimate_.jacobian_evaluations = o.jacobian_evaluations;
-  estimate_.solver_time_s = o.solver_time_s;
+  refresh_estimate(n, o, o.usable && !step_rejected(o));
   since_solve_ = 0;
   last_solve_time_s_ = last_time_s_;
   return true;
+}
+
+bool OnlineEstimator::step_rejected(const SolveOutcome& o) {
+  return o.iterations > 0 && o.successful_steps == 0 && !o.converged;
+}
+
+SolveOutcome OnlineEstimator::solve(int n) {
+  const bool tracking = estimate_.valid;
+  SolveOutcome o = solve_window(model_, prior_, tracking ? settings_.budget : settings_.acquisition_budget,
+                                samples_.data(), n, theta_.data(), sinkage_.data(), memo_of_.data());
+  if (!tracking || !step_rejected(o)) return o;
+  // The window's optimum is too far for one Gauss-Newton step of theta and
+  // the linearised sinkages (the stiff F_z = W residual bends away from it):
+  // after a poor first window, every such step was rejected and the estimate
+  // stood still for seconds.  Acquire from the same start in this update;
+  // it is where Ceres left theta, so the memo answers its start point.
+  ++estimate_.tracking_fallbacks;
+  const SolveOutcome tracked = o;
+  o = solve_window(model_, prior_, settings_.acquisition_budget, samples_.data(), n, theta_.data(), sinkage_.data(),
+                   memo_of_.data());
+  o.iterations += tracked.iterations;
+  o.jacobian_evaluations += tracked.jacobian_evaluations;
+  o.residual_evaluations += tracked.residual_evaluations;
+  o.solver_time_s += tracked.solver_time_s;
+  o.initial_cost = tracked.initial_cost;
+  return o;
 }
 
 bool OnlineEstimator::near_optimum(const MarginalQuadratic& q, const Posterior& post) const {
@@ -224,7 +246,8 @@ bool OnlineEstimator::near_optimum(const MarginalQuadratic& q, const Posterior& 
   }
   const Eigen::VectorXd delta = -post.covariance_si * g_total;
   bool small_step = true;
-  for (int i = 0; i < k; ++i) small_step = small_step && std::abs(delta[i]) <= settings_.converged_step_sigmas * post.std_si[i];
+  for (int i = 0; i < k; ++i)
+    small_step = small_step && std::abs(delta[i]) <= settings_.converged_step_sigmas * post.std_si[i];
   return small_step || -0.5 * g_total.dot(delta) <= settings_.converged_cost_change;
 }
 
@@ -234,8 +257,7 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
   const Posterior post = analyse_posterior(q.information, prior_, settings_.identifiable_ratio);
   const bool converged = o.converged || (usable && near_optimum(q, post));
   const int iterations = o.iterations;
-  const ResidualTable res =
-      residual_table(model_, theta_.data(), samples_.data(), n, sinkage_.data(), memo_of_.data());
+  const ResidualTable res = residual_table(model_, theta_.data(), samples_.data(), n, sinkage_.data(), memo_of_.data());
   const int k = model_.free.size();
   estimate_.value_si = theta_;
   estimate_.covariance_si.setZero();
@@ -248,6 +270,8 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
   estimate_.residual_consistent = chi2_consistent(res.chi2, res.measurements - k);
   estimate_.window_samples = n;
   estimate_.iterations = iterations;
+  estimate_.jacobian_evaluations = o.jacobian_evaluations;
+  estimate_.solver_time_s = o.solver_time_s;
   ++estimate_.solves;
   estimate_.slip_min = estimate_.load_min_N = 1e300;
   estimate_.slip_max = estimate_.load_max_N = -1e300;

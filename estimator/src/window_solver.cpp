@@ -47,6 +47,14 @@ ceres::Solver::Options solver_options(const SolverBudget& budget) {
   return o;
 }
 
+// Not summary.num_successful_steps: Ceres counts the start point (entry 0 of
+// the iterations) as successful, so a solve whose one step was rejected says 1.
+int accepted_steps(const ceres::Solver::Summary& summary) {
+  if (summary.iterations.empty()) return 0;  // stopped before the start point was evaluated
+  return static_cast<int>(std::count_if(summary.iterations.begin() + 1, summary.iterations.end(),
+                                        [](const ceres::IterationSummary& it) { return it.step_is_successful; }));
+}
+
 void bound_theta(const FitModel& m, ceres::Problem* problem, double* theta) {
   for (int i = 0; i < m.free.size(); ++i) {
     const Bounds b = physical_bounds(m.free.id(i));
@@ -99,7 +107,7 @@ SolveOutcome solve_window(const FitModel& m, const Prior& prior, const SolverBud
 
   SolveOutcome out;
   out.iterations = static_cast<int>(summary.iterations.size()) - 1;  // entry 0 is the start point
-  out.successful_steps = summary.num_successful_steps;
+  out.successful_steps = accepted_steps(summary);
   out.converged = summary.termination_type == ceres::CONVERGENCE;
   out.usable = summary.IsSolutionUsable();
   out.termination = ceres::TerminationTypeToString(summary.termination_type);

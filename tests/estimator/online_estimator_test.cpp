@@ -1,6 +1,7 @@
 // The online estimator: convergence within the bounds under an
-// iteration budget, gating with counted reasons, change detection that
-// re-converges on the new soil, reset, and determinism.
+// iteration budget, leaving a poor first solve at once, gating with counted
+// reasons, change detection that re-converges on the new soil, reset, and
+// determinism.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -135,7 +136,8 @@ TEST(OnlineEstimator, SolvesBySampleTimeWithSolvePeriod) {
   OnlineEstimator both = make_estimator(test::fjs1_start(), settings);
   const std::vector<double> both_times = solve_times(&both, stream);
   EXPECT_GT(both_times.size(), times.size());
-  for (std::size_t i = 1; i < both_times.size(); ++i) EXPECT_LE(both_times[i] - both_times[i - 1], kPeriod_s + 0.35 + 1e-12);
+  for (std::size_t i = 1; i < both_times.size(); ++i)
+    EXPECT_LE(both_times[i] - both_times[i - 1], kPeriod_s + 0.35 + 1e-12);
 }
 
 TEST(OnlineEstimator, RejectsABadSolvePeriodNamingIt) {
@@ -200,6 +202,42 @@ TEST(OnlineEstimator, DetectsASoilChangeAndReconvergesOnTheNewSoil) {
   // On the new soil, not between the two.
   EXPECT_TRUE(within_bounds(e, 200.0, 29.0, 0.012))
       << e.value_si[0] << " " << e.value_si[1] / kDegToRad << " " << e.value_si[2];
+}
+
+// The first window (low slips only) leaves c and phi poorly identified, so
+// the first solve lands far from where the full drive's windows put them:
+// too far for one Gauss-Newton step of theta and the linearised sinkages.
+// Such a rejected tracking step must not leave the estimate where it was.
+TEST(OnlineEstimator, LeavesAPoorFirstSolveWithinAFewUpdates) {
+  // Without the fallback, 4 updates stood still and the 5th multi-start rescued it.
+  constexpr int kUpdatesToReachTheBounds = 3;
+  const ModelConfig truth = paper_config("table4_fjs1_wheel_a.toml");
+  const OnlineSettings settings = test::iteration_bounded_settings();
+  OnlineEstimator est = make_estimator(test::fjs1_start(), settings);
+  test::SyntheticSpec poor = drive_spec();
+  poor.slips = test::slip_range(0.02, 0.06, 0.02);
+  std::vector<FitSample> first = test::shuffled_stream(truth, poor, 3, 0.0, 0.1);
+  first.resize(static_cast<std::size_t>(settings.min_samples));
+  drive(&est, first);
+  ASSERT_EQ(est.estimate().solves, 1u);
+  ASSERT_FALSE(within_bounds(est.estimate(), 800.0, 37.2, 0.020)) << "the first window is meant to be poor";
+  const std::vector<FitSample> full = test::shuffled_stream(truth, drive_spec(), 2, first.back().time_s + 0.1, 0.1);
+  int updates = 0;
+  std::array<double, kMaxFreeParams> previous = est.estimate().value_si;
+  for (const FitSample& s : full) {
+    est.push(s);
+    if (!est.solve_due() || !est.update()) continue;
+    ++updates;
+    const OnlineEstimate& e = est.estimate();
+    EXPECT_NE(e.value_si, previous) << "update " << updates << " left the estimate where it was";
+    previous = e.value_si;
+    if (within_bounds(e, 800.0, 37.2, 0.020)) break;
+  }
+  const OnlineEstimate& e = est.estimate();
+  EXPECT_LE(updates, kUpdatesToReachTheBounds);
+  EXPECT_GE(e.tracking_fallbacks, 1u) << "the stream is meant to make a tracking step fail";
+  EXPECT_TRUE(within_bounds(e, 800.0, 37.2, 0.020))
+      << e.value_si[0] << " " << e.value_si[1] / kDegToRad << " " << e.value_si[2] << " after " << updates;
 }
 
 TEST(OnlineEstimator, ResetReturnsToThePriorAndEmptiesTheWindow) {

@@ -35,19 +35,19 @@ namespace wtim::estimator {
 
 struct OnlineSettings {
   int window_capacity = 200;
-  int min_samples = 20;                 ///< no solve below this many samples in the window
-  int solve_every_samples = 10;         ///< re-solve rate, in accepted samples
-  double solve_period_s = 0.0;          ///< or by sample time, when > 0
+  int min_samples = 20;          ///< no solve below this many samples in the window
+  int solve_every_samples = 10;  ///< re-solve rate, in accepted samples
+  double solve_period_s = 0.0;   ///< or by sample time, when > 0
   /// Per update while tracking: one Gauss-Newton-sized step (a large first
   /// trust region, see SolverBudget).  The start is last update's solution,
   /// 10 new samples away from this window's optimum, and the step lands on
   /// it to a small fraction of sigma (a test checks this).  Each iteration
-  /// costs a pass of Jets over the window.  A step that Ceres rejects sends
-  /// the next update to `acquisition_budget`.
+  /// costs a pass of Jets over the window.  When Ceres rejects the step, the
+  /// same update continues with `acquisition_budget`.
   SolverBudget budget{1, 0.005, 1e-6, 1e8};
-  /// For the first solve after init, reset or a change, and after a rejected
-  /// tracking step: a poor start needs more iterations and Ceres' cautious
-  /// trust region.  Every other update uses `budget`.
+  /// For the first solve after init, reset or a change, and in an update
+  /// whose tracking step was rejected: a poor start needs more iterations and
+  /// Ceres' cautious trust region.  Every other update uses `budget`.
   SolverBudget acquisition_budget{20, 0.05, 1e-8};
   ResidualSettings residual;
   GateSettings gate;
@@ -81,10 +81,11 @@ struct OnlineEstimate {
   bool residual_consistent = false;    ///< chi-square of the window matches the noise
   double chi2_per_dof = 0.0;
   int window_samples = 0;        ///< samples in the last solve
-  int iterations = 0;            ///< of the last solve
-  int jacobian_evaluations = 0;  ///< of the last solve
-  double solver_time_s = 0.0;    ///< of the last solve (Ceres' own clock)
+  int iterations = 0;            ///< of the last update (tracking + acquisition after a rejected step)
+  int jacobian_evaluations = 0;  ///< of the last update
+  double solver_time_s = 0.0;    ///< of the last update (Ceres' own clock)
   std::uint64_t solves = 0;
+  std::uint64_t tracking_fallbacks = 0;   ///< updates whose tracking step was rejected and that acquired again
   double slip_min = 0.0, slip_max = 0.0;  ///< range the window covered
   double load_min_N = 0.0, load_max_N = 0.0;
 
@@ -124,6 +125,10 @@ class OnlineEstimator {
   void restart_after_change();
   int gather();
   void scatter(int n);
+  /// The budgeted solve of the gathered window: tracking once valid, and the
+  /// acquisition budget at once when the tracking step is rejected.
+  SolveOutcome solve(int n);
+  static bool step_rejected(const SolveOutcome& o);
   void refresh_estimate(int n, const SolveOutcome& o, bool usable);
   /// Whether one more Gauss-Newton step would move theta by at most
   /// converged_step_sigmas, or lower the cost by at most converged_cost_change.
@@ -147,7 +152,6 @@ class OnlineEstimator {
   double last_solve_time_s_ = -1e300;
   std::uint64_t changes_ = 0;
   int solves_since_multi_start_ = 0;
-  bool tracking_stalled_ = false;  ///< the last tracking step was rejected: acquire again
   std::array<double, kNumChannels> robust_sigma_{};  ///< for channels with no stated sigma
   std::array<double, kNumChannels> sum_sq_{};        ///< running, for the first provisional sigma
   std::array<double, kNumChannels> count_{};

@@ -16,11 +16,11 @@ namespace wtim::estimator {
 
 struct SolveOutcome {
   int iterations = 0;
-  int successful_steps = 0;  ///< iterations whose step was accepted
-  bool converged = false;   ///< Ceres reported CONVERGENCE
-  bool usable = false;      ///< a usable solution (converged, or budget hit after progress)
-  std::string termination;  ///< Ceres' termination type, e.g. "CONVERGENCE"
-  std::string message;      ///< Ceres' message
+  int successful_steps = 0;  ///< iterations whose step was accepted (the start point not counted)
+  bool converged = false;    ///< Ceres reported CONVERGENCE
+  bool usable = false;       ///< a usable solution (converged, or budget hit after progress)
+  std::string termination;   ///< Ceres' termination type, e.g. "CONVERGENCE"
+  std::string message;       ///< Ceres' message
   double initial_cost = 0.0;
   double final_cost = 0.0;
   double solver_time_s = 0.0;
