@@ -118,8 +118,8 @@ TEST(HilScenario, ConvergenceSingleWheelFjs1) {
   report.figures["estimator_step_time_s"] = h.estimator_step_time_s;
   report.figures["node_cpu_load"] = h.cpu_load;
   if (const auto latency = node_latency(run.node_out)) {
-    report.figures["latency_sample_to_estimate_p50_ms"] = latency->p50_ms;
-    report.figures["latency_sample_to_estimate_p99_ms"] = latency->p99_ms;
+    report.figures["latency_can_frame_to_estimate_p50_ms"] = latency->p50_ms;
+    report.figures["latency_can_frame_to_estimate_p99_ms"] = latency->p99_ms;
   }
   report.write(run.dir);
 

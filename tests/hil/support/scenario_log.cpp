@@ -76,12 +76,13 @@ std::optional<std::int64_t> plant_frames_written(const std::filesystem::path& pl
 std::optional<NodeLatency> node_latency(const std::filesystem::path& node_out) {
   std::ifstream in(node_out);
   std::string line;
-  const std::string key = "latency newest sample -> estimate published: p50 ";
   while (std::getline(in, line)) {
-    const std::size_t at = line.find(key);
-    if (at == std::string::npos) continue;
+    if (line.rfind("latency", 0) != 0) continue;
+    const std::size_t at = line.find("p50 ");
     NodeLatency l;
-    if (std::sscanf(line.c_str() + at + key.size(), "%lf ms, p99 %lf ms", &l.p50_ms, &l.p99_ms) == 2) return l;
+    if (at != std::string::npos && std::sscanf(line.c_str() + at, "p50 %lf ms, p99 %lf ms", &l.p50_ms, &l.p99_ms) == 2) {
+      return l;
+    }
   }
   return std::nullopt;
 }

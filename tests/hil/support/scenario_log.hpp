@@ -39,8 +39,8 @@ ScenarioLog read_scenario_log(const ScenarioRun& run, std::string* error);
 /// (bus.transport.frames_written); nullopt if the summary is missing.
 std::optional<std::int64_t> plant_frames_written(const std::filesystem::path& plant_out);
 
-/// "latency newest sample -> estimate published: p50 X ms, p99 Y ms" of the
-/// node's summary, in ms.
+/// The node's summary line "latency ...: p50 X ms, p99 Y ms" (CAN frame to
+/// the estimate that contains it), in ms.
 struct NodeLatency {
   double p50_ms = 0.0;
   double p99_ms = 0.0;
