@@ -19,9 +19,13 @@ bool kernel_has_can() {
   return true;
 }
 
+/// vcan0 is mandatory when CI requires it (WTIM_REQUIRE_VCAN=1) and this run
+/// is the HIL runner's (hil/run_on_vcan.sh sets WTIM_HIL_ARTEFACT_DIR, natively
+/// and in the QEMU guest).  The same tests in the host's unit run, on a kernel
+/// without CAN, skip: ctest -L hil (hil.drivers_can_socket) runs them on vcan0.
 bool vcan_required() {
   const char* v = std::getenv("WTIM_REQUIRE_VCAN");
-  return v != nullptr && std::string(v) == "1";
+  return v != nullptr && std::string(v) == "1" && std::getenv("WTIM_HIL_ARTEFACT_DIR") != nullptr;
 }
 
 TEST(CanSocket, BadInterfaceNameIsAnErrorValue) {
@@ -67,7 +71,7 @@ TEST(CanSocket, MissingInterfaceIsNamed) {
 TEST(CanSocket, VcanLoopbackWithFilterAndTimestamp) {
   if (!kernel_has_can() || ::if_nametoindex("vcan0") == 0) {
     if (vcan_required()) FAIL() << "WTIM_REQUIRE_VCAN=1 but vcan0 is missing";
-    GTEST_SKIP() << "no vcan0 (set WTIM_REQUIRE_VCAN=1 to make this a failure)";
+    GTEST_SKIP() << "no vcan0: ctest -L hil runs this on vcan0 (WTIM_REQUIRE_VCAN=1 there makes it a failure)";
   }
   CanSocketOptions rx_options;
   rx_options.interface_name = "vcan0";
