@@ -107,6 +107,9 @@ OnlineSettings read_online_settings(const ConfigReader& r) {
   s.change.drift = positive(r, "online.cusum_drift", s.change.drift);
   s.change.threshold = positive(r, "online.cusum_threshold", s.change.threshold);
   s.residual.huber_threshold = r.number_or("online.huber_threshold", s.residual.huber_threshold);
+  // Off where an update must stay short (e.g. under emulation): the
+  // multi-start's short solves have no time budget of their own.
+  s.multi_start = r.boolean_or("online.multi_start", s.multi_start);
   return s;
 }
 
