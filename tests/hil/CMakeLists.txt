@@ -71,18 +71,8 @@ function(wtim_add_hil_scenario)
   set_tests_properties(hil.scenario_${ARG_NAME} PROPERTIES ENVIRONMENT WTIM_HIL_SMP=2 RUN_SERIAL TRUE)
 endfunction()
 
-# Scenario 1 fails today, for reasons in the estimator, not in HIL (see
-# hil/README.md, "Scenario 1 today"): its estimate leaves the bounds by up to
-# 6 sigma, and its un-budgeted multi-start stalls the node for 6-40 s under
-# emulation.  It is built and registered but DISABLED (ctest lists it as
-# "Not Run (Disabled)") until that is fixed; -DWTIM_HIL_RUN_FAILING=ON runs it.
-option(WTIM_HIL_RUN_FAILING "Run the HIL scenarios that are known to fail" OFF)
-
 if(TARGET wtim-node AND TARGET wtim-plant AND TARGET wtim::lcmtypes)
   wtim_add_hil_scenario(NAME convergence SOURCES scenario_convergence_test.cpp TIMEOUT 900)
-  if(NOT WTIM_HIL_RUN_FAILING)
-    set_tests_properties(hil.scenario_convergence PROPERTIES DISABLED TRUE)
-  endif()
 
   # After the scenarios: their reports joined into <build>/hil/report.{json,md}.
   add_test(NAME hil.report COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/hil/merge_reports.py" "${WTIM_HIL_OUT}")

@@ -59,7 +59,7 @@ std::int64_t rejected_total(const health_t& h) {
   return std::accumulate(std::begin(h.can_rejected), std::end(h.can_rejected), std::int64_t{0});
 }
 
-TEST(HilScenario, ConvergenceSingleWheelFjs1) {
+TEST(HilScenario, ConvergenceTwoBallastsFjs1) {
   WTIM_HIL_REQUIRE_VCAN0();
   const std::string source = WTIM_SOURCE_DIR;
   ScenarioSpec spec;
@@ -81,7 +81,7 @@ TEST(HilScenario, ConvergenceSingleWheelFjs1) {
 
   ScenarioReport report;
   report.scenario = spec.name;
-  report.description = "wtim-node against wtim-plant on vcan0: one wheel on FJS-1, slip swept 0.05-0.6 in 20 s, " +
+  report.description = "wtim-node against wtim-plant on vcan0: two wheels (50 N and 79.36 N) on FJS-1, slip swept 0.05-0.6 in 20 s, " +
                        fixed(kRunSeconds, 0) + " s.";
   const std::optional<double> entered = entered_for_good(log, truth);
   const std::size_t after = static_cast<std::size_t>(std::count_if(
