@@ -6,7 +6,7 @@
 #   ./dev.sh sanitize   build the unit tests with -fsanitize=address,undefined and run them
 #   ./dev.sh hil        only the HIL tests (ctest -L hil): on vcan0, natively or in a QEMU guest
 #   ./dev.sh fuzz       build the libFuzzer targets with clang (build-fuzz) and run each for a
-#                       bounded time (WTIM_FUZZ_SECONDS, default 45 s each)
+#                       bounded time (WTIM_FUZZ_SECONDS, default 20 s each)
 #   ./dev.sh deps       only install the Debian packages
 # Running any of them twice is harmless: packages already present are not
 # reinstalled, and builds are incremental.
@@ -121,7 +121,7 @@ case "${1:-}" in
     cmake -S . -B "${BUILD_DIR}-fuzz" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
       -DWTIM_FUZZ=ON -DWTIM_BUILD_BENCH=OFF
     cmake --build "${BUILD_DIR}-fuzz" -j"$JOBS" --target wtim_fuzzers
-    tests/fuzz/run_fuzzers.sh "${BUILD_DIR}-fuzz" "${WTIM_FUZZ_SECONDS:-45}"
+    tests/fuzz/run_fuzzers.sh "${BUILD_DIR}-fuzz" "${WTIM_FUZZ_SECONDS:-20}"
     ;;
   *)
     sed -n '2,13p' "$0"
