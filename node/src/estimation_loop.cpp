@@ -145,7 +145,7 @@ void EstimationLoop::update_watchdog(double now_s, const CanStats& can) {
 void EstimationLoop::tick(double now_s, const CanStats& can) {
   update_watchdog(now_s, can);
   counters_.input_rejects = inputs_->rejected() + refused_inputs_;
-  if (estimator_.solve_due()) solve(now_s);
+  if (estimator_.solve_due()) solve();
   if (estimate_pending_ && due(last_estimate_pub_s_, now_s, config_->rates.soil_estimate_hz)) {
     publish_estimate(now_s);
   }
@@ -161,8 +161,7 @@ void EstimationLoop::flush(double now_s, const CanStats& can) {
   publish_health(now_s, can);
 }
 
-void EstimationLoop::solve(double now_s) {
-  (void)now_s;
+void EstimationLoop::solve() {
   const auto t0 = std::chrono::steady_clock::now();
   const std::uint64_t changes_before = estimator_.changes_detected();
   const bool solved = estimator_.update();

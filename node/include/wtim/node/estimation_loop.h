@@ -76,7 +76,7 @@ class EstimationLoop {
 
  private:
   void update_watchdog(double now_s, const CanStats& can);
-  void solve(double now_s);
+  void solve();
   void publish_estimate(double now_s);
   void publish_feed_forward(double now_s);
   void publish_health(double now_s, const CanStats& can);
