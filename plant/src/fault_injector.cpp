@@ -22,6 +22,13 @@ bool fail(FaultError* error, const char* field, double value, const char* reason
 }
 
 bool percent(double v) { return std::isfinite(v) && v >= 0.0 && v <= kPercent; }
+
+/// A window [from, until): from finite and >= 0, until > from (infinite: to the end).
+bool window(FaultError* e, const char* from_field, double from_s, const char* until_field, double until_s) {
+  if (!(std::isfinite(from_s) && from_s >= 0.0)) return fail(e, from_field, from_s, "must be finite and >= 0");
+  if (!(until_s > from_s)) return fail(e, until_field, until_s, "must be greater than the window's start");
+  return true;
+}
 bool non_negative(double v) { return std::isfinite(v) && v >= 0.0; }
 
 /// Later release first out of std::push_heap's max-heap: a min-heap on time, then sequence.
@@ -57,7 +64,9 @@ bool validate(const FaultConfig& c, FaultError* e) {
   }
   if (c.flood_id_min > c.flood_id_max) return fail(e, "flood_id_min", c.flood_id_min, "must be <= flood_id_max");
   if (c.max_pending < 1) return fail(e, "max_pending", static_cast<double>(c.max_pending), "must be >= 1");
-  return true;
+  return window(e, "loss_from_s", c.loss_from_s, "loss_until_s", c.loss_until_s) &&
+         window(e, "corrupt_from_s", c.corrupt_from_s, "corrupt_until_s", c.corrupt_until_s) &&
+         window(e, "flood_from_s", c.flood_from_s, "flood_until_s", c.flood_until_s);
 }
 
 FaultInjector::FaultInjector(const FaultConfig& config, FrameSink& downstream)
@@ -82,9 +91,9 @@ void FaultInjector::send(const drivers::CanFrame& in) {
   ensure_started(time_ns);
   release_until(time_ns, false);  // what is due before this frame goes first
   ++counters_.received;
-  if (lose()) return;
+  if (lose(time_ns)) return;
   drivers::CanFrame frame = in;
-  const bool corrupted = corrupt(frame);
+  const bool corrupted = corrupt(frame, time_ns);
   const std::int64_t release_ns = release_time(time_ns);
   if (release_ns > time_ns) {
     hold(frame, release_ns, corrupted);
@@ -101,7 +110,16 @@ void FaultInjector::poll(double time_s) {
 
 void FaultInjector::flush() { release_until(std::numeric_limits<std::int64_t>::max(), true); }
 
-bool FaultInjector::lose() {
+bool FaultInjector::in_window(std::int64_t time_ns, double from_s, double until_s) const {
+  const double since_start_s = static_cast<double>(time_ns - start_ns_) / kSecondsToNanoseconds;
+  return since_start_s >= from_s && since_start_s < until_s;
+}
+
+bool FaultInjector::lose(std::int64_t time_ns) {
+  if (!in_window(time_ns, config_.loss_from_s, config_.loss_until_s)) {
+    burst_left_ = 0;  // a burst ends with its window
+    return false;
+  }
   if (burst_left_ > 0) {
     --burst_left_;
     ++counters_.dropped_burst;
@@ -120,7 +138,8 @@ bool FaultInjector::lose() {
   return false;
 }
 
-bool FaultInjector::corrupt(drivers::CanFrame& frame) {
+bool FaultInjector::corrupt(drivers::CanFrame& frame, std::int64_t time_ns) {
+  if (!in_window(time_ns, config_.corrupt_from_s, config_.corrupt_until_s)) return false;
   if (!(config_.corrupt_pct > 0.0 && uniform() * kPercent < config_.corrupt_pct)) return false;
   // Alternate the two kinds; a heartbeat has no float, so it gets a wrong DLC.
   const bool has_float =
@@ -169,10 +188,19 @@ void FaultInjector::hold(const drivers::CanFrame& frame, std::int64_t release_ns
 std::int64_t FaultInjector::next_flood_ns() {
   if (flood_period_ns_ <= 0.0) return std::numeric_limits<std::int64_t>::max();
   std::int64_t t_ns = start_ns_ + std::llround(static_cast<double>(flood_ticks_) * flood_period_ns_);
+  const double from_ns = config_.flood_from_s * kSecondsToNanoseconds;
+  if (static_cast<double>(t_ns - start_ns_) < from_ns) {  // the flood has not begun: its first tick
+    flood_ticks_ = static_cast<std::uint64_t>(std::ceil(from_ns / flood_period_ns_));
+    t_ns = start_ns_ + std::llround(static_cast<double>(flood_ticks_) * flood_period_ns_);
+  }
   if (in_stall(t_ns)) {  // a stalled bus carries no one's frames
     flood_ticks_ =
         static_cast<std::uint64_t>(std::ceil(static_cast<double>(stall_end_ns_ - start_ns_) / flood_period_ns_));
     t_ns = start_ns_ + std::llround(static_cast<double>(flood_ticks_) * flood_period_ns_);
+  }
+  // Its start is the tick above: only its end is checked here.
+  if (static_cast<double>(t_ns - start_ns_) >= config_.flood_until_s * kSecondsToNanoseconds) {
+    return std::numeric_limits<std::int64_t>::max();
   }
   return t_ns;
 }

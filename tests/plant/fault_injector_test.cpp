@@ -227,6 +227,54 @@ TEST(FaultInjector, OverflowIsCountedNotSilent) {
   EXPECT_TRUE(injector.counters().balanced());
 }
 
+/// Frames send_numbered() sends in [from, until): one per ms.  The frame on
+/// either edge may fall on one side or the other of it (stamps are rounded to ns).
+double frames_in(double from_s, double until_s) { return (until_s - from_s) * 1e3; }
+constexpr double kEdgeFrames = 1.0;
+
+TEST(FaultInjector, LossAndCorruptionActOnlyInsideTheirWindows) {
+  FaultConfig config;
+  config.loss_pct = 100.0;
+  config.loss_from_s = 1.0;
+  config.loss_until_s = 2.0;
+  config.corrupt_pct = 100.0;
+  config.corrupt_from_s = 3.0;
+  config.corrupt_until_s = 3.5;
+  FaultError fe;
+  ASSERT_TRUE(validate(config, &fe)) << fe.message();
+  test::RecordingSink bus;
+  FaultInjector injector(config, bus);
+  send_numbered(injector, 4000);  // 0..4 s
+  const FaultCounters& k = injector.counters();
+  EXPECT_NEAR(static_cast<double>(k.dropped_loss), frames_in(config.loss_from_s, config.loss_until_s), kEdgeFrames);
+  EXPECT_NEAR(static_cast<double>(k.corrupted), frames_in(config.corrupt_from_s, config.corrupt_until_s), kEdgeFrames);
+  for (const drivers::CanFrame& f : bus.frames) {
+    const double t_s = static_cast<double>(f.timestamp_ns) * 1e-9 - kStartTime_s;
+    EXPECT_FALSE(t_s > config.loss_from_s + kTimestampTol_s && t_s < config.loss_until_s - kTimestampTol_s)
+        << "a frame at " << t_s << " s got through";
+  }
+  EXPECT_TRUE(k.balanced());
+}
+
+TEST(FaultInjector, FloodActsOnlyInsideItsWindow) {
+  FaultConfig config;
+  config.flood_load = 0.5;
+  config.flood_from_s = 1.0;
+  config.flood_until_s = 1.5;
+  test::RecordingSink bus;
+  FaultInjector injector(config, bus);
+  injector.start(kStartTime_s);
+  injector.poll(kStartTime_s + 3.0);
+  const double window_s = config.flood_until_s - config.flood_from_s;
+  EXPECT_NEAR(static_cast<double>(injector.counters().flood),
+              window_s * config.flood_load * config.bitrate_bps / kClassicFrameBits, 1.0);
+  for (const drivers::CanFrame& f : bus.frames) {
+    const double t_s = static_cast<double>(f.timestamp_ns) * 1e-9 - kStartTime_s;
+    EXPECT_GE(t_s, config.flood_from_s - kTimestampTol_s);
+    EXPECT_LT(t_s, config.flood_until_s);
+  }
+}
+
 TEST(FaultInjector, BadConfigNamesTheField) {
   FaultError e;
   FaultConfig c;
@@ -243,6 +291,15 @@ TEST(FaultInjector, BadConfigNamesTheField) {
   c.flood_id_max = 0x700;
   ASSERT_FALSE(validate(c, &e));
   EXPECT_EQ(e.field, "flood_id_min");
+  c = FaultConfig{};
+  c.corrupt_from_s = 5.0;
+  c.corrupt_until_s = 4.0;
+  ASSERT_FALSE(validate(c, &e));
+  EXPECT_EQ(e.field, "corrupt_until_s");
+  c = FaultConfig{};
+  c.loss_from_s = -1.0;
+  ASSERT_FALSE(validate(c, &e));
+  EXPECT_EQ(e.field, "loss_from_s");
 }
 
 }  // namespace

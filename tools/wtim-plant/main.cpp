@@ -41,13 +41,20 @@ void add_fault_flags(CLI::App& app, plant::FaultConfig& f) {
   app.add_option("--flood-load", f.flood_load, "foreign ids at this fraction of --bitrate [0..1]")->group("Faults");
   app.add_option("--bitrate", f.bitrate_bps, "bitrate the flood load refers to [bit/s]")->group("Faults");
   app.add_option("--fault-seed", f.seed, "seed of the fault injector")->group("Faults");
+  // Windows [s since the start]: by default each fault acts all along.
+  app.add_option("--loss-from", f.loss_from_s, "loss and bursts from this time [s]")->group("Fault windows");
+  app.add_option("--loss-until", f.loss_until_s, "... until this time [s]")->group("Fault windows");
+  app.add_option("--corrupt-from", f.corrupt_from_s, "corruption from this time [s]")->group("Fault windows");
+  app.add_option("--corrupt-until", f.corrupt_until_s, "... until this time [s]")->group("Fault windows");
+  app.add_option("--flood-from", f.flood_from_s, "the flood from this time [s]")->group("Fault windows");
+  app.add_option("--flood-until", f.flood_until_s, "... until this time [s]")->group("Fault windows");
 }
 
 /// The flag of a FaultConfig field, for error messages.
 std::string flag_of(const std::string& field) {
-  if (field == "stall_at_s") return "--stall-at";
   if (field == "bitrate_bps") return "--bitrate";
   std::string flag = "--" + field;
+  if (flag.size() > 2 && flag.compare(flag.size() - 2, 2, "_s") == 0) flag.resize(flag.size() - 2);  // --stall-at
   for (char& c : flag) c = c == '_' ? '-' : c;
   return flag;
 }

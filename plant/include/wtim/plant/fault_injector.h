@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -18,8 +19,13 @@
 namespace wtim::plant {
 
 /// Times are [s] since the injector's start (its first frame or poll).
+/// Loss, corruption and the flood act only inside their [from, until)
+/// window, so that one run can have its faults one after another and each
+/// be seen on its own (HIL scenario 3); by default they act all along.
 struct FaultConfig {
   double loss_pct = 0.0;               ///< [%] each frame lost independently
+  double loss_from_s = 0.0;            ///< [s] loss (and bursts) from here ...
+  double loss_until_s = std::numeric_limits<double>::infinity();  ///< [s] ... until here
   double burst_pct = 0.0;              ///< [%] chance per frame that a loss burst starts
   std::uint32_t burst_frames = 10;     ///< frames lost in one burst, this one included
   double delay_ms = 0.0;               ///< [ms] added to every frame
@@ -27,7 +33,11 @@ struct FaultConfig {
   double stall_at_s = -1.0;            ///< [s] bus stall start; < 0 for none
   double stall_ms = 0.0;               ///< [ms] frames sent in the stall are held until its end
   double corrupt_pct = 0.0;            ///< [%] delivered corrupted: wrong DLC, or a NaN float
+  double corrupt_from_s = 0.0;         ///< [s]
+  double corrupt_until_s = std::numeric_limits<double>::infinity();  ///< [s]
   double flood_load = 0.0;             ///< [-] fraction of the bitrate taken by foreign frames
+  double flood_from_s = 0.0;           ///< [s]
+  double flood_until_s = std::numeric_limits<double>::infinity();  ///< [s]
   double bitrate_bps = 1.0e6;          ///< [bit/s] of the bus the flood loads
   std::uint32_t flood_id_min = 0x700;  ///< standard ids the flood cycles through
   std::uint32_t flood_id_max = 0x7FF;
@@ -97,8 +107,10 @@ class FaultInjector : public FrameSink {
   // seconds resolves only ~0.24 us, and a frame passed on untouched must keep
   // its stamp to the nanosecond.
   void ensure_started(std::int64_t time_ns);
-  bool lose();
-  bool corrupt(drivers::CanFrame& frame);
+  bool lose(std::int64_t time_ns);
+  bool corrupt(drivers::CanFrame& frame, std::int64_t time_ns);
+  /// True when `time_ns` is inside [from_s, until_s) since the start.
+  bool in_window(std::int64_t time_ns, double from_s, double until_s) const;
   std::int64_t release_time(std::int64_t time_ns);
   bool in_stall(std::int64_t time_ns) const;
   void hold(const drivers::CanFrame& frame, std::int64_t release_ns, bool corrupted);
