@@ -64,7 +64,9 @@ void CanFrontEnd::count(const drivers::DecodeStatus& status) {
 
 void CanFrontEnd::heard_from(std::uint8_t node_id, std::int64_t time_ns) {
   const int wheel = wheel_of_node_[node_id & 0x7F];
-  if (wheel >= 0) stats_.last_frame_ns[static_cast<std::size_t>(wheel)] = time_ns;
+  if (wheel < 0) return;
+  stats_.last_frame_ns[static_cast<std::size_t>(wheel)] = time_ns;
+  ++stats_.wheel_frames[static_cast<std::size_t>(wheel)];
 }
 
 bool CanFrontEnd::handle_odrive(const drivers::CanFrame& frame, drivers::WheelMeasurement& out) {
@@ -76,8 +78,13 @@ bool CanFrontEnd::handle_odrive(const drivers::CanFrame& frame, drivers::WheelMe
   if (m.command == drivers::odrive::Command::kHeartbeat) {
     const int wheel = wheel_of_node_[m.node_id & 0x7F];
     if (wheel >= 0) {
-      stats_.axis_state[static_cast<std::size_t>(wheel)] = m.heartbeat.axis_state;
-      stats_.axis_error[static_cast<std::size_t>(wheel)] = m.heartbeat.axis_error;
+      const auto w = static_cast<std::size_t>(wheel);
+      using drivers::odrive::kAxisStateClosedLoop;
+      if (stats_.axis_state[w] == kAxisStateClosedLoop && m.heartbeat.axis_state != kAxisStateClosedLoop) {
+        ++stats_.drive_resets[w];
+      }
+      stats_.axis_state[w] = m.heartbeat.axis_state;
+      stats_.axis_error[w] = m.heartbeat.axis_error;
     }
   }
   return assembler_.update(m, out);

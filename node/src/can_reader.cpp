@@ -1,6 +1,7 @@
 #include "wtim/node/can_reader.h"
 
 #include <poll.h>
+#include <pthread.h>
 #include <sys/eventfd.h>
 #include <unistd.h>
 
@@ -53,6 +54,9 @@ bool CanReader::send(const drivers::CanFrame& frame) {
 }
 
 void CanReader::run() {
+  // Named for top -H, gdb and perf, and for the HIL malloc probe, which
+  // watches the thread of this name from here on (tests/hil/support).
+  pthread_setname_np(pthread_self(), kThreadName);
   pollfd fds[2] = {{transport_->fd(), POLLIN, 0}, {wake_fd_, POLLIN, 0}};
   while (running_.load(std::memory_order_relaxed)) {
     if (end_of_stream_) fds[0].fd = -1;  // poll ignores it: only stop() and send() wake us

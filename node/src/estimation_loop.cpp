@@ -131,9 +131,13 @@ void EstimationLoop::update_watchdog(double now_s, const CanStats& can) {
   // closed-loop control (ODrive heartbeat), and for one more timeout after it
   // recovers: the first samples after a reboot are not trusted.
   for (std::size_t w = 0; w < config_->wheels.num_wheels; ++w) {
-    const bool out_of_control = can.axis_state[w] != 0 && can.axis_state[w] != 8;
+    const std::uint8_t state = can.axis_state[w];
+    const bool out_of_control =
+        state != drivers::odrive::kAxisStateUndefined && state != drivers::odrive::kAxisStateClosedLoop;
     const bool silent = wheel_is_stale(can, w, now_s, config_->timeouts.wheel_stale_s);
     if (silent || out_of_control) {
+      // A trip is a fault once the wheel has been heard from, not the silence before its first frame.
+      if (!stale_[w] && can.last_frame_ns[w] != 0) ++stale_events_[w];
       stale_[w] = true;
       healthy_since_s_[w] = now_s;
     } else if (stale_[w] && now_s - healthy_since_s_[w] >= config_->timeouts.wheel_stale_s) {
@@ -196,7 +200,7 @@ void EstimationLoop::publish_estimate(double now_s) {
   c.terrain = &terrain_;
   c.terrain_class_id = terrain_class_number(terrain_.id);
   std::int32_t q = 0;
-  if (inputs_->stale_inputs(now_s) != 0) q |= soil_estimate_t::QUALITY_STALE_INPUT;
+  if (inputs_->stale_inputs(now_s) != 0 || any_wheel_stale()) q |= soil_estimate_t::QUALITY_STALE_INPUT;
   if (reset_flag_) q |= soil_estimate_t::QUALITY_RESET;
   if (residuals_.wheel_disagrees(config_->wheels.num_wheels)) q |= soil_estimate_t::QUALITY_WHEEL_DISAGREES;
   c.extra_quality_flags = q;
@@ -250,7 +254,23 @@ std::int8_t EstimationLoop::estimator_status() const {
   return health_t::ESTIMATOR_RUNNING;
 }
 
+bool EstimationLoop::any_wheel_stale() const {
+  return std::any_of(stale_.begin(), stale_.begin() + static_cast<std::ptrdiff_t>(config_->wheels.num_wheels),
+                     [](bool s) { return s; });
+}
+
+void EstimationLoop::update_frame_rates(double now_s, const CanStats& can) {
+  const double dt_s = now_s - last_health_pub_s_;
+  for (std::size_t w = 0; w < config_->wheels.num_wheels; ++w) {
+    const std::uint64_t frames = can.wheel_frames[w] - frames_at_last_health_[w];
+    // The first message has no interval: its rate is not known (-1).
+    frame_rate_hz_[w] = dt_s > 0.0 && health_sequence_ > 0 ? static_cast<double>(frames) / dt_s : -1.0;
+    frames_at_last_health_[w] = can.wheel_frames[w];
+  }
+}
+
 void EstimationLoop::publish_health(double now_s, const CanStats& can) {
+  update_frame_rates(now_s, can);
   HealthContext c;
   c.can = &can;
   c.counters = &counters_;
@@ -263,6 +283,9 @@ void EstimationLoop::publish_health(double now_s, const CanStats& can) {
   c.estimator_step_time_s = step_time_s_;
   c.cpu_load = cpu_load_;
   c.bus_open = bus_open_;
+  c.stale_events = &stale_events_;
+  c.frame_rate_hz = &frame_rate_hz_;
+  c.expected_frame_rate_hz = config_->can.expected_frame_rate_hz;
   sink_->publish(make_health(c, health_sequence_++));
   last_health_pub_s_ = now_s;
 }

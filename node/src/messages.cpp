@@ -141,7 +141,19 @@ health_t make_health(const HealthContext& c, std::int64_t sequence) {
   m.samples_used = clamp_count(n.samples_used);
   m.estimator_solves = clamp_count(n.estimator_solves);
   m.changes_detected = clamp_count(n.changes_detected);
+  for (std::size_t w = 0; w < c.num_wheels; ++w) {
+    m.wheel_drive_resets[w] = clamp_count(can.drive_resets[w]);
+    m.wheel_stale_events[w] = c.stale_events != nullptr ? clamp_count((*c.stale_events)[w]) : 0;
+    const double rate_hz = c.frame_rate_hz != nullptr ? (*c.frame_rate_hz)[w] : 0.0;
+    m.wheel_frame_rate_hz[w] = rate_hz;
+    m.wheel_frame_loss[w] = frame_loss(rate_hz, c.expected_frame_rate_hz);
+  }
   return m;
+}
+
+double frame_loss(double rate_hz, double expected_hz) {
+  if (!(expected_hz > 0.0) || rate_hz < 0.0) return -1.0;
+  return std::clamp(1.0 - rate_hz / expected_hz, 0.0, 1.0);
 }
 
 }  // namespace wtim::node

@@ -40,6 +40,7 @@ void read_can(const ConfigReader& r, CanSettings* can) {
   const std::string protocol = r.choice_or("can.protocol", {"odrive", "cia402"}, "odrive");
   can->protocol = protocol == "odrive" ? Protocol::kOdrive : Protocol::kCia402;
   can->request_iq_hz = non_negative(r, "can.request_iq_hz", can->request_iq_hz);
+  can->expected_frame_rate_hz = non_negative(r, "can.expected_frame_rate_hz", can->expected_frame_rate_hz);
   if (can->protocol != Protocol::kCia402) return;
   drivers::cia402::Scaling s;
   s.rated_current_A = positive(r, "cia402.rated_current_A", 0.0);

@@ -31,6 +31,7 @@ TEST(NodeConfig, TheBuiltInSimConfigLoads) {
   EXPECT_DOUBLE_EQ(c.placement[1].y_m, -0.225);
   EXPECT_FALSE(c.sim_plant_path.empty());
   EXPECT_DOUBLE_EQ(c.wheels.wheels[2].drivetrain.gear_ratio, 20.0);
+  EXPECT_DOUBLE_EQ(c.can.expected_frame_rate_hz, 210.0);
 }
 
 TEST(NodeConfig, BadValuesNameTheirKey) {
@@ -44,6 +45,8 @@ TEST(NodeConfig, BadValuesNameTheirKey) {
   expect_refused(sim_config_text_with("free = \"c,phi,K\"", "free = \"c,psi\""), "node.free", "psi");
   expect_refused(sim_config_text_with("health_hz = 2.0", "health_hz = 0.0"), "node.health_hz", "0");
   expect_refused(sim_config_text_with("target_slip = 0.2", "target_slip = 1.5"), "node.target_slip", "1.5");
+  expect_refused(sim_config_text_with("expected_frame_rate_hz = 210.0", "expected_frame_rate_hz = -5"),
+                 "can.expected_frame_rate_hz", "-5");
 }
 
 TEST(NodeConfig, UnknownKeysAreRefused) {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -68,6 +69,7 @@ struct Pipeline {
       frames.frames.clear();
       plant.step(t, frames);
       for (const drivers::CanFrame& f : frames.frames) {
+        if (lose && lose(f)) continue;
         if (front_end->handle(f, m)) loop.on_measurement(m);
       }
       if (step_ % input_every == 0) feed(plant.inputs(), plant_config, &loop.inputs());
@@ -75,6 +77,8 @@ struct Pipeline {
     }
   }
   double now_s() const { return kStart_s + static_cast<double>(step_) * kStep_s; }
+  /// The bus: when set, frames it returns true for never reach the node.
+  std::function<bool(const drivers::CanFrame&)> lose;
   long step_ = 0;
 };
 

@@ -97,6 +97,74 @@ TEST(Pipeline, ASilentWheelIsFlaggedAndItsReturnIsHeldOff) {
   EXPECT_GT(held_off, 0);
   EXPECT_GT(used_after, 0);
   EXPECT_GT(p.loop.counters().stale_samples, 0u);
+  // The fault stays on record after it is over: one watchdog trip, one
+  // drive that left closed-loop control, on wheel 1 only.
+  const health_t& last = p.out.healths.back();
+  EXPECT_EQ(last.wheel_stale_events[1], 1);
+  EXPECT_EQ(last.wheel_drive_resets[1], 1);
+  EXPECT_EQ(last.wheel_stale_events[0], 0);
+  EXPECT_EQ(last.wheel_drive_resets[0], 0);
+}
+
+TEST(Pipeline, EstimatesWhileAWheelIsStaleAreFlagged) {
+  Pipeline p(test::sim_config(), false);
+  p.run(6.0);
+  const double reboot_s = p.now_s(), down_s = 1.0;
+  p.plant.reboot(0, reboot_s, down_s);
+  const std::size_t before = p.out.estimates.size();
+  p.run(6.0);
+  const double stale_s = p.config.timeouts.wheel_stale_s;
+  int flagged_during = 0, unflagged_during = 0, unflagged_after = 0;
+  for (std::size_t i = before; i < p.out.estimates.size(); ++i) {
+    const soil_estimate_t& e = p.out.estimates[i];
+    const double t = utime_to_s(e.utime);
+    const bool flagged = (e.quality_flags & soil_estimate_t::QUALITY_STALE_INPUT) != 0;
+    if (t > reboot_s + stale_s + test::kStep_s && t < reboot_s + down_s) (flagged ? flagged_during : unflagged_during) += 1;
+    if (t > reboot_s + down_s + p.plant_config.reboot_idle_s + 3.0 * stale_s && !flagged) ++unflagged_after;
+  }
+  EXPECT_GT(flagged_during, 0) << "no estimate was published during the outage";
+  EXPECT_EQ(unflagged_during, 0);
+  EXPECT_GT(unflagged_after, 0) << "the flag outlived the fault";
+}
+
+/// Frames per second each of the plant's drives sends.
+double plant_frame_rate_hz(const plant::MessageRates& r) {
+  return r.encoder_hz + r.iq_hz + r.heartbeat_hz + r.torques_hz + r.bus_voltage_hz;
+}
+
+TEST(Pipeline, HealthReportsEachWheelsFrameRateAndLoss) {
+  NodeConfig config = test::config_from_text(test::sim_config_text_with("health_hz = 2.0", "health_hz = 1.0"));
+  Pipeline probe(config, false);
+  const double expected_hz = plant_frame_rate_hz(probe.plant_config.rates);
+  config.can.expected_frame_rate_hz = expected_hz;
+  Pipeline p(config, false);
+  constexpr int kLoseEvery = 5;  // of wheel 0's frames: a loss of 0.2
+  constexpr double kLoss = 1.0 / kLoseEvery;
+  const std::uint8_t node0 = p.config.wheels.wheels[0].node_id;
+  int n0 = 0;
+  p.lose = [&](const drivers::CanFrame& f) { return drivers::odrive::node_of(f.id) == node0 && ++n0 % kLoseEvery == 0; };
+  p.run(5.0);
+  ASSERT_GE(p.out.healths.size(), 3u);
+  EXPECT_EQ(p.out.healths.front().wheel_frame_loss[0], -1.0) << "the first message has no interval";
+  // One health period holds expected_hz frames; a frame either side of its edges.
+  const double tol_hz = 2.0 / (1.0 / p.config.rates.health_hz);
+  for (std::size_t i = 1; i < p.out.healths.size(); ++i) {
+    const health_t& h = p.out.healths[i];
+    EXPECT_NEAR(h.wheel_frame_rate_hz[0], (1.0 - kLoss) * expected_hz, tol_hz) << i;
+    EXPECT_NEAR(h.wheel_frame_loss[0], kLoss, tol_hz / expected_hz) << i;
+    for (std::size_t w = 1; w < p.config.wheels.num_wheels; ++w) {
+      EXPECT_NEAR(h.wheel_frame_rate_hz[w], expected_hz, tol_hz) << i << " wheel " << w;
+      EXPECT_NEAR(h.wheel_frame_loss[w], 0.0, tol_hz / expected_hz) << i << " wheel " << w;
+    }
+  }
+}
+
+TEST(FrameLoss, IsAFractionOfTheExpectedRateOrUnknown) {
+  EXPECT_DOUBLE_EQ(frame_loss(80.0, 100.0), 0.2);
+  EXPECT_DOUBLE_EQ(frame_loss(120.0, 100.0), 0.0) << "a burst after a stall is not negative loss";
+  EXPECT_DOUBLE_EQ(frame_loss(0.0, 100.0), 1.0);
+  EXPECT_DOUBLE_EQ(frame_loss(80.0, 0.0), -1.0) << "no expected rate configured";
+  EXPECT_DOUBLE_EQ(frame_loss(-1.0, 100.0), -1.0) << "no rate yet";
 }
 
 }  // namespace

@@ -44,6 +44,11 @@ constexpr std::uint32_t arbitration_id(std::uint8_t node_id, Command command) {
 constexpr std::uint8_t node_of(std::uint32_t id) { return static_cast<std::uint8_t>(id >> kCommandBits); }
 constexpr std::uint8_t command_of(std::uint32_t id) { return static_cast<std::uint8_t>(id & kCommandMask); }
 
+/// ODrive AxisState values the heartbeat carries (those we act on).
+constexpr std::uint8_t kAxisStateUndefined = 0;  ///< before the first heartbeat, or firmware starting
+constexpr std::uint8_t kAxisStateIdle = 1;
+constexpr std::uint8_t kAxisStateClosedLoop = 8;
+
 struct Heartbeat {
   std::uint32_t axis_error = 0;     ///< ODrive AxisError bit field
   std::uint8_t axis_state = 0;      ///< ODrive AxisState (8 = closed loop control)

@@ -29,6 +29,10 @@ struct CanStats {
   std::uint64_t skewed_pairs = 0;     ///< pairs refused for their time skew
   std::uint64_t unmapped_nodes = 0;
   std::array<std::int64_t, drivers::kMaxWheels> last_frame_ns{};  ///< 0: never heard from
+  std::array<std::uint64_t, drivers::kMaxWheels> wheel_frames{};  ///< decoded frames of each wheel's drive
+  /// Times each drive's heartbeat left closed-loop control (a reboot, an
+  /// error, someone else's command): the drive, not the bus, is at fault.
+  std::array<std::uint64_t, drivers::kMaxWheels> drive_resets{};
   std::array<std::uint8_t, drivers::kMaxWheels> axis_state{};     ///< ODrive heartbeat state
   std::array<std::uint32_t, drivers::kMaxWheels> axis_error{};
 };

@@ -29,6 +29,8 @@ struct ReaderCounters {
 
 class CanReader {
  public:
+  /// The reader thread's name (at most 15 characters, pthread_setname_np).
+  static constexpr const char* kThreadName = "wtim-can-rx";
   static constexpr std::size_t kQueueCapacity = 1024;  ///< ~2.5 s of 4 wheels at 100 Hz
   static constexpr std::size_t kSendCapacity = 64;
   using MeasurementQueue =

@@ -80,6 +80,8 @@ class EstimationLoop {
   void publish_estimate(double now_s);
   void publish_feed_forward(double now_s);
   void publish_health(double now_s, const CanStats& can);
+  void update_frame_rates(double now_s, const CanStats& can);
+  bool any_wheel_stale() const;
   SamplePrediction predict(const WheelSample& s);
   void publish_wheel_state(const WheelSample& s, bool used);
   Params<double> current_params() const;
@@ -98,6 +100,9 @@ class EstimationLoop {
   std::array<SampleAverager, drivers::kMaxWheels> averagers_{};
   std::array<bool, drivers::kMaxWheels> stale_{};
   std::array<double, drivers::kMaxWheels> healthy_since_s_{};
+  std::array<std::uint64_t, drivers::kMaxWheels> stale_events_{};
+  std::array<std::uint64_t, drivers::kMaxWheels> frames_at_last_health_{};
+  std::array<double, drivers::kMaxWheels> frame_rate_hz_{};
   std::array<double, drivers::kMaxWheels> warm_sinkage_m_{};
   std::array<std::int64_t, drivers::kMaxWheels> wheel_sequence_{};
   std::int64_t soil_sequence_ = 0, ff_sequence_ = 0, health_sequence_ = 0;

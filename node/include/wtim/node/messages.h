@@ -2,6 +2,7 @@
 // and the front end's state.  Sequence numbers and times are the caller's.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "wtim/estimator/classifier.h"
@@ -65,9 +66,17 @@ struct HealthContext {
   double estimator_step_time_s = 0.0;
   double cpu_load = 0.0;
   bool bus_open = true;
+  /// Per wheel: watchdog trips so far, and the frame rate since the last health [Hz].
+  const std::array<std::uint64_t, drivers::kMaxWheels>* stale_events = nullptr;
+  const std::array<double, drivers::kMaxWheels>* frame_rate_hz = nullptr;
+  double expected_frame_rate_hz = 0.0;  ///< [Hz] per wheel; 0: loss not known
 };
 
 health_t make_health(const HealthContext& c, std::int64_t sequence);
+
+/// The fraction of a wheel's expected frames that did not arrive, in [0, 1];
+/// -1 when the expected rate, or the rate (first message: rate_hz < 0), is not known.
+double frame_loss(double rate_hz, double expected_hz);
 
 /// True when the watchdog would flag `wheel` at `now_s`.
 bool wheel_is_stale(const CanStats& can, std::size_t wheel, double now_s, double timeout_s);

@@ -35,6 +35,10 @@ struct CanSettings {
   /// ODrive: send RTR Get_Iq to every wheel at this rate [Hz]; 0 when the
   /// drives send Iq cyclically (ODrive iq_msg_rate_ms).
   double request_iq_hz = 0.0;
+  /// Frames per second each wheel's drive sends (its cyclic messages and
+  /// heartbeat), so that WTIM_HEALTH can report the fraction lost on the way
+  /// (CAN Simple and CiA 402 TPDOs carry no sequence number); 0: not known.
+  double expected_frame_rate_hz = 0.0;
   drivers::cia402::DecoderConfig cia402;
 };
 

@@ -5,14 +5,15 @@
 #include <cstdint>
 
 #include "wtim/config/model_config.h"
+#include "wtim/drivers/odrive_can_simple.hpp"
 #include "wtim/plant/drive_profile.h"
 #include "wtim/status.h"
 
 namespace wtim::plant {
 
 /// ODrive AxisState values the plant reports in its heartbeat.
-constexpr std::uint8_t kAxisStateIdle = 1;
-constexpr std::uint8_t kAxisStateClosedLoop = 8;
+using drivers::odrive::kAxisStateClosedLoop;
+using drivers::odrive::kAxisStateIdle;
 
 struct WheelTruth {
   double time_s = 0.0;             ///< [s] same clock as the frame timestamps
