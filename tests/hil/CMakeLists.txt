@@ -50,11 +50,32 @@ find_package(nlohmann_json 3 REQUIRED)
 
 # The scenarios (issue 5): wtim-node against wtim-plant on vcan0, recorded by
 # the real lcm-logger and candump.
-add_library(wtim_hil_scenario_support STATIC support/scenario.cpp support/scenario_log.cpp support/scenario_report.cpp)
+# Scenario 5's malloc probe, LD_PRELOADed into the node of every scenario.
+add_library(wtim_thread_alloc_probe MODULE support/thread_alloc_probe.cpp)
+target_link_libraries(wtim_thread_alloc_probe PRIVATE ${CMAKE_DL_LIBS} wtim_warnings)
+
+add_library(wtim_hil_scenario_support STATIC support/scenario.cpp support/scenario_log.cpp support/scenario_report.cpp
+            support/scenario_checks.cpp)
 target_include_directories(wtim_hil_scenario_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(wtim_hil_scenario_support PUBLIC wtim_hil_test_support wtim::drivers wtim::lcmtypes
-                      nlohmann_json::nlohmann_json PRIVATE wtim_warnings)
-target_compile_definitions(wtim_hil_scenario_support PRIVATE WTIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+target_link_libraries(wtim_hil_scenario_support PUBLIC wtim_hil_test_support wtim::firmware wtim::drivers wtim::lcmtypes
+                      nlohmann_json::nlohmann_json GTest::gtest PRIVATE wtim_warnings)
+target_compile_definitions(wtim_hil_scenario_support PRIVATE WTIM_BINARY_DIR="${PROJECT_BINARY_DIR}"
+                           WTIM_ALLOC_PROBE_PATH="$<TARGET_FILE:wtim_thread_alloc_probe>")
+add_dependencies(wtim_hil_scenario_support wtim_thread_alloc_probe)
+
+# The probe itself, on the host: it counts the named thread's allocations and
+# nobody else's (a probe that always said 0 would pass scenario 5).
+find_package(Threads REQUIRED)
+add_executable(hil_alloc_probe_target support/alloc_probe_target.cpp)
+target_link_libraries(hil_alloc_probe_target PRIVATE Threads::Threads wtim_warnings)
+add_executable(hil_alloc_probe_test alloc_probe_test.cpp)
+target_link_libraries(hil_alloc_probe_test PRIVATE wtim_hil_test_support nlohmann_json::nlohmann_json GTest::gtest
+                      GTest::gtest_main wtim_warnings)
+target_compile_definitions(hil_alloc_probe_test PRIVATE WTIM_ALLOC_PROBE_PATH="$<TARGET_FILE:wtim_thread_alloc_probe>"
+                           WTIM_ALLOC_PROBE_TARGET="$<TARGET_FILE:hil_alloc_probe_target>")
+add_dependencies(hil_alloc_probe_test wtim_thread_alloc_probe hil_alloc_probe_target)
+add_test(NAME hil.alloc_probe COMMAND hil_alloc_probe_test)
+set_tests_properties(hil.alloc_probe PROPERTIES LABELS hil)
 
 # wtim_add_hil_scenario(NAME name SOURCES ... [TIMEOUT s]): a scenario test
 # binary run by one guest boot; it needs the node and the plant built.

@@ -55,6 +55,7 @@ ScenarioRun run_scenario(const ScenarioSpec& spec) {
   run.truth_csv = run.dir / "truth.csv";
   run.node_out = run.dir / "node.out";
   run.plant_out = run.dir / "plant.out";
+  run.alloc_probe_json = run.dir / "alloc_probe.json";
   const int port = lcm_port(spec.lcm_url);
 
   const int udp_before = udp_sockets_on_port(port);
@@ -77,7 +78,10 @@ ScenarioRun run_scenario(const ScenarioSpec& spec) {
 
   const int udp_recorders = udp_sockets_on_port(port);
   const int can_recorders = can_receivers("vcan0");
-  ChildProcess node({binary("wtim-node"), "--config", spec.node_config.string(), "--lcm-url", spec.lcm_url},
+  // env(1) execs the node in its own process: the signals below reach it.
+  ChildProcess node({"env", std::string("LD_PRELOAD=") + WTIM_ALLOC_PROBE_PATH,
+                     "WTIM_ALLOC_PROBE_OUT=" + run.alloc_probe_json.string(), binary("wtim-node"), "--config",
+                     spec.node_config.string(), "--lcm-url", spec.lcm_url},
                     run.node_out, run.dir / "node.err");
   if (!wait_until([&] {
         return !node.running() ||

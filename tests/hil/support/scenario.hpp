@@ -3,7 +3,8 @@
 // real candump -L recording the bus, all in the run's artefact folder.
 //
 // Order: logger and candump first (both bound before anything is sent), then
-// the node (bound to vcan0 before the plant starts), then the plant for its
+// the node (bound to vcan0 before the plant starts; under the LD_PRELOAD
+// malloc probe that counts its CAN reader thread's allocations), then the plant for its
 // --duration; when the plant has ended the node gets SIGINT (it flushes its
 // last health message), then the recorders do.  Every wait is a hang guard
 // in host wall-clock time, never a criterion.
@@ -27,6 +28,7 @@ struct ScenarioSpec {
 struct ScenarioRun {
   std::filesystem::path dir;  ///< artefact folder of this scenario
   std::filesystem::path lcm_log, candump_log, truth_csv, node_out, plant_out;
+  std::filesystem::path alloc_probe_json;  ///< the node's reader-thread allocations (thread_alloc_probe.cpp)
   int node_exit = -1;
   int plant_exit = -1;
   std::string error;  ///< why the run itself failed (a tool did not start, bind or end); empty if it ran

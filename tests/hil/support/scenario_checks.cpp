@@ -1,0 +1,90 @@
+#include "scenario_checks.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <numeric>
+
+#include <nlohmann/json.hpp>
+
+namespace wtim::hil {
+
+SoilTruth soil_truth(const Params<double>& p) {
+  return SoilTruth{p[Param::kCohesion], p[Param::kFrictionAngle], p[Param::kShearModulus]};
+}
+
+bool in_bounds(const soil_estimate_t& e, const SoilTruth& t) {
+  return std::fabs(e.friction_angle_rad - t.phi_rad) <= kPhiBound_rad &&
+         std::fabs(e.shear_modulus_m - t.K_m) <= kShearModulusBoundRel * t.K_m &&
+         std::fabs(e.cohesion_Pa - t.c_Pa) <= std::max(kCohesionBoundAbs_Pa, kCohesionBoundRel * t.c_Pa);
+}
+
+std::optional<double> entered_for_good(const ScenarioLog& log, const SoilTruth& t, double from_s, double until_s) {
+  std::optional<double> entered;
+  for (const soil_estimate_t& e : log.estimates) {
+    const double at_s = log.bus_time_s(e.estimate_utime);
+    if (at_s <= from_s || at_s >= until_s) continue;
+    if (!in_bounds(e, t)) {
+      entered.reset();
+    } else if (!entered) {
+      entered = at_s;
+    }
+  }
+  return entered;
+}
+
+std::int64_t rejected_total(const health_t& h) {
+  return std::accumulate(std::begin(h.can_rejected), std::end(h.can_rejected), std::int64_t{0});
+}
+
+void add_frame_accounting(ScenarioReport& report, const ScenarioRun& run, const ScenarioLog& log) {
+  const health_t& h = log.healths.back();
+  const std::int64_t accounted = h.can_frames_accepted + rejected_total(h) + h.can_error_frames;
+  const std::optional<std::int64_t> sent = plant_frames_written(run.plant_out);
+  report.add("frames written to vcan0 reach the node", "all",
+             std::to_string(h.can_frames_received) + " of " + (sent ? std::to_string(*sent) : "? (no plant summary)"),
+             sent && h.can_frames_received == *sent);
+  report.add("every received frame accounted for", "accepted + rejected + error = received",
+             std::to_string(accounted) + " = " + std::to_string(h.can_frames_received),
+             accounted == h.can_frames_received);
+}
+
+void add_reader_allocations(ScenarioReport& report, const ScenarioRun& run) {
+  std::ifstream in(run.alloc_probe_json);
+  const nlohmann::json probe = nlohmann::json::parse(in, nullptr, false);
+  const bool read = !probe.is_discarded() && probe.contains("allocations") && probe.contains("threads_watched");
+  const int watched = read ? probe["threads_watched"].get<int>() : 0;
+  const long allocations = read ? probe["allocations"].get<long>() : -1;
+  report.add("the probe watched the CAN reader thread", "1 thread named wtim-can-rx",
+             read ? std::to_string(watched) : "no probe report (" + run.alloc_probe_json.string() + ")", watched == 1);
+  report.add("heap allocations on the CAN reader thread (scenario 5)", "0, from its first loop to the node's exit",
+             read ? std::to_string(allocations) : "?", read && allocations == 0);
+  if (read) report.figures["reader_first_allocation_bytes"] = probe.value("first_allocation_bytes", -1L);
+}
+
+void add_node_figures(ScenarioReport& report, const ScenarioRun& run, const ScenarioLog& log) {
+  const health_t& h = log.healths.back();
+  report.figures["bus_duration_s"] = log.bus_duration_s();
+  report.figures["candump_frames"] = log.bus_frames;
+  report.figures["estimates"] = log.estimates.size();
+  // Samples the node dropped, counted, while its estimator was busy (see hil/README.md).
+  report.figures["node_queue_overflows"] = h.queue_overflows;
+  report.figures["node_wheel_samples"] = h.can_measurements;
+  report.figures["estimator_step_time_s"] = h.estimator_step_time_s;
+  report.figures["node_cpu_load"] = h.cpu_load;
+  if (const auto latency = node_latency(run.node_out)) {
+    report.figures["latency_can_frame_to_estimate_p50_ms"] = latency->p50_ms;
+    report.figures["latency_can_frame_to_estimate_p99_ms"] = latency->p99_ms;
+  }
+}
+
+void write_and_expect(const ScenarioReport& report, const ScenarioRun& run) {
+  report.write(run.dir);
+  for (const Criterion& c : report.criteria) {
+    EXPECT_TRUE(c.passed) << c.name << ": limit " << c.limit << ", measured " << c.measured << " (report: "
+                          << (run.dir / "report.md") << ")";
+  }
+}
+
+}  // namespace wtim::hil

@@ -1,0 +1,52 @@
+// What every HIL scenario checks and reports the same way: the soil against
+// issue 3's bounds, every frame accounted for, the CAN reader thread's heap
+// allocations during the run (scenario 5), and the node's own figures.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+
+#include "scenario.hpp"
+#include "scenario_log.hpp"
+#include "scenario_report.hpp"
+#include "wtim/params.h"
+
+namespace wtim::hil {
+
+/// Issue 3's accuracy bounds: phi +- 1.5 deg, K +- 15 %, c within max(0.3 kPa, 30 %).
+constexpr double kPhiBound_rad = 1.5 * kDegToRad;
+constexpr double kShearModulusBoundRel = 0.15;
+constexpr double kCohesionBoundAbs_Pa = 300.0;
+constexpr double kCohesionBoundRel = 0.30;
+
+struct SoilTruth {
+  double c_Pa = 0.0, phi_rad = 0.0, K_m = 0.0;
+};
+SoilTruth soil_truth(const Params<double>& p);
+bool in_bounds(const soil_estimate_t& e, const SoilTruth& t);
+
+/// Bus time from which every estimate published after `from_s` [s bus time]
+/// and before `until_s` is in bounds of `t`; nullopt if the last one is not.
+std::optional<double> entered_for_good(const ScenarioLog& log, const SoilTruth& t, double from_s = -1.0,
+                                       double until_s = std::numeric_limits<double>::infinity());
+
+std::int64_t rejected_total(const health_t& h);
+
+/// The node's last health (its shutdown flush, which counts every frame)
+/// against the plant's summary: every frame written to vcan0 was received,
+/// and every received frame was accepted or rejected by reason.
+void add_frame_accounting(ScenarioReport& report, const ScenarioRun& run, const ScenarioLog& log);
+
+/// Scenario 5: the heap allocations of the node's CAN reader thread, counted
+/// by the LD_PRELOAD probe from the thread's first loop to the node's exit.
+void add_reader_allocations(ScenarioReport& report, const ScenarioRun& run);
+
+/// Figures every report has: bus time and frames, estimates, the node's
+/// queue, step time, CPU and latency (its exit summary).
+void add_node_figures(ScenarioReport& report, const ScenarioRun& run, const ScenarioLog& log);
+
+/// Writes the report and fails the test on each criterion that failed.
+void write_and_expect(const ScenarioReport& report, const ScenarioRun& run);
+
+}  // namespace wtim::hil
