@@ -105,10 +105,20 @@ case "${1:-}" in
     # Assertions on (no NDEBUG), -O1 for speed, line tables for the reports.
     # Not -Werror: GCC 12 under -fsanitize reports false maybe-uninitialized
     # warnings inside libstdc++ (std::regex); the main build keeps -Werror.
-    configure_and_build "${BUILD_DIR}-asan" -DWTIM_SANITIZE=ON -DWTIM_BUILD_BENCH=OFF -DWTIM_WERROR=OFF \
-      -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1"
+    asan_dir="${BUILD_DIR}-asan"
+    cmake -S . -B "$asan_dir" -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" \
+      -DWTIM_SANITIZE=ON -DWTIM_BUILD_BENCH=OFF -DWTIM_WERROR=OFF
+    # Only the executables these tests run, as ctest lists them (not the tools,
+    # the slow tests, the HIL support): the whole tree under ASan took ~580 s
+    # of CI. The check fails if a selected test is still unbuilt, which ctest -L
+    # would otherwise leave out without a word.
+    selection=(-L unit -LE alloc)
+    targets=$(/usr/bin/python3 cmake/ctest_targets.py "$asan_dir" "${selection[@]}")
+    mapfile -t targets <<< "$targets"
+    cmake --build "$asan_dir" -j"$JOBS" --target "${targets[@]}"
+    /usr/bin/python3 cmake/ctest_targets.py "$asan_dir" "${selection[@]}" --check
     ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-      ctest --test-dir "${BUILD_DIR}-asan" -L unit -LE alloc -j"$JOBS" --output-on-failure --timeout 1200
+      ctest --test-dir "$asan_dir" "${selection[@]}" -j"$JOBS" --output-on-failure --timeout 1200
     ;;
   hil)
     install_packages
