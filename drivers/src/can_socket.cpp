@@ -109,6 +109,15 @@ std::optional<CanSocket> CanSocket::open(const CanSocketOptions& options, CanOpe
   if (int err = set_int_option(fd.get(), SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, options.receive_own_messages ? 1 : 0)) {
     return fail(CanOpenStep::kOptions, err);
   }
+  if (options.receive_buffer_bytes < 0) return fail(CanOpenStep::kOptions, EINVAL);
+  // SO_RCVBUFFORCE passes net.core.rmem_max where we may (CAP_NET_ADMIN);
+  // elsewhere SO_RCVBUF gets what rmem_max allows.
+  if (options.receive_buffer_bytes > 0 &&
+      set_int_option(fd.get(), SOL_SOCKET, SO_RCVBUFFORCE, options.receive_buffer_bytes) != 0) {
+    if (int err = set_int_option(fd.get(), SOL_SOCKET, SO_RCVBUF, options.receive_buffer_bytes)) {
+      return fail(CanOpenStep::kOptions, err);
+    }
+  }
   bool fd_frames = false;
   if (options.enable_fd && interface_offers_fd(fd.get(), name.c_str())) {
     fd_frames = set_int_option(fd.get(), SOL_CAN_RAW, CAN_RAW_FD_FRAMES, 1) == 0;
@@ -124,6 +133,7 @@ std::optional<CanSocket> CanSocket::open(const CanSocketOptions& options, CanOpe
 
   FdTransport transport(std::move(fd), fd_frames);
   if (options.kernel_timestamps) transport.enable_kernel_timestamps();
+  if (!transport.enable_drop_count()) return fail(CanOpenStep::kOptions, errno);
   return CanSocket(std::move(transport), name);
 }
 

@@ -22,7 +22,8 @@ constexpr std::int64_t kNanosecondsPerSecond = 1000000000;
 
 // Room for one SCM_TIMESTAMPING (3 timespecs) or one SCM_TIMESTAMPNS
 // control message; sized at compile time so that read() never allocates.
-constexpr std::size_t kControlBytes = CMSG_SPACE(sizeof(struct scm_timestamping)) + CMSG_SPACE(sizeof(struct timespec));
+constexpr std::size_t kControlBytes = CMSG_SPACE(sizeof(struct scm_timestamping)) + CMSG_SPACE(sizeof(struct timespec)) +
+                                      CMSG_SPACE(sizeof(std::uint32_t));
 
 std::int64_t to_ns(const struct timespec& ts) {
   return static_cast<std::int64_t>(ts.tv_sec) * kNanosecondsPerSecond + ts.tv_nsec;
@@ -37,8 +38,9 @@ std::int64_t realtime_now_ns() {
 }
 
 // Picks the best stamp from the control messages: the controller's raw
-// hardware stamp if present, the kernel's software stamp otherwise.
-void stamp_from_control(struct msghdr& msg, CanFrame& out) {
+// hardware stamp if present, the kernel's software stamp otherwise; and the
+// kernel's drop count (SO_RXQ_OVFL), when it sent one.
+void read_control(struct msghdr& msg, CanFrame& out, TransportCounters& counters) {
   std::int64_t hardware_ns = 0;
   std::int64_t software_ns = 0;
   for (struct cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
@@ -52,6 +54,10 @@ void stamp_from_control(struct msghdr& msg, CanFrame& out) {
       struct timespec ts;
       std::memcpy(&ts, CMSG_DATA(c), sizeof(ts));
       if (!is_zero(ts)) software_ns = to_ns(ts);
+    } else if (c->cmsg_type == SO_RXQ_OVFL) {
+      std::uint32_t drops = 0;  // the kernel's 32-bit running total
+      std::memcpy(&drops, CMSG_DATA(c), sizeof(drops));
+      counters.kernel_drops = drops;
     }
   }
   if (hardware_ns != 0) {
@@ -72,6 +78,11 @@ FdTransport::FdTransport(UniqueFd fd, bool fd_frames) : fd_(std::move(fd)), fd_f
     const int flags = ::fcntl(fd_.get(), F_GETFL, 0);
     if (flags >= 0) ::fcntl(fd_.get(), F_SETFL, flags | O_NONBLOCK);
   }
+}
+
+bool FdTransport::enable_drop_count() {
+  const int on = 1;
+  return ::setsockopt(fd_.get(), SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof(on)) == 0;
 }
 
 TimestampSupport FdTransport::enable_kernel_timestamps() {
@@ -120,7 +131,7 @@ ReadResult FdTransport::read(CanFrame& out) {
     ++counters_.malformed;
     return {ReadStatus::kMalformed, 0};
   }
-  stamp_from_control(msg, out);
+  read_control(msg, out, counters_);
   if (out.timestamp_source == TimestampSource::kNone) {
     out.timestamp_ns = realtime_now_ns();
     out.timestamp_source = TimestampSource::kUserspace;

@@ -1,6 +1,8 @@
 #include "wtim/drivers/can_socket.hpp"
 
 #include <gtest/gtest.h>
+
+#include <cstring>
 #include <net/if.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -95,6 +97,50 @@ TEST(CanSocket, VcanLoopbackWithFilterAndTimestamp) {
   EXPECT_TRUE(f.timestamp_source == TimestampSource::kKernelSoftware ||
               f.timestamp_source == TimestampSource::kKernelHardware);
   EXPECT_EQ(rx->transport().read(f).status, ReadStatus::kWouldBlock) << "non-blocking, nothing else passed";
+}
+
+// A reader that falls behind loses frames in the kernel, and knows how many:
+// a small receive buffer, a burst it does not read, then every written frame
+// is either read or in the kernel's drop count (SO_RXQ_OVFL).
+TEST(CanSocket, VcanCountsTheFramesAFullReceiveQueueDrops) {
+  if (!kernel_has_can() || ::if_nametoindex("vcan0") == 0) {
+    if (vcan_required()) FAIL() << "WTIM_REQUIRE_VCAN=1 but vcan0 is missing";
+    GTEST_SKIP() << "no vcan0";
+  }
+  constexpr int kSmallBuffer_bytes = 4096;  // the kernel's minimum is about this: a few frames
+  constexpr std::uint32_t kBurst = 2000;
+  CanSocketOptions rx_options;
+  rx_options.interface_name = "vcan0";
+  rx_options.filters = {{0x321, 0x7FF, false}};
+  rx_options.receive_buffer_bytes = kSmallBuffer_bytes;
+  CanOpenError error;
+  std::optional<CanSocket> rx = CanSocket::open(rx_options, error);
+  ASSERT_TRUE(rx.has_value()) << error.message();
+  CanSocketOptions tx_options;
+  tx_options.interface_name = "vcan0";
+  std::optional<CanSocket> tx = CanSocket::open(tx_options, error);
+  ASSERT_TRUE(tx.has_value()) << error.message();
+  std::uint32_t written = 0;
+  for (std::uint32_t i = 0; i < kBurst; ++i) {
+    std::uint8_t bytes[4];
+    std::memcpy(bytes, &i, sizeof bytes);
+    if (tx->transport().write(make_classic_frame(0x321, bytes, 4)).status == WriteStatus::kOk) ++written;
+  }
+  ASSERT_GT(written, 0u);
+  ASSERT_TRUE(rx->transport().wait_readable(1000));
+  CanFrame f;
+  std::uint64_t read = 0;
+  while (rx->transport().read(f).status == ReadStatus::kFrame) ++read;
+  // The kernel stamps its running total on each frame as it queues it: the
+  // frames that filled the queue came before the drops, so one more frame
+  // brings the total.
+  ASSERT_EQ(tx->transport().write(make_classic_frame(0x321, nullptr, 0)).status, WriteStatus::kOk);
+  ++written;
+  ASSERT_TRUE(rx->transport().wait_readable(1000));
+  while (rx->transport().read(f).status == ReadStatus::kFrame) ++read;
+  const std::uint64_t dropped = rx->transport().counters().kernel_drops;
+  EXPECT_GT(dropped, 0u) << "a " << kSmallBuffer_bytes << "-byte buffer held all " << written << " frames";
+  EXPECT_EQ(read + dropped, written);
 }
 
 // With `ip link set vcan0 mtu 72` the interface offers CAN FD, and the socket

@@ -36,6 +36,10 @@ struct CanSocketOptions {
   bool enable_fd = true;             ///< use CAN FD when the interface's MTU allows it
   bool receive_own_messages = false;  ///< CAN_RAW_RECV_OWN_MSGS
   bool kernel_timestamps = true;      ///< SO_TIMESTAMPING / SO_TIMESTAMPNS
+  /// SO_RCVBUF [bytes]: how much the kernel queues while the reader is not
+  /// scheduled (a burst after a stall, a flooded bus); 0 keeps the kernel's
+  /// default.  Beyond net.core.rmem_max only with CAP_NET_ADMIN (SO_RCVBUFFORCE).  What still overflows is counted (TransportCounters::kernel_drops).
+  int receive_buffer_bytes = 0;
 };
 
 /// The step of CanSocket::open that failed.
@@ -45,7 +49,7 @@ enum class CanOpenStep : std::uint8_t {
   kInterfaceIndex,    ///< no such interface (SIOCGIFINDEX)
   kFilters,           ///< CAN_RAW_FILTER
   kErrorMask,         ///< CAN_RAW_ERR_FILTER
-  kOptions,           ///< other socket options
+  kOptions,           ///< other socket options (CAN_RAW_RECV_OWN_MSGS, SO_RCVBUF, SO_RXQ_OVFL)
   kBind,              ///< bind(AF_CAN)
 };
 

@@ -52,6 +52,11 @@ struct TransportCounters {
   std::uint64_t read_errors = 0;
   std::uint64_t write_would_block = 0;
   std::uint64_t write_errors = 0;
+  /// Frames the kernel dropped because the socket's receive queue was full
+  /// (SO_RXQ_OVFL, a running total since the socket opened): lost before
+  /// read() could see them, but counted.  The kernel stamps the total on
+  /// each frame it queues, so drops show with the next frame read.
+  std::uint64_t kernel_drops = 0;
 };
 
 /// Which kernel receive timestamp options an fd accepted.  Both are asked
@@ -75,6 +80,9 @@ class FdTransport {
   /// read() then prefers a hardware stamp, then the kernel's software stamp,
   /// and falls back to CLOCK_REALTIME after recvmsg (kUserspace).
   TimestampSupport enable_kernel_timestamps();
+  /// Asks the kernel for its receive-queue drop count with each frame
+  /// (SO_RXQ_OVFL, into counters().kernel_drops); false if refused.
+  bool enable_drop_count();
 
   /// Reads one pending frame without blocking.
   ReadResult read(CanFrame& out);
