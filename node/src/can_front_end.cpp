@@ -29,7 +29,8 @@ CanFrontEnd::CanFrontEnd(const NodeConfig& config)
     : protocol_(config.can.protocol),
       odrive_(odrive_config(config.wheels)),
       cia402_(cia402_config(config)),
-      assembler_(config.wheels) {
+      assembler_(config.wheels),
+      gap_ns_(static_cast<std::int64_t>(config.timeouts.wheel_stale_s * 1e9)) {
   wheel_of_node_.fill(-1);
   for (std::size_t i = 0; i < config.wheels.num_wheels; ++i) {
     wheel_of_node_[config.wheels.wheels[i].node_id & 0x7F] = static_cast<int>(config.wheels.wheels[i].wheel_index);
@@ -65,6 +66,8 @@ void CanFrontEnd::count(const drivers::DecodeStatus& status) {
 void CanFrontEnd::heard_from(std::uint8_t node_id, std::int64_t time_ns) {
   const int wheel = wheel_of_node_[node_id & 0x7F];
   if (wheel < 0) return;
+  const std::int64_t last_ns = stats_.last_frame_ns[static_cast<std::size_t>(wheel)];
+  if (last_ns != 0 && time_ns - last_ns > gap_ns_) ++stats_.wheel_frame_gaps[static_cast<std::size_t>(wheel)];
   stats_.last_frame_ns[static_cast<std::size_t>(wheel)] = time_ns;
   ++stats_.wheel_frames[static_cast<std::size_t>(wheel)];
 }

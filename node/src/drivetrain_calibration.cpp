@@ -107,10 +107,8 @@ int run_calibration(const NodeConfig& config, const CalibrationOptions& calibrat
     sim->set_lifted(true);
     transport = &sim->node_transport();
   } else {
-    drivers::CanSocketOptions o;
-    o.interface_name = config.can.interface;
     drivers::CanOpenError e;
-    socket = drivers::CanSocket::open(o, e);
+    socket = drivers::CanSocket::open(socket_options(config.can), e);
     if (!socket) {
       err << "wtim-node: " << e.message() << "\n";
       return 1;

@@ -263,9 +263,21 @@ void EstimationLoop::update_frame_rates(double now_s, const CanStats& can) {
   const double dt_s = now_s - last_health_pub_s_;
   for (std::size_t w = 0; w < config_->wheels.num_wheels; ++w) {
     const std::uint64_t frames = can.wheel_frames[w] - frames_at_last_health_[w];
-    // The first message has no interval: its rate is not known (-1).
-    frame_rate_hz_[w] = dt_s > 0.0 && health_sequence_ > 0 ? static_cast<double>(frames) / dt_s : -1.0;
+    // Over the frames' own stamps, from the newest at the last message to the
+    // newest now: a reader that fell behind (its frames waiting in the
+    // socket) does not look like loss.  No frames at all is a rate of 0.
+    const double stamped_s = stamp_at_last_health_ns_[w] == 0
+                                 ? 0.0
+                                 : static_cast<double>(can.last_frame_ns[w] - stamp_at_last_health_ns_[w]) * 1e-9;
+    if (health_sequence_ == 0 || !(dt_s > 0.0)) {
+      frame_rate_hz_[w] = -1.0;  // no interval yet: not known
+    } else if (frames == 0) {
+      frame_rate_hz_[w] = 0.0;
+    } else {
+      frame_rate_hz_[w] = static_cast<double>(frames) / (stamped_s > 0.0 ? stamped_s : dt_s);
+    }
     frames_at_last_health_[w] = can.wheel_frames[w];
+    stamp_at_last_health_ns_[w] = can.last_frame_ns[w];
   }
 }
 

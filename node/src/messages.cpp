@@ -120,6 +120,7 @@ health_t make_health(const HealthContext& c, std::int64_t sequence) {
     m.can_rejected[r] = clamp_count(can.rejected.counts[r]);
   }
   m.transport_errors = clamp_count(n.transport_errors);
+  m.can_kernel_drops = clamp_count(n.kernel_drops);
   m.queue_overflows = clamp_count(n.queue_overflows);
   m.misaligned_samples = clamp_count(n.misaligned_samples);
   m.num_wheels = static_cast<std::int8_t>(c.num_wheels);
@@ -143,6 +144,7 @@ health_t make_health(const HealthContext& c, std::int64_t sequence) {
   m.changes_detected = clamp_count(n.changes_detected);
   for (std::size_t w = 0; w < c.num_wheels; ++w) {
     m.wheel_drive_resets[w] = clamp_count(can.drive_resets[w]);
+    m.wheel_frame_gaps[w] = clamp_count(can.wheel_frame_gaps[w]);
     m.wheel_stale_events[w] = c.stale_events != nullptr ? clamp_count((*c.stale_events)[w]) : 0;
     const double rate_hz = c.frame_rate_hz != nullptr ? (*c.frame_rate_hz)[w] : 0.0;
     m.wheel_frame_rate_hz[w] = rate_hz;

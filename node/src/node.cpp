@@ -51,10 +51,8 @@ bool open_can(const NodeConfig& config, const RunOptions& options, CanSide* can,
     can->transport = &can->sim->node_transport();
     return true;
   }
-  drivers::CanSocketOptions o;
-  o.interface_name = config.can.interface;
   drivers::CanOpenError e;
-  can->socket = drivers::CanSocket::open(o, e);
+  can->socket = drivers::CanSocket::open(socket_options(config.can), e);
   if (!can->socket) {
     err << "wtim-node: " << e.message() << "\n";
     return false;
@@ -111,6 +109,7 @@ int run_node(const NodeConfig& config, const RunOptions& options, std::ostream& 
     const ReaderCounters rc = reader.counters();
     NodeCounters& nc = loop.counters();
     nc.queue_overflows = rc.queue_overflows;
+    nc.kernel_drops = rc.transport.kernel_drops;
     nc.transport_errors = rc.transport.bad_size + rc.transport.truncated + rc.transport.malformed +
                           rc.transport.read_errors;
     if (t - wall_mark >= 1.0) {

@@ -16,6 +16,8 @@ namespace {
   throw ConfigError(r.source() + ": key '" + key + "' " + reason);
 }
 
+constexpr double kMaxReceiveBuffer_bytes = 1 << 30;
+
 std::string format_number(double v) {
   std::ostringstream s;
   s << v;
@@ -34,6 +36,17 @@ double non_negative(const ConfigReader& r, const std::string& key, double fallba
   return v;
 }
 
+}  // namespace
+
+drivers::CanSocketOptions socket_options(const CanSettings& can) {
+  drivers::CanSocketOptions o;
+  o.interface_name = can.interface;
+  o.receive_buffer_bytes = can.receive_buffer_bytes;
+  return o;
+}
+
+namespace {
+
 void read_can(const ConfigReader& r, CanSettings* can) {
   can->interface = r.optional_string("can.interface").value_or(can->interface);
   if (can->interface.empty()) fail(r, "can.interface", "must name a CAN interface, got \"\"");
@@ -41,6 +54,11 @@ void read_can(const ConfigReader& r, CanSettings* can) {
   can->protocol = protocol == "odrive" ? Protocol::kOdrive : Protocol::kCia402;
   can->request_iq_hz = non_negative(r, "can.request_iq_hz", can->request_iq_hz);
   can->expected_frame_rate_hz = non_negative(r, "can.expected_frame_rate_hz", can->expected_frame_rate_hz);
+  const double rcvbuf = non_negative(r, "can.receive_buffer_bytes", can->receive_buffer_bytes);
+  if (rcvbuf > kMaxReceiveBuffer_bytes || rcvbuf != std::floor(rcvbuf)) {
+    fail(r, "can.receive_buffer_bytes", "must be a whole number of bytes <= 2^30, got " + format_number(rcvbuf));
+  }
+  can->receive_buffer_bytes = static_cast<int>(rcvbuf);
   if (can->protocol != Protocol::kCia402) return;
   drivers::cia402::Scaling s;
   s.rated_current_A = positive(r, "cia402.rated_current_A", 0.0);

@@ -47,6 +47,8 @@ TEST(NodeConfig, BadValuesNameTheirKey) {
   expect_refused(sim_config_text_with("target_slip = 0.2", "target_slip = 1.5"), "node.target_slip", "1.5");
   expect_refused(sim_config_text_with("expected_frame_rate_hz = 210.0", "expected_frame_rate_hz = -5"),
                  "can.expected_frame_rate_hz", "-5");
+  expect_refused(sim_config_text_with("expected_frame_rate_hz = 210.0", "receive_buffer_bytes = 1.5"),
+                 "can.receive_buffer_bytes", "1.5");
 }
 
 TEST(NodeConfig, UnknownKeysAreRefused) {

@@ -104,6 +104,9 @@ TEST(Pipeline, ASilentWheelIsFlaggedAndItsReturnIsHeldOff) {
   EXPECT_EQ(last.wheel_drive_resets[1], 1);
   EXPECT_EQ(last.wheel_stale_events[0], 0);
   EXPECT_EQ(last.wheel_drive_resets[0], 0);
+  // And by the frames' own stamps: one silence longer than the timeout.
+  EXPECT_EQ(last.wheel_frame_gaps[1], 1);
+  EXPECT_EQ(last.wheel_frame_gaps[0], 0);
 }
 
 TEST(Pipeline, EstimatesWhileAWheelIsStaleAreFlagged) {

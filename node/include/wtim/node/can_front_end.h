@@ -30,6 +30,10 @@ struct CanStats {
   std::uint64_t unmapped_nodes = 0;
   std::array<std::int64_t, drivers::kMaxWheels> last_frame_ns{};  ///< 0: never heard from
   std::array<std::uint64_t, drivers::kMaxWheels> wheel_frames{};  ///< decoded frames of each wheel's drive
+  /// Silences between two frames of a wheel longer than wheel_stale_s, by
+  /// their kernel stamps: seen when the frames resume, however busy the
+  /// estimation thread (which runs the live watchdog) was at the time.
+  std::array<std::uint64_t, drivers::kMaxWheels> wheel_frame_gaps{};
   /// Times each drive's heartbeat left closed-loop control (a reboot, an
   /// error, someone else's command): the drive, not the bus, is at fault.
   std::array<std::uint64_t, drivers::kMaxWheels> drive_resets{};
@@ -57,6 +61,7 @@ class CanFrontEnd {
   drivers::WheelAssembler assembler_;
   drivers::BusStateTracker bus_;
   std::array<int, 128> wheel_of_node_{};  ///< -1: not ours
+  std::int64_t gap_ns_ = 0;               ///< wheel_stale_s
   CanStats stats_;
 };
 

@@ -102,6 +102,7 @@ class EstimationLoop {
   std::array<double, drivers::kMaxWheels> healthy_since_s_{};
   std::array<std::uint64_t, drivers::kMaxWheels> stale_events_{};
   std::array<std::uint64_t, drivers::kMaxWheels> frames_at_last_health_{};
+  std::array<std::int64_t, drivers::kMaxWheels> stamp_at_last_health_ns_{};
   std::array<double, drivers::kMaxWheels> frame_rate_hz_{};
   std::array<double, drivers::kMaxWheels> warm_sinkage_m_{};
   std::array<std::int64_t, drivers::kMaxWheels> wheel_sequence_{};

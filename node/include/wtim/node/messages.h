@@ -44,6 +44,7 @@ soil_estimate_t make_soil_estimate(const EstimateContext& c, std::int64_t sequen
 /// Health counters the node keeps beside the front end's.
 struct NodeCounters {
   std::uint64_t transport_errors = 0;    ///< bad size, truncated, read errors
+  std::uint64_t kernel_drops = 0;        ///< frames the socket's full receive queue lost (SO_RXQ_OVFL)
   std::uint64_t queue_overflows = 0;
   std::uint64_t misaligned_samples = 0;
   std::uint64_t stale_samples = 0;       ///< samples of a wheel the watchdog had flagged

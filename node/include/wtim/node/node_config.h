@@ -18,6 +18,7 @@
 
 #include "wtim/config/config_reader.h"
 #include "wtim/config/model_config.h"
+#include "wtim/drivers/can_socket.hpp"
 #include "wtim/drivers/cia402_tpdo.hpp"
 #include "wtim/drivers/wheel_measurement.hpp"
 #include "wtim/estimator/free_parameters.h"
@@ -39,8 +40,13 @@ struct CanSettings {
   /// heartbeat), so that WTIM_HEALTH can report the fraction lost on the way
   /// (CAN Simple and CiA 402 TPDOs carry no sequence number); 0: not known.
   double expected_frame_rate_hz = 0.0;
+  /// The socket's receive buffer (SO_RCVBUF) [bytes]; 0: the kernel's default.
+  int receive_buffer_bytes = 0;
   drivers::cia402::DecoderConfig cia402;
 };
+
+/// The CAN socket the [can] table asks for.
+drivers::CanSocketOptions socket_options(const CanSettings& can);
 
 /// Where each wheel sits in the body frame B (x forward, y left) [m]: turns a
 /// vehicle velocity and yaw rate into wheel-centre velocities.
