@@ -78,15 +78,18 @@ add_test(NAME hil.alloc_probe COMMAND hil_alloc_probe_test)
 set_tests_properties(hil.alloc_probe PROPERTIES LABELS hil)
 
 # wtim_add_hil_scenario(NAME name SOURCES ... [TIMEOUT s]): a scenario test
-# binary run by one guest boot; it needs the node and the plant built.
+# binary run by one guest boot (its HilScenario.* tests); it needs the node
+# and the plant built.
 function(wtim_add_hil_scenario)
   cmake_parse_arguments(ARG "" "NAME;TIMEOUT" "SOURCES" ${ARGN})
   add_executable(hil_${ARG_NAME}_test ${ARG_SOURCES})
   target_link_libraries(hil_${ARG_NAME}_test PRIVATE wtim_hil_scenario_support wtim::plant GTest::gtest GTest::gtest_main
                         wtim_warnings)
-  target_compile_definitions(hil_${ARG_NAME}_test PRIVATE WTIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_definitions(hil_${ARG_NAME}_test PRIVATE WTIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             WTIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
   add_dependencies(hil_${ARG_NAME}_test wtim-node wtim-plant)
-  wtim_add_hil_test(NAME scenario_${ARG_NAME} COMMAND $<TARGET_FILE:hil_${ARG_NAME}_test> TIMEOUT ${ARG_TIMEOUT})
+  wtim_add_hil_test(NAME scenario_${ARG_NAME} COMMAND $<TARGET_FILE:hil_${ARG_NAME}_test> --gtest_filter=HilScenario.*
+                    TIMEOUT ${ARG_TIMEOUT})
   # Two emulated CPUs, so that the node and the plant do not take turns on
   # one, and nothing else at the same time: both host cores are the guest's.
   set_tests_properties(hil.scenario_${ARG_NAME} PROPERTIES ENVIRONMENT WTIM_HIL_SMP=2 RUN_SERIAL TRUE)
@@ -94,6 +97,16 @@ endfunction()
 
 if(TARGET wtim-node AND TARGET wtim-plant AND TARGET wtim::lcmtypes)
   wtim_add_hil_scenario(NAME convergence SOURCES scenario_convergence_test.cpp TIMEOUT 900)
+  wtim_add_hil_scenario(NAME transition SOURCES scenario_transition_test.cpp TIMEOUT 900)
+  wtim_add_hil_scenario(NAME faults SOURCES scenario_faults_test.cpp TIMEOUT 900)
+  wtim_add_hil_scenario(NAME latency SOURCES scenario_latency_test.cpp TIMEOUT 900)
+  # Scenario 4's other half, on the host (no vcan0): the same config over
+  # wtim-node --sim's in-process transport.  Alone on the machine, as the
+  # guests are, so that its figure is not another test's load.
+  add_test(NAME hil.latency_host COMMAND hil_latency_test --gtest_filter=HostTransport.*)
+  set_tests_properties(hil.latency_host PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 300
+                       ENVIRONMENT WTIM_HIL_ARTEFACT_DIR=${WTIM_HIL_OUT}/latency_host/artefacts
+                       FIXTURES_REQUIRED wtim_hil_guest)
 
   # After the scenarios: their reports joined into <build>/hil/report.{json,md}.
   add_test(NAME hil.report COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/hil/merge_reports.py" "${WTIM_HIL_OUT}")

@@ -32,7 +32,7 @@ TEST(HilScenario, ConvergenceTwoBallastsFjs1) {
   const std::string source = WTIM_SOURCE_DIR;
   ScenarioSpec spec;
   spec.name = "convergence";
-  spec.node_config = source + "/hil/scenarios/convergence_node.toml";
+  spec.node_config = source + "/hil/scenarios/two_wheels_node.toml";
   spec.plant_config = source + "/hil/scenarios/convergence_plant.toml";
   spec.duration_s = kRunSeconds;
   const plant::PlantConfig plant = plant::load_plant_config(spec.plant_config.string());

@@ -42,9 +42,14 @@ void add_frame_accounting(ScenarioReport& report, const ScenarioRun& run, const 
   const health_t& h = log.healths.back();
   const std::int64_t accounted = h.can_frames_accepted + rejected_total(h) + h.can_error_frames;
   const std::optional<std::int64_t> sent = plant_frames_written(run.plant_out);
-  report.add("frames written to vcan0 reach the node", "all",
-             std::to_string(h.can_frames_received) + " of " + (sent ? std::to_string(*sent) : "? (no plant summary)"),
-             sent && h.can_frames_received == *sent);
+  // The socket's receive queue may overflow under emulation (the reader not
+  // scheduled): such frames are lost before the node can read them, so they
+  // count only if the kernel's drop count (SO_RXQ_OVFL) has them.
+  report.add("frames written to vcan0: received by the node, or counted as kernel drops", "received + kernel drops = written",
+             std::to_string(h.can_frames_received) + " + " + std::to_string(h.can_kernel_drops) + " = " +
+                 (sent ? std::to_string(*sent) : "? (no plant summary)"),
+             sent && h.can_frames_received + h.can_kernel_drops == *sent);
+  report.figures["node_kernel_drops"] = h.can_kernel_drops;
   report.add("every received frame accounted for", "accepted + rejected + error = received",
              std::to_string(accounted) + " = " + std::to_string(h.can_frames_received),
              accounted == h.can_frames_received);

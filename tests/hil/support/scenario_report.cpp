@@ -26,7 +26,8 @@ void ScenarioReport::write(const std::filesystem::path& dir) const {
   nlohmann::json j;
   j["scenario"] = scenario;
   j["description"] = description;
-  j["ran_on"] = where_it_ran();
+  const std::string where = ran_on.empty() ? where_it_ran() : ran_on;
+  j["ran_on"] = where;
   j["figures"] = figures;
   bool all = true;
   for (const Criterion& c : criteria) {
@@ -37,7 +38,7 @@ void ScenarioReport::write(const std::filesystem::path& dir) const {
   std::ofstream(dir / "report.json") << j.dump(2) << "\n";
 
   std::ofstream md(dir / "report.md");
-  md << "## HIL scenario: " << scenario << "\n\n" << description << "\n\nRan on: " << where_it_ran() << ".\n\n";
+  md << "## HIL scenario: " << scenario << "\n\n" << description << "\n\nRan on: " << where << ".\n\n";
   md << "| criterion | limit | measured | |\n|---|---|---|---|\n";
   for (const Criterion& c : criteria) {
     md << "| " << c.name << " | " << c.limit << " | " << c.measured << " | " << (c.passed ? "pass" : "**FAIL**")

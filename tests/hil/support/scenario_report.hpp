@@ -22,6 +22,7 @@ struct Criterion {
 struct ScenarioReport {
   std::string scenario;     ///< e.g. "convergence"
   std::string description;  ///< one sentence: what runs against what
+  std::string ran_on;       ///< where, if not on vcan0 (e.g. the host transport); empty: found out
   std::vector<Criterion> criteria;
   nlohmann::json figures = nlohmann::json::object();  ///< measured numbers, SI units in the keys
 

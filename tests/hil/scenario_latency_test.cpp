@@ -1,0 +1,101 @@
+// HIL scenario 4 (issue 5): latency from a CAN frame to the LCM estimate
+// that contains it, under four wheels at 100 Hz (the built-in sim rover:
+// hil/scenarios/four_wheels_node.toml against data/plant/rover4_rear_heavy.toml,
+// 840 frames/s on vcan0).  The node measures it per estimate, from the
+// kernel's receive stamp of the newest frame in it to its publication, and
+// prints p50/p99 at exit; the test writes them to its report.
+//
+// Two halves, each a test of its own:
+//   HilScenario.LatencyFourWheels100Hz  on vcan0 (in the QEMU guest under
+//     TCG: not representative of hardware, and labelled so).  Criteria: p99
+//     <= kGuestP99Limit_ms of guest time, no sample dropped by the node's
+//     queue, every frame accounted for, no allocation on the reader thread.
+//   HostTransport.LatencyFourWheels100Hz  on the host, the same config with
+//     wtim-node --sim (the same plant over an in-process socketpair of real
+//     struct can_frame), so that the report has the figure without emulation.
+//     Criterion: p99 <= kHostP99Limit_ms.
+// The limits bound the solve behind an estimate (an acquisition solve of up
+// to 20 iterations) plus one 100 ms block of samples; they are not wall-clock
+// assertions on a noisy machine but the budget a control loop would be given.
+#include <gtest/gtest.h>
+
+#include "support/child_process.hpp"
+#include "support/hil_env.hpp"
+#include "support/scenario.hpp"
+#include "support/scenario_checks.hpp"
+#include "support/scenario_log.hpp"
+#include "support/scenario_report.hpp"
+
+namespace wtim::hil {
+namespace {
+
+constexpr double kRunSeconds = 40.0;
+constexpr double kGuestP99Limit_ms = 1000.0;  ///< under TCG, with the guest's raised solver budgets
+constexpr double kHostP99Limit_ms = 250.0;
+constexpr int kHostGuardMs = 120000;          ///< hang guard only
+
+std::string config_path() { return std::string(WTIM_SOURCE_DIR) + "/hil/scenarios/four_wheels_node.toml"; }
+
+const char* kDescription =
+    "the built-in sim rover: four ODrive wheels at 100 Hz (encoder, Iq, heartbeat: 840 frames/s), rear-heavy, on FJS-1";
+
+void add_latency(ScenarioReport& report, const std::optional<NodeLatency>& latency, double limit_ms) {
+  report.add("latency, CAN frame -> LCM estimate, p99", "<= " + fixed(limit_ms, 0) + " ms",
+             latency ? fixed(latency->p99_ms, 1) + " ms (p50 " + fixed(latency->p50_ms, 1) + " ms)" : "no summary",
+             latency && latency->p99_ms <= limit_ms);
+  if (latency) {
+    report.figures["latency_can_frame_to_estimate_p50_ms"] = latency->p50_ms;
+    report.figures["latency_can_frame_to_estimate_p99_ms"] = latency->p99_ms;
+  }
+}
+
+TEST(HilScenario, LatencyFourWheels100Hz) {
+  WTIM_HIL_REQUIRE_VCAN0();
+  ScenarioSpec spec;
+  spec.name = "latency";
+  spec.node_config = config_path();
+  spec.plant_config = std::string(WTIM_SOURCE_DIR) + "/data/plant/rover4_rear_heavy.toml";
+  spec.duration_s = kRunSeconds;
+  const ScenarioRun run = run_scenario(spec);
+  ASSERT_TRUE(run.ok()) << run.error << " (artefacts: " << run.dir << ")";
+  std::string read_error;
+  const ScenarioLog log = read_scenario_log(run, &read_error);
+  ASSERT_TRUE(read_error.empty()) << read_error;
+  ASSERT_FALSE(log.healths.empty()) << "no WTIM_HEALTH in " << run.lcm_log;
+
+  ScenarioReport report;
+  report.scenario = spec.name;
+  report.description = std::string(kDescription) + ", on vcan0; " + fixed(kRunSeconds, 0) + " s. The host-transport figure is scenario latency_host.";
+  add_latency(report, node_latency(run.node_out), kGuestP99Limit_ms);
+  const health_t& h = log.healths.back();
+  report.add("no sample dropped by the node's queue", "0 overflows", std::to_string(h.queue_overflows), h.queue_overflows == 0);
+  add_frame_accounting(report, run, log);
+  add_reader_allocations(report, run);
+  add_node_figures(report, run, log);
+  write_and_expect(report, run);
+}
+
+TEST(HostTransport, LatencyFourWheels100Hz) {
+  const std::filesystem::path dir = artefact_dir() / "latency_host";
+  std::filesystem::create_directories(dir);
+  const std::string node = std::string(WTIM_BINARY_DIR) + "/bin/wtim-node";
+  // A private network namespace with a multicast route: udpm works without
+  // touching the host's network (as tests/node/e2e do).
+  const std::string script = "ip link set lo up && ip route add 224.0.0.0/4 dev lo && exec " + node + " --sim --config " +
+                             config_path() + " --duration " + fixed(kRunSeconds, 0) + " --quiet";
+  ChildProcess p({"unshare", "-rn", "sh", "-c", script}, dir / "node.out", dir / "node.err");
+  ASSERT_EQ(p.wait(kHostGuardMs), 0) << "wtim-node --sim failed (see " << dir / "node.err" << ")";
+
+  ScenarioReport report;
+  report.scenario = "latency_host";
+  report.description = std::string(kDescription) + ", the same config over the host transport (wtim-node --sim); " +
+                       fixed(kRunSeconds, 0) + " s.";
+  report.ran_on = "the host, no emulation: the node's CAN path over an in-process socketpair of struct can_frame";
+  add_latency(report, node_latency(dir / "node.out"), kHostP99Limit_ms);
+  ScenarioRun host;
+  host.dir = dir;
+  write_and_expect(report, host);
+}
+
+}  // namespace
+}  // namespace wtim::hil
