@@ -151,6 +151,7 @@ PlantConfig read_plant_config(const ConfigReader& r, const std::string& base_dir
   c.sensors.sinkage = r.boolean_or("plant.sensors.sinkage", c.sensors.sinkage);
   c.lifted_time_constant_s = r.number_or("plant.lifted_time_constant_s", c.lifted_time_constant_s);
   c.reboot_idle_s = r.number_or("plant.reboot_idle_s", c.reboot_idle_s);
+  c.contact_period_s = r.number_or("plant.contact_period_s", c.contact_period_s);
   c.bus_voltage_V = r.number_or("plant.bus_voltage_V", c.bus_voltage_V);
   c.seed = static_cast<std::uint64_t>(whole_number(r, "plant.seed", 0, kMaxSeed, static_cast<double>(c.seed)));
   PlantError error;

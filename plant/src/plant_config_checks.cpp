@@ -131,6 +131,9 @@ bool check_scalars(const PlantConfig& c, PlantError* e) {
     return fail(e, "plant.lifted_time_constant_s", c.lifted_time_constant_s, "must be > 0");
   }
   if (!finite_at_least(c.reboot_idle_s, 0.0)) return fail(e, "plant.reboot_idle_s", c.reboot_idle_s, "must be >= 0");
+  if (!finite_at_least(c.contact_period_s, 0.0)) {
+    return fail(e, "plant.contact_period_s", c.contact_period_s, "must be >= 0");
+  }
   if (!finite_positive(c.bus_voltage_V)) return fail(e, "plant.bus_voltage_V", c.bus_voltage_V, "must be > 0");
   return true;
 }

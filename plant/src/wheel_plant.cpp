@@ -157,12 +157,18 @@ void WheelPlant::advance_on_soil(Slot& slot, double dt_s, double time_s) {
   const ModelConfig& model = schedule_[static_cast<std::size_t>(phase)].model;
   const WheelMotion motion =
       wheel_motion(config_.drive, slot.wheel.sweep_phase, model.params.radius_m(), model.options.slip_definition, t_s);
-  SoilContact contact;
-  const Status st = soil_contact(model, slot.wheel.load_N, motion, slot.truth.sinkage_m, &contact);
-  if (st.ok()) {
-    slot.last_good = contact;
-  } else {
-    ++counters_.truth_failures;
+  const bool due = !(t_s - slot.contact_t_s < config_.contact_period_s) || phase != slot.contact_phase;
+  Status st = slot.truth.status;
+  if (due) {
+    SoilContact contact;
+    st = soil_contact(model, slot.wheel.load_N, motion, slot.truth.sinkage_m, &contact);
+    if (st.ok()) {
+      slot.last_good = contact;
+    } else {
+      ++counters_.truth_failures;
+    }
+    slot.contact_t_s = t_s;
+    slot.contact_phase = phase;
   }
   const double previous_motor_rad_s = slot.truth.motor_speed_rad_s;
   WheelTruth& t = slot.truth;

@@ -257,5 +257,38 @@ TEST(WheelPlant, TimeGoingBackIsCountedAndIgnored) {
   EXPECT_EQ(plant.counters().rejected_calls, 2u);
 }
 
+// A held contact (plant.contact_period_s) differs from the exact one by no
+// more than the exact torque moves in one period, and is solved again only
+// once per period.
+TEST(WheelPlant, AHeldContactStaysCloseToTheExactOne) {
+  PlantConfig exact_config = test::noiseless("sim_fjs1.toml");
+  PlantConfig held_config = exact_config;
+  held_config.contact_period_s = 0.02;
+  WheelPlant exact, held;
+  std::string error;
+  ASSERT_TRUE(exact.init(exact_config, &error)) << error;
+  ASSERT_TRUE(held.init(held_config, &error)) << error;
+  test::RecordingSink sink;
+  constexpr double kDt_s = 0.001, kRun_s = 5.0;
+  double max_diff_Nm = 0.0, max_rate_Nm_s = 0.0, held_changes = 0.0, last_exact_Nm = 0.0, last_held_Nm = 0.0;
+  for (int i = 0; i <= static_cast<int>(kRun_s / kDt_s); ++i) {
+    const double t = kStartTime_s + i * kDt_s;
+    exact.step(t, sink);
+    held.step(t, sink);
+    const double te = exact.truth(0).soil_torque_Nm, th = held.truth(0).soil_torque_Nm;
+    max_diff_Nm = std::max(max_diff_Nm, std::fabs(te - th));
+    if (i > 0) {
+      max_rate_Nm_s = std::max(max_rate_Nm_s, std::fabs(te - last_exact_Nm) / kDt_s);
+      if (th != last_held_Nm) ++held_changes;
+    }
+    last_exact_Nm = te;
+    last_held_Nm = th;
+    EXPECT_DOUBLE_EQ(exact.truth(0).slip, held.truth(0).slip) << "the motion itself is never held";
+  }
+  EXPECT_GT(max_diff_Nm, 0.0) << "the contact was not held";
+  EXPECT_LE(max_diff_Nm, max_rate_Nm_s * (held_config.contact_period_s + kDt_s));
+  EXPECT_LE(held_changes, kRun_s / held_config.contact_period_s + 1.0);
+}
+
 }  // namespace
 }  // namespace wtim::plant

@@ -106,12 +106,18 @@ int main(int argc, char** argv) {
   app.add_option("--reboot-ms", o.run.reboot_ms, "how long the rebooting controller is silent [ms]")
       ->check(CLI::NonNegativeNumber)
       ->group("Faults");
+  std::optional<double> contact_period_s;
+  app.add_option("--contact-period", contact_period_s,
+                 "solve each wheel's soil contact at most this often [s], holding it in between (the config's "
+                 "plant.contact_period_s; for emulated HIL runs)")
+      ->check(CLI::NonNegativeNumber);
   add_fault_flags(app, o.faults);
   CLI11_PARSE(app, argc, argv);
 
   plant::PlantConfig config;
   try {
     config = plant::load_plant_config(o.config);
+    if (contact_period_s) config.contact_period_s = *contact_period_s;
   } catch (const ConfigError& e) {
     return fail(kExitConfig, e.what());
   }

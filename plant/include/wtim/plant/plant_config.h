@@ -81,6 +81,11 @@ struct PlantConfig {
   RobotSensors sensors;
   double lifted_time_constant_s = 0.05;  ///< [s] first-order velocity response in lifted mode
   double reboot_idle_s = 0.2;            ///< [s] after a reboot: axis idle (state 1) before closed loop
+  /// [s] The soil contact is solved again at most this often per wheel, and
+  /// held in between (the telemetry still goes out at its own rates); 0
+  /// solves it for every message.  Under emulation the contact solve, not
+  /// the bus, is what a plant of four wheels at 100 Hz cannot keep up with.
+  double contact_period_s = 0.0;
   double bus_voltage_V = 24.0;           ///< [V] DC bus, for Get_Bus_Voltage_Current
   std::uint64_t seed = 1;                ///< std::mt19937_64 seed of the sensor noise
 };

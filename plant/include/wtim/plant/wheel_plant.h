@@ -83,6 +83,8 @@ class WheelPlant {
     CyclicSchedule schedule;
     WheelTruth truth;
     SoilContact last_good;
+    double contact_t_s = -1e300;  ///< [s since start] of the last contact solve
+    int contact_phase = -1;       ///< the schedule phase it was solved in
     double down_from_s = 0.0;
     double down_until_s = -1.0;
     double idle_until_s = -1.0;
