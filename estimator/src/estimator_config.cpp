@@ -93,6 +93,7 @@ OnlineSettings read_online_settings(const ConfigReader& r) {
   OnlineSettings s;
   s.window_capacity = positive_int(r, "online.window", s.window_capacity);
   s.min_samples = positive_int(r, "online.min_samples", s.min_samples);
+  s.min_samples_after_change = positive_int(r, "online.min_samples_after_change", s.min_samples_after_change);
   s.solve_every_samples = positive_int(r, "online.solve_every_samples", s.solve_every_samples);
   s.solve_period_s = non_negative(r, "online.solve_period_s", s.solve_period_s);
   s.budget.max_iterations = positive_int(r, "online.max_iterations", s.budget.max_iterations);
@@ -106,6 +107,11 @@ OnlineSettings read_online_settings(const ConfigReader& r) {
   s.gate.max_load_N = positive(r, "online.max_load_N", s.gate.max_load_N);
   s.change.drift = positive(r, "online.cusum_drift", s.change.drift);
   s.change.threshold = positive(r, "online.cusum_threshold", s.change.threshold);
+  s.change.max_z_scale = positive(r, "online.cusum_max_z_scale", s.change.max_z_scale);
+  if (s.change.max_z_scale < 1.0) {
+    throw ConfigError(r.source() + ": key 'online.cusum_max_z_scale' must be >= 1, got " +
+                      std::to_string(s.change.max_z_scale));
+  }
   s.residual.huber_threshold = r.number_or("online.huber_threshold", s.residual.huber_threshold);
   // Off where an update must stay short (e.g. under emulation): the
   // multi-start's short solves have no time budget of their own.

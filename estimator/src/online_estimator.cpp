@@ -23,6 +23,9 @@ bool OnlineEstimator::init(const ModelConfig& model, const FreeParameters& free,
     error_ = "online.min_samples must be at least the number of free parameters + 1";
   } else if (settings.window_capacity < settings.min_samples) {
     error_ = "online.window must be at least online.min_samples";
+  } else if (settings.min_samples_after_change > settings.window_capacity) {
+    error_ = "online.min_samples_after_change must be at most online.window (" +
+             std::to_string(settings.window_capacity) + "), not " + std::to_string(settings.min_samples_after_change);
   } else if (settings.solve_every_samples < 1) {
     error_ = "online.solve_every_samples must be >= 1";
   } else if (!(settings.solve_period_s >= 0.0 && std::isfinite(settings.solve_period_s))) {
@@ -51,6 +54,7 @@ bool OnlineEstimator::init(const ModelConfig& model, const FreeParameters& free,
 void OnlineEstimator::reset() {
   window_.clear();
   cusum_.reset();
+  settling_ = true;
   for (int i = 0; i < model_.free.size(); ++i)
     theta_[static_cast<std::size_t>(i)] = prior_.mean_si[static_cast<std::size_t>(i)];
   estimate_ = OnlineEstimate{};
@@ -104,7 +108,13 @@ void OnlineEstimator::resolve_sigma(FitSample* s) const {
 }
 
 void OnlineEstimator::check_innovations() {
-  const bool trusted = estimate_.trusted();
+  // The detector watches a settled estimate.  Not only a chi-square
+  // consistent one: with slip noise the estimator does not model, or block
+  // means, the window's chi2/dof settles above 1 (1.8 in HIL scenario 2)
+  // and a "trusted" gate kept the detector off for good.  Each z is divided
+  // by that level instead, so that the same soil has E[z] = 1 again.
+  const bool settled = estimate_.valid && estimate_.converged && estimate_.excitation_sufficient;
+  const double z_scale = std::clamp(estimate_.chi2_per_dof, 1.0, settings_.change.max_z_scale);
   const Params<double> p = model_.with(theta_.data());
   for (int i = 0; i < window_.size(); ++i) {
     WindowSlot& slot = window_.at(i);
@@ -114,7 +124,7 @@ void OnlineEstimator::check_innovations() {
     EquilibriumResult eq;
     const Status st = solve_equilibrium(p, model_.options, s.load_N, s.slip, s.slip_angle_rad, {}, &eq);
     if (st.ok()) slot.sinkage_m = eq.output.sinkage_m;  // the warm start of its latent sinkage
-    if (!trusted) continue;
+    if (!settled) continue;
     double z = settings_.change.cap, worst = 1e300;
     if (st.ok()) {
       const std::array<double, kNumChannels> pred = predicted_channels(p, model_.options, eq.output, s);
@@ -127,27 +137,34 @@ void OnlineEstimator::check_innovations() {
         sum += r * r;
         worst = std::max(worst, std::abs(r));
       }
-      z = sum / s.channel_count();
+      z = sum / s.channel_count() / z_scale;
     }
     if (worst > settings_.gate.outlier_sigma) {
       slot.outlier = true;
       ++gate_counts_[static_cast<std::size_t>(GateReason::kOutlier)];
     }
     if (cusum_.update(z, slot.sequence)) {
-      restart_after_change();
+      restart_after_change(slot.sequence);
       break;
     }
   }
   checked_up_to_ = sequence_;
 }
 
-void OnlineEstimator::restart_after_change() {
-  window_.drop_before(cusum_.onset());
+void OnlineEstimator::restart_after_change(std::uint64_t alarm_sequence) {
+  // From the sample that raised the alarm, not from the CUSUM's onset: with
+  // model error the statistic creeps up on the old soil too, and an onset
+  // seconds before the change left old samples in the new window, whose fit
+  // then matched neither soil (HIL scenario 2).  An abrupt change alarms
+  // within a sample or two (capped z against the threshold), so little of
+  // the new soil is lost.
+  window_.drop_before(std::max(cusum_.onset(), alarm_sequence));
   for (int i = 0; i < window_.size(); ++i) {
     window_.at(i).outlier = false;  // they were outliers of the old soil
     window_.at(i).sinkage_m = 0.0;
   }
   ++changes_;
+  settling_ = true;
   cusum_.reset();
   robust_sigma_.fill(0.0);
   for (int i = 0; i < model_.free.size(); ++i)
@@ -255,10 +272,22 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
   const MarginalQuadratic q =
       marginal_quadratic(model_, samples_.data(), n, theta_.data(), sinkage_.data(), memo_of_.data());
   const Posterior post = analyse_posterior(q.information, prior_, settings_.identifiable_ratio);
-  const bool converged = o.converged || (usable && near_optimum(q, post));
   const int iterations = o.iterations;
   const ResidualTable res = residual_table(model_, theta_.data(), samples_.data(), n, sinkage_.data(), memo_of_.data());
   const int k = model_.free.size();
+  // Optimal for its window is not enough to be called converged.  A fit that
+  // misses the data by more than max_z_scale times the noise (the level the
+  // change detector still calls noise) is a wrong fit.  And after a change
+  // the first windows are short: each is fitted well, with a sigma that
+  // looks tight, but the estimate still walks from one soil towards the
+  // other (HIL scenario 2: phi 34.0 +- 0.9 deg on the way from 37.2 to 30
+  // with 30 samples; inside the bounds from about 50).  So until the window
+  // holds min_samples_after_change samples it is not called converged; the
+  // same after init and reset, whose first windows are as short.
+  const bool fits = res.chi2_per_dof(k) <= settings_.change.max_z_scale;
+  const bool settled = !settling_ || n >= settings_.min_samples_after_change;
+  const bool converged = settled && fits && (o.converged || (usable && near_optimum(q, post)));
+  if (converged) settling_ = false;
   estimate_.value_si = theta_;
   estimate_.covariance_si.setZero();
   estimate_.covariance_si.topLeftCorner(k, k) = post.covariance_si;

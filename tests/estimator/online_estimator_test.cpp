@@ -204,6 +204,39 @@ TEST(OnlineEstimator, DetectsASoilChangeAndReconvergesOnTheNewSoil) {
       << e.value_si[0] << " " << e.value_si[1] / kDegToRad << " " << e.value_si[2];
 }
 
+/// The stream with each sample's sigma understated by `factor`, as a noise
+/// model that leaves slip noise and model error out would.
+std::vector<FitSample> with_optimistic_sigma(std::vector<FitSample> stream, double factor) {
+  for (FitSample& s : stream) {
+    for (double& sigma : s.sigma) sigma /= factor;
+  }
+  return stream;
+}
+
+// With an optimistic noise model the window's chi2/dof settles near 2 and
+// the estimate is never chi-square consistent; the change must still be
+// found (z is normalised by that level), and no change before it.
+TEST(OnlineEstimator, DetectsASoilChangeWhenTheNoiseModelIsOptimistic) {
+  constexpr double kSigmaUnderstated = 1.4;  // chi2/dof ~ 2, as in HIL scenario 2
+  const ModelConfig a = paper_config("table4_fjs1_wheel_a.toml");
+  const ModelConfig b = loose_sand();
+  OnlineEstimator est = make_estimator(test::fjs1_start(), test::iteration_bounded_settings());
+  const std::vector<FitSample> on_a =
+      with_optimistic_sigma(test::shuffled_stream(a, drive_spec(), 5, 0.0, 0.1), kSigmaUnderstated);
+  drive(&est, on_a);
+  ASSERT_TRUE(est.estimate().converged);
+  ASSERT_FALSE(est.estimate().residual_consistent) << "the test needs an inconsistent noise model";
+  ASSERT_TRUE(within_bounds(est.estimate(), 800.0, 37.2, 0.020));
+  EXPECT_EQ(est.changes_detected(), 0u) << "a false alarm on one soil";
+  test::SyntheticSpec spec = drive_spec();
+  spec.seed = 99;
+  drive(&est, with_optimistic_sigma(test::shuffled_stream(b, spec, 5, on_a.back().time_s + 0.1, 0.1), kSigmaUnderstated));
+  EXPECT_GE(est.changes_detected(), 1u);
+  const OnlineEstimate& e = est.estimate();
+  EXPECT_TRUE(within_bounds(e, 200.0, 29.0, 0.012))
+      << e.value_si[0] << " " << e.value_si[1] / kDegToRad << " " << e.value_si[2];
+}
+
 // The first window (low slips only) leaves c and phi poorly identified, so
 // the first solve lands far from where the full drive's windows put them:
 // too far for one Gauss-Newton step of theta and the linearised sinkages.

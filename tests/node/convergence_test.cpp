@@ -1,5 +1,7 @@
 // Convergence of the whole pipeline to the plant's soil (label slow: tens of
 // seconds of simulated driving).  See pipeline.h.
+#include <optional>
+
 #include "pipeline.h"
 
 namespace wtim::node {
@@ -42,6 +44,57 @@ TEST(PipelineConvergence, NoisyTelemetryLandsInsideTheEstimatorIssueBounds) {
   EXPECT_NEAR(last.shear_modulus_m, truth[Param::kShearModulus], 0.15 * truth[Param::kShearModulus]);
   EXPECT_NEAR(last.cohesion_Pa, truth[Param::kCohesion], std::max(300.0, 0.3 * truth[Param::kCohesion]));
   EXPECT_EQ(last.terrain_class_id, 2) << "the data/soils.toml number of class fjs1";
+}
+
+/// Issue 3's accuracy goal for c, phi and K of `truth`.
+bool in_bounds(const soil_estimate_t& e, const Params<double>& truth) {
+  return std::fabs(e.friction_angle_rad - truth[Param::kFrictionAngle]) <= 1.5 * kPi / 180.0 &&
+         std::fabs(e.shear_modulus_m - truth[Param::kShearModulus]) <= 0.15 * truth[Param::kShearModulus] &&
+         std::fabs(e.cohesion_Pa - truth[Param::kCohesion]) <= std::max(300.0, 0.3 * truth[Param::kCohesion]);
+}
+
+// HIL scenario 2 on the host, deterministic: the soil changes under the
+// two-ballast rig (hil/scenarios/transition_plant.toml).  The change is
+// found, the estimate re-converges on the new soil, and no estimate flagged
+// converged is outside the bounds of both soils: no mix of the two is
+// published as confident.
+TEST(PipelineConvergence, ATerrainChangeIsFoundAndNoMixOfTwoSoilsIsCalledConverged) {
+  constexpr double kDetectedWithin_s = 3.0, kReconvergedWithin_s = 15.0, kRun_s = 60.0;
+  NodeConfig config = load_node_config(std::string(WTIM_SOURCE_DIR) + "/hil/scenarios/two_wheels_node.toml");
+  config.sim_plant_path = std::string(WTIM_SOURCE_DIR) + "/hil/scenarios/transition_plant.toml";
+  Pipeline p(config, /*noise=*/true);
+  ASSERT_EQ(p.plant_config.schedule.size(), 2u);
+  const double switch_s = p.plant_config.schedule[1].start_s;
+  const Params<double>& a = p.plant_config.schedule[0].model.params;
+  const Params<double>& b = p.plant_config.schedule[1].model.params;
+  std::optional<double> found_s;
+  for (double t = 0.0; t < kRun_s; t += 0.5) {
+    p.run(0.5);
+    if (!found_s && p.loop.estimator().changes_detected() > 0) found_s = t + 0.5;
+  }
+  ASSERT_TRUE(found_s) << "the change was never detected";
+  EXPECT_GT(*found_s, switch_s) << "a change detected on the first soil";
+  EXPECT_LE(*found_s, switch_s + kDetectedWithin_s);
+  std::optional<double> on_b_s;
+  int converged_outside_both = 0;
+  for (const soil_estimate_t& e : p.out.estimates) {
+    const double t = utime_to_s(e.estimate_utime) - test::kStart_s;
+    const bool converged = (e.quality_flags & soil_estimate_t::QUALITY_CONVERGED) != 0;
+    if (converged && !in_bounds(e, a) && !in_bounds(e, b)) {
+      ++converged_outside_both;
+      ADD_FAILURE() << "converged at " << t << " s: c " << e.cohesion_Pa << " Pa, phi " << e.friction_angle_rad / kDegToRad
+                    << " deg, K " << e.shear_modulus_m * 1e3 << " mm";
+    }
+    if (t <= switch_s) continue;
+    if (!in_bounds(e, b)) {
+      on_b_s.reset();
+    } else if (!on_b_s) {
+      on_b_s = t;
+    }
+  }
+  EXPECT_EQ(converged_outside_both, 0);
+  ASSERT_TRUE(on_b_s) << "not on the new soil at the end";
+  EXPECT_LE(*on_b_s, switch_s + kReconvergedWithin_s);
 }
 
 }  // namespace

@@ -1,9 +1,11 @@
 // A one-sided CUSUM on the innovations of new samples: z is the mean of the
-// squared normalised prediction errors of one sample (E[z] = 1 when the
-// estimate and the noise model are right).  S <- max(0, S + min(z, cap) - 1 -
+// squared normalised prediction errors of one sample, divided by the
+// window's chi2/dof (E[z] = 1 when the estimate is right and the noise
+// model right up to a constant factor).  S <- max(0, S + min(z, cap) - 1 -
 // drift); an alarm when S > threshold.  The onset is the first sample after
-// S last was 0: the estimator keeps only the samples from there on, so that it
-// re-converges on the new soil instead of averaging two.
+// S last was 0.  The estimator keeps only the samples from the alarm on (see
+// OnlineEstimator::restart_after_change), so that it re-converges on the new
+// soil instead of averaging two.
 #pragma once
 
 #include <cstdint>
@@ -14,6 +16,11 @@ struct ChangeSettings {
   double drift = 0.5;       ///< k: slack per sample, in units of E[z]
   double threshold = 40.0;  ///< h: about two capped samples, so one outlier is no alarm
   double cap = 25.0;        ///< z is capped (5 sigma) so one wild sample moves S by a bounded step
+  /// z is divided by the settled window's chi2/dof (at least 1, at most
+  /// this), so that a noise model that is optimistic by a constant factor
+  /// does not keep the detector in alarm; a larger misfit is a wrong fit,
+  /// not noise, and is not normalised away.
+  double max_z_scale = 10.0;
 };
 
 class CusumDetector {

@@ -36,6 +36,9 @@ namespace wtim::estimator {
 struct OnlineSettings {
   int window_capacity = 200;
   int min_samples = 20;          ///< no solve below this many samples in the window
+  /// After init, a reset or a detected change the estimate is not called
+  /// converged until the window holds this many samples (see refresh_estimate).
+  int min_samples_after_change = 50;
   int solve_every_samples = 10;  ///< re-solve rate, in accepted samples
   double solve_period_s = 0.0;   ///< or by sample time, when > 0
   /// Per update while tracking: one Gauss-Newton-sized step (a large first
@@ -122,7 +125,7 @@ class OnlineEstimator {
  private:
   void resolve_sigma(FitSample* s) const;
   void check_innovations();
-  void restart_after_change();
+  void restart_after_change(std::uint64_t alarm_sequence);
   int gather();
   void scatter(int n);
   /// The budgeted solve of the gathered window: tracking once valid, and the
@@ -152,6 +155,9 @@ class OnlineEstimator {
   double last_solve_time_s_ = -1e300;
   std::uint64_t changes_ = 0;
   int solves_since_multi_start_ = 0;
+  /// After init, a reset or a detected change, until the window holds
+  /// min_samples_after_change samples (see refresh_estimate).
+  bool settling_ = true;
   std::array<double, kNumChannels> robust_sigma_{};  ///< for channels with no stated sigma
   std::array<double, kNumChannels> sum_sq_{};        ///< running, for the first provisional sigma
   std::array<double, kNumChannels> count_{};
