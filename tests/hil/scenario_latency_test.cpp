@@ -30,9 +30,11 @@ namespace wtim::hil {
 namespace {
 
 constexpr double kRunSeconds = 40.0;
+constexpr std::size_t kMinEstimates = 20;
 constexpr double kGuestP99Limit_ms = 1000.0;  ///< under TCG, with the guest's raised solver budgets
 constexpr double kHostP99Limit_ms = 250.0;
 constexpr int kHostGuardMs = 120000;          ///< hang guard only
+constexpr double kGuestContactPeriod_s = 0.02;  ///< wtim-plant --contact-period in the guest
 
 std::string config_path() { return std::string(WTIM_SOURCE_DIR) + "/hil/scenarios/four_wheels_node.toml"; }
 
@@ -56,12 +58,17 @@ TEST(HilScenario, LatencyFourWheels100Hz) {
   spec.node_config = config_path();
   spec.plant_config = std::string(WTIM_SOURCE_DIR) + "/data/plant/rover4_rear_heavy.toml";
   spec.duration_s = kRunSeconds;
+  // Under TCG a contact solve per message (840/s) is more than the plant can
+  // emulate in real time; solved at 50 Hz per wheel it keeps up, and its
+  // telemetry still goes out at 100 Hz.
+  spec.plant_flags = {"--contact-period", fixed(kGuestContactPeriod_s, 3)};
   const ScenarioRun run = run_scenario(spec);
   ASSERT_TRUE(run.ok()) << run.error << " (artefacts: " << run.dir << ")";
   std::string read_error;
   const ScenarioLog log = read_scenario_log(run, &read_error);
   ASSERT_TRUE(read_error.empty()) << read_error;
   ASSERT_FALSE(log.healths.empty()) << "no WTIM_HEALTH in " << run.lcm_log;
+  ASSERT_FALSE(log.estimates.empty()) << "no WTIM_SOIL_ESTIMATE in " << run.lcm_log;
 
   ScenarioReport report;
   report.scenario = spec.name;
@@ -69,6 +76,10 @@ TEST(HilScenario, LatencyFourWheels100Hz) {
   add_latency(report, node_latency(run.node_out), kGuestP99Limit_ms);
   const health_t& h = log.healths.back();
   report.add("no sample dropped by the node's queue", "0 overflows", std::to_string(h.queue_overflows), h.queue_overflows == 0);
+  // A p99 of a handful of estimates says nothing: the plant must keep up
+  // (ground speed on time) for the node to use its samples and solve.
+  report.add("estimates behind the percentiles", ">= " + std::to_string(kMinEstimates), std::to_string(log.estimates.size()),
+             log.estimates.size() >= kMinEstimates);
   add_frame_accounting(report, run, log);
   add_reader_allocations(report, run);
   add_node_figures(report, run, log);
