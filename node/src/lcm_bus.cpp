@@ -86,6 +86,15 @@ void LcmBus::subscribe_inputs(EstimationLoop* loop) {
   }
 }
 
-bool LcmBus::handle(int timeout_ms) { return lcm_->handleTimeout(timeout_ms) >= 0; }
+bool LcmBus::handle(int timeout_ms) {
+  // Then whatever else is queued: one message per call left the robot inputs
+  // a solve behind the CAN samples, which then found no ground speed within
+  // the alignment tolerance (HIL scenario 4: half the samples misaligned).
+  // Bounded, so that a flood of input messages cannot hold the loop.
+  constexpr int kMaxMessagesPerCall = 1000;
+  int handled = lcm_->handleTimeout(timeout_ms);
+  for (int i = 1; handled > 0 && i < kMaxMessagesPerCall; ++i) handled = lcm_->handleTimeout(0);
+  return handled >= 0;
+}
 
 }  // namespace wtim::node

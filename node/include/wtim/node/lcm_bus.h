@@ -33,7 +33,8 @@ class LcmBus : public MessageSink {
   bool open(const std::string& url, std::string* error);
   /// Routes the input channels to `loop`.
   void subscribe_inputs(EstimationLoop* loop);
-  /// Dispatches pending input messages, waiting at most `timeout_ms`.
+  /// Dispatches every pending input message (waiting at most `timeout_ms`
+  /// for the first, and at most 1000 per call).
   /// Returns false on an LCM error.
   bool handle(int timeout_ms);
 
