@@ -94,6 +94,7 @@ OnlineSettings read_online_settings(const ConfigReader& r) {
   s.window_capacity = positive_int(r, "online.window", s.window_capacity);
   s.min_samples = positive_int(r, "online.min_samples", s.min_samples);
   s.min_samples_after_change = positive_int(r, "online.min_samples_after_change", s.min_samples_after_change);
+  s.converged_max_chi2_per_dof = positive(r, "online.converged_max_chi2_per_dof", s.converged_max_chi2_per_dof);
   s.solve_every_samples = positive_int(r, "online.solve_every_samples", s.solve_every_samples);
   s.solve_period_s = non_negative(r, "online.solve_period_s", s.solve_period_s);
   s.budget.max_iterations = positive_int(r, "online.max_iterations", s.budget.max_iterations);

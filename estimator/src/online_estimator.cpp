@@ -108,13 +108,17 @@ void OnlineEstimator::resolve_sigma(FitSample* s) const {
 }
 
 void OnlineEstimator::check_innovations() {
-  // The detector watches a settled estimate.  Not only a chi-square
-  // consistent one: with slip noise the estimator does not model, or block
-  // means, the window's chi2/dof settles above 1 (1.8 in HIL scenario 2)
-  // and a "trusted" gate kept the detector off for good.  Each z is divided
-  // by that level instead, so that the same soil has E[z] = 1 again.
-  const bool settled = estimate_.valid && estimate_.converged && estimate_.excitation_sufficient;
-  const double z_scale = std::clamp(estimate_.chi2_per_dof, 1.0, settings_.change.max_z_scale);
+  // The detector watches a settled estimate whose fit is within
+  // max_z_scale of the noise.  Not only a chi-square consistent one: with
+  // slip noise the estimator does not model, or block means, the window's
+  // chi2/dof settles above 1 (1.8 in HIL scenario 2) and a "trusted" gate
+  // kept the detector off for good.  Each z is divided by that level, so
+  // that the same soil has E[z] = 1 again.  Beyond max_z_scale the misfit is
+  // systematic (the vehicle replay: 7-10, every other sample's z 10-30) and
+  // the innovations say more about the model than about a change.
+  const bool settled = estimate_.valid && estimate_.converged && estimate_.excitation_sufficient &&
+                       estimate_.chi2_per_dof <= settings_.change.max_z_scale;
+  const double z_scale = std::max(estimate_.chi2_per_dof, 1.0);
   const Params<double> p = model_.with(theta_.data());
   for (int i = 0; i < window_.size(); ++i) {
     WindowSlot& slot = window_.at(i);
@@ -276,15 +280,15 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
   const ResidualTable res = residual_table(model_, theta_.data(), samples_.data(), n, sinkage_.data(), memo_of_.data());
   const int k = model_.free.size();
   // Optimal for its window is not enough to be called converged.  A fit that
-  // misses the data by more than max_z_scale times the noise (the level the
-  // change detector still calls noise) is a wrong fit.  And after a change
+  // misses the data by more than converged_max_chi2_per_dof times the noise
+  // is a wrong fit (a window that mixed two soils: 45-80).  And after a change
   // the first windows are short: each is fitted well, with a sigma that
   // looks tight, but the estimate still walks from one soil towards the
   // other (HIL scenario 2: phi 34.0 +- 0.9 deg on the way from 37.2 to 30
   // with 30 samples; inside the bounds from about 50).  So until the window
   // holds min_samples_after_change samples it is not called converged; the
   // same after init and reset, whose first windows are as short.
-  const bool fits = res.chi2_per_dof(k) <= settings_.change.max_z_scale;
+  const bool fits = res.chi2_per_dof(k) <= settings_.converged_max_chi2_per_dof;
   const bool settled = !settling_ || n >= settings_.min_samples_after_change;
   const bool converged = settled && fits && (o.converged || (usable && near_optimum(q, post)));
   if (converged) settling_ = false;

@@ -16,11 +16,11 @@ struct ChangeSettings {
   double drift = 0.5;       ///< k: slack per sample, in units of E[z]
   double threshold = 40.0;  ///< h: about two capped samples, so one outlier is no alarm
   double cap = 25.0;        ///< z is capped (5 sigma) so one wild sample moves S by a bounded step
-  /// z is divided by the settled window's chi2/dof (at least 1, at most
-  /// this), so that a noise model that is optimistic by a constant factor
-  /// does not keep the detector in alarm; a larger misfit is a wrong fit,
-  /// not noise, and is not normalised away.
-  double max_z_scale = 10.0;
+  /// z is divided by the settled window's chi2/dof (at least 1), so that a
+  /// noise model optimistic by a constant factor does not keep the detector
+  /// in alarm.  Above this chi2/dof the misfit is systematic, not noise, and
+  /// the detector does not run.
+  double max_z_scale = 3.0;
 };
 
 class CusumDetector {

@@ -39,6 +39,8 @@ struct OnlineSettings {
   /// After init, a reset or a detected change the estimate is not called
   /// converged until the window holds this many samples (see refresh_estimate).
   int min_samples_after_change = 50;
+  /// A solve whose window's chi2/dof exceeds this is not called converged.
+  double converged_max_chi2_per_dof = 10.0;
   int solve_every_samples = 10;  ///< re-solve rate, in accepted samples
   double solve_period_s = 0.0;   ///< or by sample time, when > 0
   /// Per update while tracking: one Gauss-Newton-sized step (a large first
