@@ -77,20 +77,17 @@ add_dependencies(hil_alloc_probe_test wtim_thread_alloc_probe hil_alloc_probe_ta
 add_test(NAME hil.alloc_probe COMMAND hil_alloc_probe_test)
 set_tests_properties(hil.alloc_probe PROPERTIES LABELS hil)
 
-# wtim_add_hil_scenario(NAME name SOURCES ... [TIMEOUT s] [NOT_REGISTERED]):
-# a scenario test binary run by one guest boot (its HilScenario.* tests); it
-# needs the node and the plant built.  NOT_REGISTERED builds it only.
+# wtim_add_hil_scenario(NAME name SOURCES ... [TIMEOUT s]): a scenario test
+# binary run by one guest boot (its HilScenario.* tests); it needs the node
+# and the plant built.
 function(wtim_add_hil_scenario)
-  cmake_parse_arguments(ARG "NOT_REGISTERED" "NAME;TIMEOUT" "SOURCES" ${ARGN})
+  cmake_parse_arguments(ARG "" "NAME;TIMEOUT" "SOURCES" ${ARGN})
   add_executable(hil_${ARG_NAME}_test ${ARG_SOURCES})
   target_link_libraries(hil_${ARG_NAME}_test PRIVATE wtim_hil_scenario_support wtim::plant GTest::gtest GTest::gtest_main
                         wtim_warnings)
   target_compile_definitions(hil_${ARG_NAME}_test PRIVATE WTIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              WTIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
   add_dependencies(hil_${ARG_NAME}_test wtim-node wtim-plant)
-  if(ARG_NOT_REGISTERED)
-    return()
-  endif()
   wtim_add_hil_test(NAME scenario_${ARG_NAME} COMMAND $<TARGET_FILE:hil_${ARG_NAME}_test> --gtest_filter=HilScenario.*
                     TIMEOUT ${ARG_TIMEOUT})
   # Two emulated CPUs, so that the node and the plant do not take turns on
@@ -100,11 +97,7 @@ endfunction()
 
 if(TARGET wtim-node AND TARGET wtim-plant AND TARGET wtim::lcmtypes)
   wtim_add_hil_scenario(NAME convergence SOURCES scenario_convergence_test.cpp TIMEOUT 900)
-  # Scenario 2 is built but not registered: it fails (hil/README.md, issue 5).
-  # The estimator's change detector misses the switch, and one estimate of a
-  # window that mixes the two soils is published as converged.  Run it with
-  #   hil/run_on_vcan.sh --out /tmp/s2 -- build/bin/hil_transition_test
-  wtim_add_hil_scenario(NAME transition SOURCES scenario_transition_test.cpp NOT_REGISTERED)
+  wtim_add_hil_scenario(NAME transition SOURCES scenario_transition_test.cpp TIMEOUT 900)
   wtim_add_hil_scenario(NAME faults SOURCES scenario_faults_test.cpp TIMEOUT 900)
   wtim_add_hil_scenario(NAME latency SOURCES scenario_latency_test.cpp TIMEOUT 900)
   # Scenario 4's other half, on the host (no vcan0): the same config over

@@ -29,10 +29,10 @@ namespace wtim::hil {
 namespace {
 
 constexpr double kSwitch_s = 30.0;             ///< transition_plant.toml [plant.schedule.b_firm] start_s
-constexpr double kRunSeconds = 75.0;
+constexpr double kRunSeconds = 60.0;
 constexpr double kConvergedBy_s = 20.0;        ///< [s] on soil A (scenario 1: 2-3 s)
-constexpr double kDetectedWithin_s = 10.0;     ///< [s] after the switch
-constexpr double kReconvergedWithin_s = 30.0;  ///< [s] after the switch
+constexpr double kDetectedWithin_s = 5.0;      ///< [s] after the switch (measured in the guest: 2.2 s)
+constexpr double kReconvergedWithin_s = 15.0;  ///< [s] after the switch (measured: 3.2 s)
 constexpr std::size_t kMinEstimatesAfter = 3;
 
 bool converged(const soil_estimate_t& e) { return (e.quality_flags & soil_estimate_t::QUALITY_CONVERGED) != 0; }
