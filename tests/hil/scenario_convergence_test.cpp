@@ -23,8 +23,8 @@
 namespace wtim::hil {
 namespace {
 
-constexpr double kRunSeconds = 60.0;       ///< [s] three sweep periods
-constexpr double kConvergedBy_s = 30.0;    ///< [s] bus time: a sweep and a half
+constexpr double kRunSeconds = 40.0;       ///< [s] two sweep periods
+constexpr double kConvergedBy_s = 20.0;    ///< [s] bus time: one sweep (measured: 2-3 s)
 constexpr std::size_t kMinEstimatesAfter = 3;
 
 TEST(HilScenario, ConvergenceTwoBallastsFjs1) {

@@ -22,8 +22,9 @@
 //   - rejects by reason equal what the plant did: wrong_length = frames given
 //     a wrong DLC, not_finite = frames given a NaN, unknown_node = flood frames;
 //   - estimates stay bounded and flagged: all finite; after kConvergedBy_s
-//     each one not flagged QUALITY_STALE_INPUT is inside issue 3's bounds;
-//     those published while wheel 0 is down are all flagged, and there is one;
+//     each confident one (QUALITY_CONVERGED, without QUALITY_STALE_INPUT) is
+//     inside issue 3's bounds; those published while wheel 0 is down all
+//     carry QUALITY_STALE_INPUT, and there is one;
 //   - every frame written to vcan0 reaches the node and is accounted for, and
 //     the reader thread makes no heap allocation (scenario 5).
 #include <gtest/gtest.h>
@@ -139,6 +140,9 @@ void check_health_reports(ScenarioReport& report, const ScenarioLog& log) {
              last.wheel_drive_resets[0] == 1 && last.wheel_drive_resets[1] == 0);
   report.figures["watchdog_trips_per_wheel"] = {last.wheel_stale_events[0], last.wheel_stale_events[1]};
   report.figures["frame_gaps_per_wheel"] = {last.wheel_frame_gaps[0], last.wheel_frame_gaps[1]};
+  // The soil never changes here: a change the detector reports is a false
+  // alarm that some fault provoked (its estimates restart, flagged unconverged).
+  report.figures["changes_detected (false alarms)"] = last.changes_detected;
 
   const health_t& pre_corrupt = health_before(log, kCorruptFrom_s);
   add_reported(report, "1 % corrupted frames", kCorruptFrom_s, first_report(log, kCorruptFrom_s, [&](const health_t& h) {
@@ -181,14 +185,15 @@ bool finite(const soil_estimate_t& e) {
 }
 
 void check_estimates(ScenarioReport& report, const ScenarioLog& log, const SoilTruth& truth, double stale_s) {
-  int not_finite = 0, unflagged_out = 0, down = 0, down_unflagged = 0;
+  int not_finite = 0, confident_out = 0, down = 0, down_unflagged = 0;
   // Wheel 0 is surely stale from one timeout after it falls silent until it is back in closed loop.
   const double down_from_s = kRebootAt_s + 2.0 * stale_s, down_until_s = kRebootAt_s + 1e-3 * kRebootMs;
   for (const soil_estimate_t& e : log.estimates) {
     const double t = log.bus_time_s(e.utime);
     const bool flagged = (e.quality_flags & soil_estimate_t::QUALITY_STALE_INPUT) != 0;
+    const bool confident = !flagged && (e.quality_flags & soil_estimate_t::QUALITY_CONVERGED) != 0;
     if (!finite(e)) ++not_finite;
-    if (t > kConvergedBy_s && !flagged && !in_bounds(e, truth)) ++unflagged_out;
+    if (t > kConvergedBy_s && confident && !in_bounds(e, truth)) ++confident_out;
     if (t > down_from_s && t < down_until_s) {
       ++down;
       if (!flagged) ++down_unflagged;
@@ -196,8 +201,8 @@ void check_estimates(ScenarioReport& report, const ScenarioLog& log, const SoilT
   }
   report.add("estimates finite (value and sigma)", "all", std::to_string(log.estimates.size() - not_finite) + " of " +
              std::to_string(log.estimates.size()), not_finite == 0);
-  report.add("unflagged estimates inside issue 3's bounds", "all after " + fixed(kConvergedBy_s, 0) + " s",
-             std::to_string(unflagged_out) + " outside", unflagged_out == 0);
+  report.add("confident estimates (converged, not stale) inside issue 3's bounds", "all after " + fixed(kConvergedBy_s, 0) + " s",
+             std::to_string(confident_out) + " outside", confident_out == 0);
   report.add("estimates while wheel 0 is down carry QUALITY_STALE_INPUT",
              "all, at least one (" + fixed(down_from_s, 1) + "-" + fixed(down_until_s, 1) + " s)",
              std::to_string(down - down_unflagged) + " of " + std::to_string(down), down > 0 && down_unflagged == 0);

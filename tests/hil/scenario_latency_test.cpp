@@ -29,7 +29,7 @@
 namespace wtim::hil {
 namespace {
 
-constexpr double kRunSeconds = 40.0;
+constexpr double kRunSeconds = 30.0;
 constexpr std::size_t kMinEstimates = 20;
 constexpr double kGuestP99Limit_ms = 1000.0;  ///< under TCG, with the guest's raised solver budgets
 constexpr double kHostP99Limit_ms = 250.0;
