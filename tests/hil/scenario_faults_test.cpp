@@ -221,13 +221,9 @@ TEST(HilScenario, FaultsOneAfterAnother) {
   const SoilTruth truth = soil_truth(plant.truth.params);
   constexpr double kNodeStale_s = 0.1;  // two_wheels_node.toml [node] wheel_stale_s
 
-  const ScenarioRun run = run_scenario(spec);
-  ASSERT_TRUE(run.ok()) << run.error << " (artefacts: " << run.dir << ")";
-  std::string read_error;
-  const ScenarioLog log = read_scenario_log(run, &read_error);
-  ASSERT_TRUE(read_error.empty()) << read_error;
-  ASSERT_FALSE(log.estimates.empty()) << "no WTIM_SOIL_ESTIMATE in " << run.lcm_log;
-  ASSERT_FALSE(log.healths.empty()) << "no WTIM_HEALTH in " << run.lcm_log;
+  ScenarioRun run;
+  ScenarioLog log;
+  ASSERT_NO_FATAL_FAILURE(run_and_read(spec, &run, &log));
 
   ScenarioReport report;
   report.scenario = spec.name;

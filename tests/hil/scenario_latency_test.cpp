@@ -62,13 +62,9 @@ TEST(HilScenario, LatencyFourWheels100Hz) {
   // emulate in real time; solved at 50 Hz per wheel it keeps up, and its
   // telemetry still goes out at 100 Hz.
   spec.plant_flags = {"--contact-period", fixed(kGuestContactPeriod_s, 3)};
-  const ScenarioRun run = run_scenario(spec);
-  ASSERT_TRUE(run.ok()) << run.error << " (artefacts: " << run.dir << ")";
-  std::string read_error;
-  const ScenarioLog log = read_scenario_log(run, &read_error);
-  ASSERT_TRUE(read_error.empty()) << read_error;
-  ASSERT_FALSE(log.healths.empty()) << "no WTIM_HEALTH in " << run.lcm_log;
-  ASSERT_FALSE(log.estimates.empty()) << "no WTIM_SOIL_ESTIMATE in " << run.lcm_log;
+  ScenarioRun run;
+  ScenarioLog log;
+  ASSERT_NO_FATAL_FAILURE(run_and_read(spec, &run, &log));
 
   ScenarioReport report;
   report.scenario = spec.name;

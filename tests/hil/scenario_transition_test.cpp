@@ -50,13 +50,9 @@ TEST(HilScenario, TerrainTransitionFjs1ToFirm) {
   ASSERT_DOUBLE_EQ(plant.schedule[1].start_s, kSwitch_s);
   const SoilTruth a = soil_truth(plant.schedule[0].model.params), b = soil_truth(plant.schedule[1].model.params);
 
-  const ScenarioRun run = run_scenario(spec);
-  ASSERT_TRUE(run.ok()) << run.error << " (artefacts: " << run.dir << ")";
-  std::string read_error;
-  const ScenarioLog log = read_scenario_log(run, &read_error);
-  ASSERT_TRUE(read_error.empty()) << read_error;
-  ASSERT_FALSE(log.estimates.empty()) << "no WTIM_SOIL_ESTIMATE in " << run.lcm_log;
-  ASSERT_FALSE(log.healths.empty()) << "no WTIM_HEALTH in " << run.lcm_log;
+  ScenarioRun run;
+  ScenarioLog log;
+  ASSERT_NO_FATAL_FAILURE(run_and_read(spec, &run, &log));
 
   ScenarioReport report;
   report.scenario = spec.name;

@@ -84,6 +84,16 @@ void add_node_figures(ScenarioReport& report, const ScenarioRun& run, const Scen
   }
 }
 
+void run_and_read(const ScenarioSpec& spec, ScenarioRun* run, ScenarioLog* log) {
+  *run = run_scenario(spec);
+  ASSERT_TRUE(run->ok()) << run->error << " (artefacts: " << run->dir << ")";
+  std::string read_error;
+  *log = read_scenario_log(*run, &read_error);
+  ASSERT_TRUE(read_error.empty()) << read_error;
+  ASSERT_FALSE(log->estimates.empty()) << "no WTIM_SOIL_ESTIMATE in " << run->lcm_log;
+  ASSERT_FALSE(log->healths.empty()) << "no WTIM_HEALTH in " << run->lcm_log;
+}
+
 void write_and_expect(const ScenarioReport& report, const ScenarioRun& run) {
   report.write(run.dir);
   for (const Criterion& c : report.criteria) {

@@ -46,6 +46,11 @@ void add_reader_allocations(ScenarioReport& report, const ScenarioRun& run);
 /// queue, step time, CPU and latency (its exit summary).
 void add_node_figures(ScenarioReport& report, const ScenarioRun& run, const ScenarioLog& log);
 
+/// Runs `spec` and reads its logs into `run` and `log`; a fatal test failure
+/// (use under ASSERT_NO_FATAL_FAILURE) when the run or its logs fail, or
+/// hold no soil estimate or no health message.
+void run_and_read(const ScenarioSpec& spec, ScenarioRun* run, ScenarioLog* log);
+
 /// Writes the report and fails the test on each criterion that failed.
 void write_and_expect(const ScenarioReport& report, const ScenarioRun& run);
 
