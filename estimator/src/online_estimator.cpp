@@ -129,6 +129,14 @@ void OnlineEstimator::check_innovations() {
     const Status st = solve_equilibrium(p, model_.options, s.load_N, s.slip, s.slip_angle_rad, {}, &eq);
     if (st.ok()) slot.sinkage_m = eq.output.sinkage_m;  // the warm start of its latent sinkage
     if (!settled) continue;
+    // Only where the estimate was fitted: a sample beyond the window's slip
+    // or load range is an extrapolation, and early on, when the window still
+    // covers a narrow part of the sweep, such samples raised false alarms
+    // (the default sim, 4 s in).  A new soil shows inside the range as well.
+    if (s.slip < estimate_.slip_min || s.slip > estimate_.slip_max || s.load_N < estimate_.load_min_N ||
+        s.load_N > estimate_.load_max_N) {
+      continue;
+    }
     double z = settings_.change.cap, worst = 1e300;
     if (st.ok()) {
       const std::array<double, kNumChannels> pred = predicted_channels(p, model_.options, eq.output, s);

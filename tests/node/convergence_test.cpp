@@ -44,6 +44,7 @@ TEST(PipelineConvergence, NoisyTelemetryLandsInsideTheEstimatorIssueBounds) {
   EXPECT_NEAR(last.shear_modulus_m, truth[Param::kShearModulus], 0.15 * truth[Param::kShearModulus]);
   EXPECT_NEAR(last.cohesion_Pa, truth[Param::kCohesion], std::max(300.0, 0.3 * truth[Param::kCohesion]));
   EXPECT_EQ(last.terrain_class_id, 2) << "the data/soils.toml number of class fjs1";
+  EXPECT_EQ(p.loop.estimator().changes_detected(), 0u) << "a change on one soil: a false alarm";
 }
 
 /// Issue 3's accuracy goal for c, phi and K of `truth`.

@@ -13,7 +13,12 @@
 namespace wtim::estimator {
 
 struct ChangeSettings {
-  double drift = 0.5;       ///< k: slack per sample, in units of E[z]
+  /// k: slack per sample, in units of E[z].  2, not the textbook 0.5: on the
+  /// sim rover whole stretches of the sweep fit at z ~ 2-3 (block means, slip
+  /// noise), S crept up to the threshold and one 6-sigma sample then raised a
+  /// false alarm.  A new soil gives z at the cap, 25, and still alarms within
+  /// two samples.
+  double drift = 2.0;
   double threshold = 40.0;  ///< h: about two capped samples, so one outlier is no alarm
   double cap = 25.0;        ///< z is capped (5 sigma) so one wild sample moves S by a bounded step
   /// z is divided by the settled window's chi2/dof (at least 1), so that a
