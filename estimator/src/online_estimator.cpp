@@ -170,7 +170,7 @@ void OnlineEstimator::restart_after_change(std::uint64_t alarm_sequence) {
   // then matched neither soil (HIL scenario 2).  An abrupt change alarms
   // within a sample or two (capped z against the threshold), so little of
   // the new soil is lost.
-  window_.drop_before(std::max(cusum_.onset(), alarm_sequence));
+  window_.drop_before(alarm_sequence);  // the onset is never later than the alarm
   for (int i = 0; i < window_.size(); ++i) {
     window_.at(i).outlier = false;  // they were outliers of the old soil
     window_.at(i).sinkage_m = 0.0;
