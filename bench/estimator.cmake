@@ -5,3 +5,10 @@ wtim_add_benchmark(bench_estimator estimator_bench.cpp)
 target_link_libraries(bench_estimator PRIVATE wtim::estimator)
 target_include_directories(bench_estimator PRIVATE ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/tests/estimator)
 target_compile_definitions(bench_estimator PRIVATE WTIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The change detector's false-alarm rate and detection delay (issue 16), in
+# simulated time: hours of CPU, run by hand (docs/estimator.md).
+wtim_add_benchmark(bench_change_detection change_detection_bench.cpp)
+target_link_libraries(bench_change_detection PRIVATE wtim::estimator)
+target_include_directories(bench_change_detection PRIVATE ${PROJECT_SOURCE_DIR}/tests/support
+                                                          ${PROJECT_SOURCE_DIR}/tests/estimator)
+target_compile_definitions(bench_change_detection PRIVATE WTIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

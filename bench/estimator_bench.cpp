@@ -159,10 +159,10 @@ int online_convergence_sample(const test::AccuracyCase& c, const ModelConfig& tr
     const bool ok = e.valid && inside(c, truth, e.value_si[0], e.value_si[1], e.value_si[2]);
     if (e.trusted() && *trusted_at < 0) *trusted_at = static_cast<int>(i) + 1;
     if (std::getenv("WTIM_TRACE") != nullptr) {
-      std::fprintf(stderr, "%zu c=%.0f phi=%.2f K=%.4f v%d c%d e%d r%d chi2=%.2f it=%d ch=%d S=%.1f\n", i + 1,
+      std::fprintf(stderr, "%zu c=%.0f phi=%.2f K=%.4f v%d c%d e%d r%d chi2=%.2f it=%d ch=%d D=%.2f\n", i + 1,
                    e.value_si[0], e.value_si[1] / kDegToRad, e.value_si[2], e.valid, e.converged,
                    e.excitation_sufficient, e.residual_consistent, e.chi2_per_dof, e.iterations,
-                   static_cast<int>(est.changes_detected()), est.cusum_statistic());
+                   static_cast<int>(est.changes_detected()), est.change_statistic());
     }
     if (ok && since < 0) since = static_cast<int>(i) + 1;
     if (!ok) since = -1;

@@ -2,19 +2,276 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include <boost/math/distributions/chi_squared.hpp>
 
 namespace wtim::estimator {
 
-bool CusumDetector::update(double z, std::uint64_t sequence) {
-  if (!std::isfinite(z)) z = settings_.cap;
-  if (s_ == 0.0) onset_ = sequence;
-  s_ = std::max(0.0, s_ + std::min(z, settings_.cap) - 1.0 - settings_.drift);
-  return s_ > settings_.threshold;
+namespace {
+constexpr double kMadToSigma = 1.4826;  // a normal's sigma per median absolute deviation
+/// The scales never go below the sigma the estimator uses (stated, or
+/// learned and floored): residuals finer than the noise model are not
+/// resolved.  Noise-free telemetry fits to 1e-6 N m, far below that floor,
+/// and every step of the tracking estimate moved such innovations by many
+/// of their own scales (7 false alarms in 30 s of the noise-free sim).
+constexpr double kNoiseModelScale = 1.0;
+constexpr double kSecondsPerHour = 3600.0;
+
+int channel_count(std::uint8_t present) {
+  int n = 0;
+  for (int c = 0; c < kNumChannels; ++c) n += (present >> c) & 1u;
+  return n;
 }
 
-void CusumDetector::reset() {
-  s_ = 0.0;
+double log_beta(double a, double b) { return std::lgamma(a) + std::lgamma(b) - std::lgamma(a + b); }
+
+/// P(X >= x) where X, the count of m new samples above the (1 - p0)
+/// quantile of n reference samples, is Beta-Binomial(m, n p0 + 1, n (1 - p0)):
+/// the exceedance probability of an empirical quantile is itself
+/// Beta-distributed, and this is the count's predictive distribution, exact
+/// for independent samples.  Real m and n are effective sizes (m / f, n / f):
+/// the sum runs over the integers from ceil(x) to floor(m).
+double exceedance_tail(double x, double m, double n, double p0) {
+  const double a = n * p0 + 1.0, b = n * (1.0 - p0);
+  const double log_norm = std::lgamma(m + 1.0) - log_beta(a, b);
+  double tail = 0.0;
+  for (double k = std::ceil(x); k <= std::floor(m); k += 1.0) {
+    tail += std::exp(log_norm - std::lgamma(k + 1.0) - std::lgamma(m - k + 1.0) + log_beta(k + a, m - k + b));
+  }
+  return tail;
+}
+
+double quantile(std::vector<double>* v, int n, double q) {
+  const auto k = static_cast<std::ptrdiff_t>(std::min<double>(n - 1, std::floor(q * n)));
+  std::nth_element(v->begin(), v->begin() + k, v->begin() + n);
+  return (*v)[static_cast<std::size_t>(k)];
+}
+}  // namespace
+
+bool ChangeDetector::allocate(const ChangeSettings& s, int reference_capacity, std::string* error) {
+  const auto fail = [&](const std::string& m) {
+    if (error != nullptr) *error = m;
+    return false;
+  };
+  if (!(s.false_alarms_per_hour > 0.0 && std::isfinite(s.false_alarms_per_hour)))
+    return fail("online.change_false_alarms_per_hour must be a finite number > 0, not " +
+                std::to_string(s.false_alarms_per_hour));
+  if (!(s.exceed_probability > 0.0 && s.exceed_probability < 0.5))
+    return fail("online.change_exceed_probability must be in (0, 0.5), not " + std::to_string(s.exceed_probability));
+  int longest = 0;
+  for (int m : s.test_lengths) {
+    if (m < 0 || m == 1) return fail("online.change_test_lengths must be 0 (unused) or >= 2, not " + std::to_string(m));
+    longest = std::max(longest, m);
+  }
+  if (longest == 0) return fail("online.change_test_lengths: at least one length must be used");
+  if (s.min_reference < 2) return fail("the change detector's reference needs at least 2 samples");
+  if (s.reference_lag < 0) return fail("the change detector's reference lag must be >= 0");
+  settings_ = s;
+  const auto cap = static_cast<std::size_t>(std::max(reference_capacity, 1));
+  work_.assign(cap, 0.0);
+  ref_d_.assign(cap, 0.0);
+  ref_ind_.assign(cap, 0.0);
+  exceeded_.assign(static_cast<std::size_t>(longest), 0);
+  sequence_.assign(static_cast<std::size_t>(longest), 0);
+  references_.assign(static_cast<std::size_t>(s.reference_lag + 1), Reference{});
+  reset();
+  return true;
+}
+
+void ChangeDetector::reset() {
+  std::fill(references_.begin(), references_.end(), Reference{});
+  newest_ = -1;
+  references_set_ = 0;
+  head_ = size_ = 0;
+  statistic_ = 0.0;
   onset_ = 0;
+}
+
+const ChangeDetector::Reference& ChangeDetector::active() const {
+  static const Reference kNone{};
+  if (newest_ < 0) return kNone;
+  // The one set reference_lag ago, or the oldest there is.
+  const int depth = static_cast<int>(references_.size());
+  const int back = std::min(references_set_ - 1, depth - 1);
+  return references_[static_cast<std::size_t>((newest_ - back + depth) % depth)];
+}
+
+void ChangeDetector::measure_scales(const NormalisedResidual* samples, int n, Reference* ref) {
+  for (int c = 0; c < kNumChannels; ++c) {
+    const auto k = static_cast<std::size_t>(c);
+    int m = 0;
+    for (int i = 0; i < n; ++i) {
+      if ((samples[i].present >> c) & 1u) work_[static_cast<std::size_t>(m++)] = samples[i].r[k];
+    }
+    if (m == 0) {
+      ref->scale[k] = 1.0;
+      continue;
+    }
+    const double median = quantile(&work_, m, 0.5);
+    for (int i = 0; i < m; ++i) work_[static_cast<std::size_t>(i)] = std::abs(work_[static_cast<std::size_t>(i)] - median);
+    ref->scale[k] = std::max(kMadToSigma * quantile(&work_, m, 0.5), kNoiseModelScale);
+  }
+}
+
+namespace {
+double distance_with(const std::array<double, kNumChannels>& scale, const NormalisedResidual& s) {
+  double sum = 0.0;
+  int count = 0;
+  for (int c = 0; c < kNumChannels; ++c) {
+    if (!((s.present >> c) & 1u)) continue;
+    const double u = s.r[static_cast<std::size_t>(c)] / scale[static_cast<std::size_t>(c)];
+    sum += u * u;
+    ++count;
+  }
+  if (count == 0 || !std::isfinite(sum)) return std::numeric_limits<double>::infinity();
+  return std::sqrt(sum / count);
+}
+}  // namespace
+
+double ChangeDetector::distance(const NormalisedResidual& s) const { return distance_with(active().scale, s); }
+
+bool ChangeDetector::outlier(const NormalisedResidual& s) const {
+  const Reference& ref = active();
+  for (int c = 0; c < kNumChannels; ++c) {
+    if (!((s.present >> c) & 1u)) continue;
+    const double u = s.r[static_cast<std::size_t>(c)] / ref.scale[static_cast<std::size_t>(c)];
+    if (!(std::abs(u) <= settings_.outlier_scales)) return true;
+  }
+  return false;
+}
+
+void ChangeDetector::measure_long_run(int n, Reference* ref) {
+  // Bartlett-weighted autocorrelation of the reference's centred exceedance
+  // indicators: Var(sum of m) = m gamma_0 f_m.  Lags up to n / 3, where
+  // the estimates of rho_k still rest on enough pairs.
+  double gamma0 = 0.0;
+  for (int i = 0; i < n; ++i) gamma0 += ref_ind_[static_cast<std::size_t>(i)] * ref_ind_[static_cast<std::size_t>(i)];
+  for (std::size_t j = 0; j < settings_.test_lengths.size(); ++j) {
+    const int m = settings_.test_lengths[j];
+    double f = 1.0;
+    if (m > 0 && gamma0 > 0.0) {
+      const int max_lag = std::min(m - 1, n / 3);
+      for (int k = 1; k <= max_lag; ++k) {
+        double gamma = 0.0;
+        for (int i = 0; i + k < n; ++i)
+          gamma += ref_ind_[static_cast<std::size_t>(i)] * ref_ind_[static_cast<std::size_t>(i + k)];
+        f += 2.0 * (1.0 - static_cast<double>(k) / m) * gamma / gamma0;
+      }
+    }
+    ref->long_run[j] = std::clamp(f, 1.0, static_cast<double>(std::max(m, 1)));
+  }
+}
+
+void ChangeDetector::measure_thresholds(int n, Reference* ref) const {
+  ref->ready = false;
+  for (std::size_t j = 0; j < settings_.test_lengths.size(); ++j) {
+    const int m = settings_.test_lengths[j];
+    const double f = ref->long_run[j];
+    int lo = 1, hi = m + 1;  // the smallest count N in [1, m] with tail <= alpha; m + 1: none
+    while (lo < hi) {
+      const int mid = (lo + hi) / 2;
+      if (exceedance_tail(mid / f, m / f, n / f, ref->p0) <= alpha_) {
+        hi = mid;
+      } else {
+        lo = mid + 1;
+      }
+    }
+    ref->needed[j] = m > 0 ? lo : 0;
+    ref->ready = ref->ready || (m > 0 && lo <= m);
+  }
+}
+
+void ChangeDetector::set_reference(const NormalisedResidual* samples, int n, int free_count, double sample_period_s) {
+  const int depth = static_cast<int>(references_.size());
+  newest_ = (newest_ + 1) % depth;
+  references_set_ = std::min(references_set_ + 1, depth);
+  Reference& ref = references_[static_cast<std::size_t>(newest_)];
+  ref = Reference{};
+  n = std::min(n, static_cast<int>(ref_d_.size()));
+  if (n < settings_.min_reference || n <= free_count || !(sample_period_s > 0.0)) return;
+  measure_scales(samples, n, &ref);
+  for (int i = 0; i < n; ++i) ref_d_[static_cast<std::size_t>(i)] = distance_with(ref.scale, samples[i]);
+  std::copy(ref_d_.begin(), ref_d_.begin() + n, work_.begin());
+  const double tau_in_sample = quantile(&work_, n, 1.0 - settings_.exceed_probability);
+  double share = 0.0;
+  for (int i = 0; i < n; ++i) share += ref_d_[static_cast<std::size_t>(i)] > tau_in_sample ? 1.0 : 0.0;
+  share /= n;
+  for (int i = 0; i < n; ++i)
+    ref_ind_[static_cast<std::size_t>(i)] = (ref_d_[static_cast<std::size_t>(i)] > tau_in_sample ? 1.0 : 0.0) - share;
+  measure_long_run(n, &ref);
+  // In-sample residuals are smaller than a new sample's innovation: by
+  // (n - k) / n in variance for the fit, and the estimate's own error adds
+  // about k / n.  Scale tau so that p0 holds for new samples.
+  // And never below tau under the noise model itself: the (1 - p0) quantile
+  // of sqrt(chi2_C / C) for the reference's C channels.
+  int channels = 0;
+  for (int i = 0; i < n; ++i) channels = std::max(channels, channel_count(samples[i].present));
+  const double nominal = std::sqrt(
+      boost::math::quantile(boost::math::chi_squared(std::max(channels, 1)), 1.0 - settings_.exceed_probability) /
+      std::max(channels, 1));
+  ref.tau = std::max(tau_in_sample * std::sqrt(static_cast<double>(n + free_count) / (n - free_count)), nominal);
+  ref.p0 = share;
+  const int lengths = static_cast<int>(std::count_if(settings_.test_lengths.begin(), settings_.test_lengths.end(),
+                                                     [](int m) { return m > 0; }));
+  alpha_ = settings_.false_alarms_per_hour * sample_period_s / kSecondsPerHour / lengths;
+  measure_thresholds(n, &ref);
+}
+
+int ChangeDetector::count_last(int m) const {
+  const int cap = static_cast<int>(exceeded_.size());
+  int count = 0;
+  for (int i = 0; i < m; ++i) count += exceeded_[static_cast<std::size_t>((head_ - 1 - i + 2 * cap) % cap)];
+  return count;
+}
+
+bool ChangeDetector::update(double d, std::uint64_t sequence) {
+  const Reference& ref = active();
+  if (!ref.ready) return false;
+  const int cap = static_cast<int>(exceeded_.size());
+  exceeded_[static_cast<std::size_t>(head_)] = !(d <= ref.tau) ? 1 : 0;  // NaN and infinity exceed
+  sequence_[static_cast<std::size_t>(head_)] = sequence;
+  head_ = (head_ + 1) % cap;
+  size_ = std::min(size_ + 1, cap);
+  statistic_ = 0.0;
+  int alarm_length = 0;
+  for (std::size_t j = 0; j < settings_.test_lengths.size(); ++j) {
+    const int m = settings_.test_lengths[j];
+    if (m <= 0 || m > size_ || ref.needed[j] > m) continue;
+    const double ratio = static_cast<double>(count_last(m)) / ref.needed[j];
+    statistic_ = std::max(statistic_, ratio);
+    if (ratio >= 1.0 && alarm_length == 0) alarm_length = m;
+  }
+  if (alarm_length == 0) return false;
+  onset_ = change_point(alarm_length);
+  return true;
+}
+
+std::uint64_t ChangeDetector::change_point(int length) const {
+  // The split of the alarming window that maximises the binomial
+  // log-likelihood ratio of "exceedance rate a / L after it" against p0
+  // (the change-point estimate of Page and Hinkley), moved to the first
+  // exceeding sample after it.
+  const double p0 = active().p0;
+  const int cap = static_cast<int>(exceeded_.size());
+  const auto at = [&](int i) {  // i = 0: the oldest sample of the window
+    return static_cast<std::size_t>((head_ - length + i + 2 * cap) % cap);
+  };
+  double best = -1.0;
+  int best_start = length - 1, after = 0;
+  for (int start = length - 1; start >= 0; --start) {  // after = exceedances in [start, length)
+    after += exceeded_[at(start)];
+    const double span = length - start, rate = after / span;
+    if (rate <= p0) continue;
+    const double llr =
+        after * std::log(rate / p0) + (rate < 1.0 ? (span - after) * std::log((1.0 - rate) / (1.0 - p0)) : 0.0);
+    if (llr > best) {
+      best = llr;
+      best_start = start;
+    }
+  }
+  while (best_start < length - 1 && exceeded_[at(best_start)] == 0) ++best_start;
+  return sequence_[at(best_start)];
 }
 
 }  // namespace wtim::estimator

@@ -106,12 +106,12 @@ OnlineSettings read_online_settings(const ConfigReader& r) {
   s.budget.function_tolerance = positive(r, "online.function_tolerance", s.budget.function_tolerance);
   s.gate.outlier_sigma = positive(r, "online.outlier_sigma", s.gate.outlier_sigma);
   s.gate.max_load_N = positive(r, "online.max_load_N", s.gate.max_load_N);
-  s.change.drift = positive(r, "online.cusum_drift", s.change.drift);
-  s.change.threshold = positive(r, "online.cusum_threshold", s.change.threshold);
-  s.change.max_z_scale = positive(r, "online.cusum_max_z_scale", s.change.max_z_scale);
-  if (s.change.max_z_scale < 1.0) {
-    throw ConfigError(r.source() + ": key 'online.cusum_max_z_scale' must be >= 1, got " +
-                      std::to_string(s.change.max_z_scale));
+  s.change.false_alarms_per_hour =
+      positive(r, "online.change_false_alarms_per_hour", s.change.false_alarms_per_hour);
+  s.change.exceed_probability = positive(r, "online.change_exceed_probability", s.change.exceed_probability);
+  if (s.change.exceed_probability >= 0.5) {
+    throw ConfigError(r.source() + ": key 'online.change_exceed_probability' must be in (0, 0.5), got " +
+                      std::to_string(s.change.exceed_probability));
   }
   s.residual.huber_threshold = r.number_or("online.huber_threshold", s.residual.huber_threshold);
   // Off where an update must stay short (e.g. under emulation): the

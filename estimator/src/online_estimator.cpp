@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "wtim/equilibrium.h"
 #include "wtim/estimator/multi_start.h"
@@ -37,9 +38,16 @@ bool OnlineEstimator::init(const ModelConfig& model, const FreeParameters& free,
   prior_ = prior;
   noise_ = noise;
   settings_ = settings;
-  cusum_ = CusumDetector(settings.change);
+  ChangeSettings change = settings.change;
+  change.min_reference = settings.min_samples_after_change;
+  // The reference in use must predate the longest test's samples.
+  const int longest = *std::max_element(change.test_lengths.begin(), change.test_lengths.end());
+  change.reference_lag = (longest + settings.solve_every_samples - 1) / settings.solve_every_samples;
+  change.outlier_scales = settings.gate.outlier_sigma;
+  if (!detector_.allocate(change, settings.window_capacity, &error_)) return false;
   const auto cap = static_cast<std::size_t>(settings.window_capacity);
   if (!window_.allocate(settings.window_capacity)) return false;
+  reference_.assign(cap, NormalisedResidual{});
   samples_.assign(cap, FitSample{});
   sinkage_.assign(cap, 0.0);
   slot_of_.assign(cap, 0);
@@ -53,8 +61,7 @@ bool OnlineEstimator::init(const ModelConfig& model, const FreeParameters& free,
 
 void OnlineEstimator::reset() {
   window_.clear();
-  cusum_.reset();
-  settling_ = true;
+  detector_.reset();
   for (int i = 0; i < model_.free.size(); ++i)
     theta_[static_cast<std::size_t>(i)] = prior_.mean_si[static_cast<std::size_t>(i)];
   estimate_ = OnlineEstimate{};
@@ -108,17 +115,13 @@ void OnlineEstimator::resolve_sigma(FitSample* s) const {
 }
 
 void OnlineEstimator::check_innovations() {
-  // The detector watches a settled estimate whose fit is within
-  // max_z_scale of the noise.  Not only a chi-square consistent one: with
-  // slip noise the estimator does not model, or block means, the window's
-  // chi2/dof settles above 1 (1.8 in HIL scenario 2) and a "trusted" gate
-  // kept the detector off for good.  Each z is divided by that level, so
-  // that the same soil has E[z] = 1 again.  Beyond max_z_scale the misfit is
-  // systematic (the vehicle replay: 7-10, every other sample's z 10-30) and
-  // the innovations say more about the model than about a change.
-  const bool settled = estimate_.valid && estimate_.converged && estimate_.excitation_sufficient &&
-                       estimate_.chi2_per_dof <= settings_.change.max_z_scale;
-  const double z_scale = std::max(estimate_.chi2_per_dof, 1.0);
+  // Each new sample's innovation against the estimate of the last solve,
+  // whose window did not hold it: the detector compares it with that
+  // window's own residuals (change_detector.h).  The detector does not look
+  // at chi2/dof, at "converged" or at identifiability: a change raises all
+  // three, and a gate on them closed itself as soon as the first samples of
+  // a new soil entered the window, so that a change missed by the first
+  // update was never found (HIL scenario 2 at random).
   const Params<double> p = model_.with(theta_.data());
   for (int i = 0; i < window_.size(); ++i) {
     WindowSlot& slot = window_.at(i);
@@ -128,7 +131,23 @@ void OnlineEstimator::check_innovations() {
     EquilibriumResult eq;
     const Status st = solve_equilibrium(p, model_.options, s.load_N, s.slip, s.slip_angle_rad, {}, &eq);
     if (st.ok()) slot.sinkage_m = eq.output.sinkage_m;  // the warm start of its latent sinkage
-    if (!settled) continue;
+    if (!detector_.ready()) continue;
+    NormalisedResidual nr;
+    double d = std::numeric_limits<double>::infinity();  // a sample the estimate cannot carry exceeds
+    if (st.ok()) {
+      const std::array<double, kNumChannels> pred = predicted_channels(p, model_.options, eq.output, s);
+      for (int c = 0; c < kNumChannels; ++c) {
+        if (!s.has(c)) continue;
+        const auto k = static_cast<std::size_t>(c);
+        nr.r[k] = (pred[k] - s.value[k]) / s.sigma[k];
+        nr.present = static_cast<std::uint8_t>(nr.present | (1u << c));
+      }
+      d = detector_.distance(nr);
+    }
+    if (!st.ok() || detector_.outlier(nr)) {
+      slot.outlier = true;
+      ++gate_counts_[static_cast<std::size_t>(GateReason::kOutlier)];
+    }
     // Only where the estimate was fitted: a sample beyond the window's slip
     // or load range is an extrapolation, and early on, when the window still
     // covers a narrow part of the sweep, such samples raised false alarms
@@ -137,47 +156,25 @@ void OnlineEstimator::check_innovations() {
         s.load_N > estimate_.load_max_N) {
       continue;
     }
-    double z = settings_.change.cap, worst = 1e300;
-    if (st.ok()) {
-      const std::array<double, kNumChannels> pred = predicted_channels(p, model_.options, eq.output, s);
-      double sum = 0.0;
-      worst = 0.0;
-      for (int c = 0; c < kNumChannels; ++c) {
-        if (!s.has(c)) continue;
-        const auto k = static_cast<std::size_t>(c);
-        const double r = (pred[k] - s.value[k]) / s.sigma[k];
-        sum += r * r;
-        worst = std::max(worst, std::abs(r));
-      }
-      z = sum / s.channel_count() / z_scale;
-    }
-    if (worst > settings_.gate.outlier_sigma) {
-      slot.outlier = true;
-      ++gate_counts_[static_cast<std::size_t>(GateReason::kOutlier)];
-    }
-    if (cusum_.update(z, slot.sequence)) {
-      restart_after_change(slot.sequence);
+    if (detector_.update(d, slot.sequence)) {
+      restart_after_change(detector_.onset());
       break;
     }
   }
   checked_up_to_ = sequence_;
 }
 
-void OnlineEstimator::restart_after_change(std::uint64_t alarm_sequence) {
-  // From the sample that raised the alarm, not from the CUSUM's onset: with
-  // model error the statistic creeps up on the old soil too, and an onset
-  // seconds before the change left old samples in the new window, whose fit
-  // then matched neither soil (HIL scenario 2).  An abrupt change alarms
-  // within a sample or two (capped z against the threshold), so little of
-  // the new soil is lost.
-  window_.drop_before(alarm_sequence);  // the onset is never later than the alarm
+void OnlineEstimator::restart_after_change(std::uint64_t onset_sequence) {
+  // From the detector's change point: the first exceeding sample of the
+  // split that best explains the alarming window (change_detector.cpp), so
+  // that the new window holds the new soil's samples and few of the old.
+  window_.drop_before(onset_sequence);
   for (int i = 0; i < window_.size(); ++i) {
     window_.at(i).outlier = false;  // they were outliers of the old soil
     window_.at(i).sinkage_m = 0.0;
   }
   ++changes_;
-  settling_ = true;
-  cusum_.reset();
+  detector_.reset();
   robust_sigma_.fill(0.0);
   for (int i = 0; i < model_.free.size(); ++i)
     theta_[static_cast<std::size_t>(i)] = prior_.mean_si[static_cast<std::size_t>(i)];
@@ -188,6 +185,24 @@ void OnlineEstimator::restart_after_change(std::uint64_t alarm_sequence) {
   estimate_.std_si = prior_.std_si;
   estimate_.solves = before.solves;
   estimate_.tracking_fallbacks = before.tracking_fallbacks;
+}
+
+void OnlineEstimator::set_change_reference(int n, const ResidualTable& res) {
+  for (int i = 0; i < n; ++i) reference_[static_cast<std::size_t>(i)] = NormalisedResidual{};
+  for (int c = 0; c < kNumChannels; ++c) {
+    const auto k = static_cast<std::size_t>(c);
+    for (std::size_t j = 0; j < res.normalised[k].size(); ++j) {
+      NormalisedResidual& r = reference_[static_cast<std::size_t>(res.sample[k][j])];
+      r.r[k] = res.normalised[k][j];
+      r.present = static_cast<std::uint8_t>(r.present | (1u << c));
+    }
+  }
+  // Samples the model could not evaluate have no residual: left out.
+  const auto end = std::remove_if(reference_.begin(), reference_.begin() + n,
+                                  [](const NormalisedResidual& r) { return r.present == 0; });
+  const int m = static_cast<int>(end - reference_.begin());
+  const double span_s = samples_[static_cast<std::size_t>(n - 1)].time_s - samples_[0].time_s;
+  detector_.set_reference(reference_.data(), m, model_.free.size(), n > 1 ? span_s / (n - 1) : 0.0);
 }
 
 int OnlineEstimator::gather() {
@@ -289,17 +304,16 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
   const int k = model_.free.size();
   // Optimal for its window is not enough to be called converged.  A fit that
   // misses the data by more than converged_max_chi2_per_dof times the noise
-  // is a wrong fit (a window that mixed two soils: 45-80).  And after a change
-  // the first windows are short: each is fitted well, with a sigma that
-  // looks tight, but the estimate still walks from one soil towards the
-  // other (HIL scenario 2: phi 34.0 +- 0.9 deg on the way from 37.2 to 30
-  // with 30 samples; inside the bounds from about 50).  So until the window
-  // holds min_samples_after_change samples it is not called converged; the
-  // same after init and reset, whose first windows are as short.
+  // is a wrong fit (a window that mixed two soils: 45-80).  And no estimate
+  // is called converged while the change detector cannot run on it: after
+  // init, a reset or a change the first windows are short, each fitted well
+  // with a sigma that looks tight while the estimate still walks from one
+  // soil to the other (HIL scenario 2: phi 34.0 +- 0.9 deg on the way from
+  // 37.2 to 30 with 30 samples; inside the bounds from about 50), and
+  // nothing would notice a change under them.
+  set_change_reference(n, res);
   const bool fits = res.chi2_per_dof(k) <= settings_.converged_max_chi2_per_dof;
-  const bool settled = !settling_ || n >= settings_.min_samples_after_change;
-  const bool converged = settled && fits && (o.converged || (usable && near_optimum(q, post)));
-  if (converged) settling_ = false;
+  const bool converged = detector_.ready() && fits && (o.converged || (usable && near_optimum(q, post)));
   estimate_.value_si = theta_;
   estimate_.covariance_si.setZero();
   estimate_.covariance_si.topLeftCorner(k, k) = post.covariance_si;

@@ -10,7 +10,7 @@ namespace wtim::estimator {
 
 namespace {
 /// One sample's residuals, prediction - measurement by channel, into the table.
-void add_sample(const FitSample& s, const std::array<double, kNumChannels>& raw, double equilibrium_error_N,
+void add_sample(int index, const FitSample& s, const std::array<double, kNumChannels>& raw, double equilibrium_error_N,
                 ResidualTable* t) {
   t->max_equilibrium_error_N = std::max(t->max_equilibrium_error_N, equilibrium_error_N);
   for (int c = 0; c < kNumChannels; ++c) {
@@ -18,6 +18,7 @@ void add_sample(const FitSample& s, const std::array<double, kNumChannels>& raw,
     const auto k = static_cast<std::size_t>(c);
     t->raw[k].push_back(raw[k]);
     t->normalised[k].push_back(raw[k] / s.sigma[k]);
+    t->sample[k].push_back(index);
     t->chi2 += (raw[k] / s.sigma[k]) * (raw[k] / s.sigma[k]);
     ++t->measurements;
   }
@@ -25,13 +26,13 @@ void add_sample(const FitSample& s, const std::array<double, kNumChannels>& raw,
 
 /// The memo holds the cost's residuals: r_0 = (F_z - W) / (rel_sigma W), and
 /// huber(raw_c / sigma_c), which inverts exactly.
-void add_memoised(const FitModel& m, const FitSample& s, const JacobianMemo& memo, ResidualTable* t) {
+void add_memoised(int index, const FitModel& m, const FitSample& s, const JacobianMemo& memo, ResidualTable* t) {
   std::array<double, kNumChannels> raw{};
   for (int c = 0; c < kNumChannels; ++c) {
     const auto k = static_cast<std::size_t>(c);
     raw[k] = huber_inverse(memo.residual[k + 1], m.residual.huber_threshold) * s.sigma[k];
   }
-  add_sample(s, raw, std::abs(memo.residual[0]) * m.residual.equilibrium_rel_sigma * s.load_N, t);
+  add_sample(index, s, raw, std::abs(memo.residual[0]) * m.residual.equilibrium_rel_sigma * s.load_N, t);
 }
 }  // namespace
 
@@ -42,7 +43,7 @@ ResidualTable residual_table(const FitModel& m, const double* theta, const FitSa
   for (int i = 0; i < n; ++i) {
     const FitSample& s = samples[i];
     if (memo != nullptr && memo[i]->matches(theta, m.free.size(), sinkage_m[i], s.sigma)) {
-      add_memoised(m, s, *memo[i], &t);
+      add_memoised(i, m, s, *memo[i], &t);
       continue;
     }
     WheelOutput<double> out;
@@ -53,7 +54,7 @@ ResidualTable residual_table(const FitModel& m, const double* theta, const FitSa
     const std::array<double, kNumChannels> pred = predicted_channels(p, m.options, out, s);
     std::array<double, kNumChannels> raw{};
     for (int c = 0; c < kNumChannels; ++c) raw[static_cast<std::size_t>(c)] = pred[static_cast<std::size_t>(c)] - s.value[static_cast<std::size_t>(c)];
-    add_sample(s, raw, std::abs(out.wrench.force_N.z() - s.load_N), &t);
+    add_sample(i, s, raw, std::abs(out.wrench.force_N.z() - s.load_N), &t);
   }
   return t;
 }

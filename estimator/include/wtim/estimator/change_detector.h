@@ -1,46 +1,139 @@
-// A one-sided CUSUM on the innovations of new samples: z is the mean of the
-// squared normalised prediction errors of one sample, divided by the
-// window's chi2/dof (E[z] = 1 when the estimate is right and the noise
-// model right up to a constant factor).  S <- max(0, S + min(z, cap) - 1 -
-// drift); an alarm when S > threshold.  The onset is the first sample after
-// S last was 0.  The estimator keeps only the samples from the alarm on (see
-// OnlineEstimator::restart_after_change), so that it re-converges on the new
-// soil instead of averaging two.
+// Change detection with a stated false-alarm rate: a windowed exceedance
+// test on the innovations of new samples, scale-free and distribution-free.
+//
+// A reference is the window of one solve: its in-sample residuals,
+// normalised by their stated sigma, give each channel a robust scale s_c
+// (1.4826 MAD) and each sample a distance d = sqrt(mean_c (r_c / s_c)^2).
+// tau is the (1 - p0) quantile of the reference's d.  On an unchanged soil a
+// new sample's innovation exceeds tau with probability about p0, whatever the
+// noise's true scale, shape or the model's systematic misfit, because tau
+// was measured on the same kind of samples: a sigma stated at half or twice
+// the truth changes s_c, not the test.  Over the last m new samples the
+// count of exceedances is then Beta-Binomial (the quantile of n samples is
+// itself uncertain) when samples are independent; consecutive samples that
+// share errors (block means, a drifting ground speed, a misfit that follows
+// the slip sweep) inflate its variance by the long-run factor f_m of the
+// reference's own exceedance sequence (Bartlett weights), and the count is
+// tested in units of f_m, with effective sizes m / f_m and n / f_m.  The
+// count needed to alarm at length m is the smallest whose tail probability is
+// below alpha = (false alarms per hour) x (sample period) / 3600 / (number of
+// lengths): a union bound over every test, so the stated rate is an upper
+// bound.  One glitch adds at most one to a count.
+//
+// The reference in use lags the tests: it is the one set `reference_lag`
+// solves ago, whose window held none of the samples of the longest test.
+// The latest window has absorbed part of a change already (its scale grows
+// as the new soil's samples enter it), which took away the power to see a
+// small change.
+//
+// Everything is sized in allocate(); set_reference() and update() do not
+// allocate.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <string>
+#include <vector>
+
+#include "wtim/io/measurement_csv.h"
 
 namespace wtim::estimator {
 
 struct ChangeSettings {
-  /// k: slack per sample, in units of E[z].  2, not the textbook 0.5: on the
-  /// sim rover whole stretches of the sweep fit at z ~ 2-3 (block means, slip
-  /// noise), S crept up to the threshold and one 6-sigma sample then raised a
-  /// false alarm.  A new soil gives z at the cap, 25, and still alarms within
-  /// two samples.
-  double drift = 2.0;
-  double threshold = 40.0;  ///< h: about two capped samples, so one outlier is no alarm
-  double cap = 25.0;        ///< z is capped (5 sigma) so one wild sample moves S by a bounded step
-  /// z is divided by the settled window's chi2/dof (at least 1), so that a
-  /// noise model optimistic by a constant factor does not keep the detector
-  /// in alarm.  Above this chi2/dof the misfit is systematic, not noise, and
-  /// the detector does not run.
-  double max_z_scale = 3.0;
+  /// The design rate: alarms per hour of driving on an unchanged soil.
+  double false_alarms_per_hour = 0.05;
+  /// p0: the reference quantile's tail.  Small enough that a handful of
+  /// exceeding samples is already unusual, large enough that its quantile is
+  /// well estimated from a window of 50-200 samples.
+  double exceed_probability = 0.1;
+  /// Test lengths m in samples: short for an abrupt change, long for a
+  /// small one.  0 = unused.
+  std::array<int, 3> test_lengths{10, 30, 100};
+  /// The reference must hold this many samples (the estimator passes its
+  /// min_samples_after_change); below it the detector does not run.
+  int min_reference = 50;
+  /// A new sample this many robust scales off in any channel is an outlier
+  /// (not solved; it still counts as one exceedance).
+  double outlier_scales = 8.0;
+  /// References set since the one in use (the estimator passes the longest
+  /// test length over its solve rate).
+  int reference_lag = 10;
 };
 
-class CusumDetector {
+/// One sample's normalised residuals (prediction - measurement) / sigma, by
+/// channel; `present` has bit c set for a measured channel.
+struct NormalisedResidual {
+  std::array<double, kNumChannels> r{};
+  std::uint8_t present = 0;
+};
+
+class ChangeDetector {
  public:
-  explicit CusumDetector(const ChangeSettings& s = {}) : settings_(s) {}
-  /// Feeds one sample's z; true on alarm.
-  bool update(double z, std::uint64_t sequence);
+  /// Scratch for references of up to `reference_capacity` samples.  False
+  /// (with the reason in *error) for settings that cannot work.
+  bool allocate(const ChangeSettings& s, int reference_capacity, std::string* error);
+
+  /// The reference from the last solve's window (time order), its free
+  /// parameter count and its sample period.
+  void set_reference(const NormalisedResidual* samples, int n, int free_count, double sample_period_s);
+  /// Whether the detector can run: a reference of at least min_reference
+  /// samples, and at least one test length that can alarm at all.
+  bool ready() const { return active().ready; }
+
+  /// d of a new sample against the reference (infinite when it has no channel).
+  double distance(const NormalisedResidual& s) const;
+  /// Whether any channel of `s` is beyond outlier_scales robust scales.
+  bool outlier(const NormalisedResidual& s) const;
+  /// Feeds one new sample's distance (as pushed, increasing sequence).
+  /// True on alarm; onset() is then the change point within the alarming
+  /// window.
+  bool update(double distance, std::uint64_t sequence);
+  /// Forgets the reference and the tested samples.
   void reset();
-  double statistic() const { return s_; }
+
   std::uint64_t onset() const { return onset_; }
+  /// Largest count / needed count over the lengths now (>= 1 alarms), for
+  /// traces and health.
+  double statistic() const { return statistic_; }
+  /// The count needed to alarm over the last `test_lengths[i]` samples
+  /// (> length: that length cannot alarm), and its long-run factor.
+  int needed(int i) const { return active().needed[static_cast<std::size_t>(i)]; }
+  double long_run_factor(int i) const { return active().long_run[static_cast<std::size_t>(i)]; }
+  double threshold() const { return active().tau; }
+  double alpha() const { return alpha_; }
 
  private:
+  struct Reference {
+    bool ready = false;
+    std::array<double, kNumChannels> scale{};
+    double tau = 0.0;
+    double p0 = 0.0;
+    std::array<int, 3> needed{};
+    std::array<double, 3> long_run{};
+  };
+  const Reference& active() const;
+  void measure_scales(const NormalisedResidual* samples, int n, Reference* r);
+  void measure_long_run(int n, Reference* r);
+  void measure_thresholds(int n, Reference* r) const;
+  std::uint64_t change_point(int length) const;
+  int count_last(int m) const;
+
   ChangeSettings settings_;
-  double s_ = 0.0;
+  double alpha_ = 0.0;
+  double statistic_ = 0.0;
   std::uint64_t onset_ = 0;
+  // The references, a ring of reference_lag + 1.
+  std::vector<Reference> references_;
+  int newest_ = -1, references_set_ = 0;
+
+  // Scratch, sized in allocate().
+  std::vector<double> work_;     ///< for quantiles
+  std::vector<double> ref_d_;    ///< the reference's distances, time order
+  std::vector<double> ref_ind_;  ///< its exceedance indicators, centred
+  // The tested samples: a ring of indicators and sequences.
+  std::vector<std::uint8_t> exceeded_;
+  std::vector<std::uint64_t> sequence_;
+  int head_ = 0, size_ = 0;
 };
 
 }  // namespace wtim::estimator

@@ -8,7 +8,7 @@
 //
 // push() gates physically impossible samples; update() checks the innovations
 // of the new samples against the current estimate (outliers are flagged, the
-// CUSUM change detector is fed), re-solves the window warm-started with the
+// change detector is fed: change_detector.h), re-solves the window warm-started with the
 // configured budget, and refreshes the estimate, its covariance and the
 // quality flags.  Same input, same output: one thread, no clock in the logic
 // (the time budget is off in tests; they bound iterations).
@@ -33,11 +33,14 @@
 
 namespace wtim::estimator {
 
+struct ResidualTable;
+
 struct OnlineSettings {
   int window_capacity = 200;
   int min_samples = 20;          ///< no solve below this many samples in the window
-  /// After init, a reset or a detected change the estimate is not called
-  /// converged until the window holds this many samples (see refresh_estimate).
+  /// The change detector's smallest reference: below this many samples in
+  /// the window (after init, a reset or a detected change) it cannot run,
+  /// and so no estimate is called converged (see refresh_estimate).
   int min_samples_after_change = 50;
   /// A solve whose window's chi2/dof exceeds this is not called converged.
   double converged_max_chi2_per_dof = 10.0;
@@ -119,7 +122,9 @@ class OnlineEstimator {
   const GateCounts& gate_counts() const { return gate_counts_; }
   std::uint64_t changes_detected() const { return changes_; }
   std::uint64_t accepted() const { return sequence_; }
-  double cusum_statistic() const { return cusum_.statistic(); }
+  /// The detector's statistic (>= 1 alarms), for traces.
+  double change_statistic() const { return detector_.statistic(); }
+  const ChangeDetector& change_detector() const { return detector_; }
   const FreeParameters& free() const { return model_.free; }
   const FitModel& model() const { return model_; }
   int window_size() const { return window_.size(); }
@@ -127,7 +132,9 @@ class OnlineEstimator {
  private:
   void resolve_sigma(FitSample* s) const;
   void check_innovations();
-  void restart_after_change(std::uint64_t alarm_sequence);
+  void restart_after_change(std::uint64_t onset_sequence);
+  /// The last solve's window, in-sample, as the detector's reference.
+  void set_change_reference(int n, const ResidualTable& res);
   int gather();
   void scatter(int n);
   /// The budgeted solve of the gathered window: tracking once valid, and the
@@ -146,7 +153,7 @@ class OnlineEstimator {
   std::string error_;
 
   SampleWindow window_;
-  CusumDetector cusum_;
+  ChangeDetector detector_;
   GateCounts gate_counts_{};
   std::array<double, kMaxFreeParams> theta_{};
   OnlineEstimate estimate_;
@@ -157,9 +164,6 @@ class OnlineEstimator {
   double last_solve_time_s_ = -1e300;
   std::uint64_t changes_ = 0;
   int solves_since_multi_start_ = 0;
-  /// After init, a reset or a detected change, until the window holds
-  /// min_samples_after_change samples (see refresh_estimate).
-  bool settling_ = true;
   std::array<double, kNumChannels> robust_sigma_{};  ///< for channels with no stated sigma
   std::array<double, kNumChannels> sum_sq_{};        ///< running, for the first provisional sigma
   std::array<double, kNumChannels> count_{};
@@ -169,6 +173,7 @@ class OnlineEstimator {
   std::vector<double> sinkage_;
   std::vector<int> slot_of_;
   std::vector<JacobianMemo*> memo_of_;
+  std::vector<NormalisedResidual> reference_;
 };
 
 }  // namespace wtim::estimator

@@ -16,6 +16,7 @@ struct ChannelReport;
 struct ResidualTable {
   std::array<std::vector<double>, kNumChannels> raw;         ///< prediction - measurement
   std::array<std::vector<double>, kNumChannels> normalised;  ///< raw / sigma
+  std::array<std::vector<int>, kNumChannels> sample;         ///< the index of each entry's sample
   int failed = 0;                                            ///< samples whose model evaluation failed
   int measurements = 0;                                      ///< measured values over all channels
   double chi2 = 0.0;                                         ///< sum of normalised^2

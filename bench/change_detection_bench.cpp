@@ -1,0 +1,294 @@
+// The change detector's false-alarm rate and detection delay (issue 16,
+// item 4), measured in simulated time, deterministically, through the real
+// online estimator.  Not a test: hours of CPU.  Each cell is a soil x slip
+// noise x AR(1) rho x stated-sigma factor x glitch rate:
+//   - false alarms: `--hours H` of driving on one soil per cell;
+//   - detection: `--steps N` runs per cell of 60 s on the soil, then a step of
+//     phi by 1.5 deg, c by its accuracy bound or K by 15 %, with the delay to
+//     the first alarm (goal: >= 95 % within 10 s);
+//   - over both, estimates flagged converged outside the bounds of every soil
+//     of the run (goal: none).
+//   build/bin/bench_change_detection --list                 the cells
+//   build/bin/bench_change_detection --cells 0:36 --hours 2 --steps 20
+// prints one markdown row per cell as it finishes, then the totals of its
+// cells; cells split across processes (--cells A:B) add up.
+//
+// The drive: two wheels, alternately sampled at 10 Hz (5 Hz each, the HIL
+// rig's block means), at the soil's lightest and heaviest accuracy-case
+// loads, slip a triangle 0.05 -> 0.6 -> 0.05 every 20 s, the second wheel
+// half a period behind.  Drawbar pull and torque carry Gaussian noise of 5 %
+// and 2 % of their largest value (the accuracy cases'); the stated sigma is
+// that times the cell's factor.  The measured slip is the true one plus a
+// white or AR(1) error.  A glitch adds 10-50 sigma to one channel; half of
+// them come in pairs (the next sample too).
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "accuracy_case.h"
+#include "online_stream.h"
+#include "wtim/estimator/online_estimator.h"
+#include "wtim/estimator/prior.h"
+
+namespace {
+
+using namespace wtim;
+using namespace wtim::estimator;
+
+constexpr double kDt_s = 0.1;
+constexpr double kSweepPeriod_s = 20.0, kSlipLow = 0.05, kSlipHigh = 0.6;
+constexpr double kWarmup_s = 60.0, kAfterStep_s = 20.0, kDetectWithin_s = 10.0;
+constexpr double kGlitchPairShare = 0.5;
+
+struct Cell {
+  int soil = 0;  ///< index into accuracy_cases()
+  double slip_noise = 0.0;
+  double rho = 0.0;
+  double sigma_factor = 1.0;  ///< stated / true
+  double glitch_rate = 0.0;
+};
+
+std::vector<Cell> all_cells() {
+  std::vector<Cell> cells;
+  for (int soil = 0; soil < 3; ++soil)
+    for (double slip_noise : {0.0, 0.01, 0.02})
+      for (double rho : {0.0, 0.9})
+        for (double factor : {0.5, 2.0})
+          for (double glitch : {0.0, 0.005}) {
+            if (slip_noise == 0.0 && rho != 0.0) continue;  // no error to correlate
+            cells.push_back({soil, slip_noise, rho, factor, glitch});
+          }
+  return cells;
+}
+
+/// The sample generator of one run: truth soil(s), noise, glitches.
+class Drive {
+ public:
+  Drive(const test::AccuracyCase& c, const Cell& cell, unsigned seed)
+      : cell_(cell), rng_(seed), loads_{c.loads_N.front(), c.loads_N.back()} {
+    (void)c;
+  }
+  void set_truth(const ModelConfig& truth) {
+    truth_ = truth;
+    if (sigma_[0] > 0.0) return;  // the noise is set by the first soil
+    double max_dp = 0.0, max_t = 0.0;
+    for (double load : loads_) {
+      for (double s = kSlipLow; s <= kSlipHigh + 1e-9; s += 0.05) {
+        EquilibriumResult eq;
+        if (!solve_equilibrium(truth.params, truth.options, load, s, 0.0, {}, &eq).ok()) continue;
+        max_dp = std::max(max_dp, std::abs(eq.output.wrench.force_N.x()));
+        max_t = std::max(max_t, std::abs(eq.output.torque_Nm()));
+      }
+    }
+    sigma_ = {0.05 * max_dp, 0.02 * max_t};
+  }
+  /// The next sample, or false when the truth cannot carry the load.
+  bool next(FitSample* out) {
+    const int wheel = static_cast<int>(n_ % 2);
+    const double t = static_cast<double>(n_) * kDt_s;
+    const double phase = std::fmod(t / kSweepPeriod_s + 0.5 * wheel, 1.0);
+    const double tri = phase < 0.5 ? 2.0 * phase : 2.0 - 2.0 * phase;
+    const double slip_true = kSlipLow + (kSlipHigh - kSlipLow) * tri;
+    double& e = slip_error_[static_cast<std::size_t>(wheel)];
+    e = cell_.rho * e + std::sqrt(1.0 - cell_.rho * cell_.rho) * cell_.slip_noise * gauss_(rng_);
+    ++n_;
+    EquilibriumResult eq;
+    if (!solve_equilibrium(truth_.params, truth_.options, loads_[static_cast<std::size_t>(wheel)], slip_true, 0.0, {},
+                           &eq)
+             .ok()) {
+      return false;
+    }
+    FitSample s;
+    s.time_s = t;
+    s.slip = std::clamp(slip_true + e, -1.0, 1.0);
+    s.load_N = loads_[static_cast<std::size_t>(wheel)];
+    const std::array<double, 2> value = {eq.output.wrench.force_N.x(), eq.output.torque_Nm()};
+    const std::array<int, 2> channel = {static_cast<int>(Channel::kDrawbar), static_cast<int>(Channel::kTorque)};
+    const bool glitch = pair_pending_ || unit_(rng_) < cell_.glitch_rate;
+    pair_pending_ = glitch && !pair_pending_ && unit_(rng_) < kGlitchPairShare;
+    const int glitched = glitch ? static_cast<int>(unit_(rng_) * 2.0) : -1;
+    for (std::size_t k = 0; k < 2; ++k) {
+      double v = value[k] + sigma_[k] * gauss_(rng_);
+      if (static_cast<int>(k) == glitched) v += (unit_(rng_) < 0.5 ? -1.0 : 1.0) * sigma_[k] * (10.0 + 40.0 * unit_(rng_));
+      s.set(channel[k], v);
+      s.sigma[static_cast<std::size_t>(channel[k])] = cell_.sigma_factor * sigma_[k];
+      s.has_sigma[static_cast<std::size_t>(channel[k])] = true;
+    }
+    *out = s;
+    return true;
+  }
+  double time_s() const { return static_cast<double>(n_) * kDt_s; }
+
+ private:
+  Cell cell_;
+  ModelConfig truth_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> gauss_{0.0, 1.0};
+  std::uniform_real_distribution<double> unit_{0.0, 1.0};
+  std::array<double, 2> loads_;
+  std::array<double, 2> sigma_{};
+  std::array<double, 2> slip_error_{};
+  bool pair_pending_ = false;
+  long n_ = 0;
+};
+
+struct Estimator {
+  OnlineEstimator est;
+  Estimator(const test::AccuracyCase& c, const ModelConfig& truth) {
+    const ModelConfig start = test::generic_start(truth, c.shear_param);
+    const FreeParameters free = FreeParameters::parse(c.free);
+    if (!est.init(start, free, weak_prior(free, start.params), NoiseConfig{}, test::iteration_bounded_settings())) {
+      std::fprintf(stderr, "init: %s\n", est.error().c_str());
+      std::exit(2);
+    }
+  }
+};
+
+bool inside(const test::AccuracyCase& c, const Params<double>& truth, const OnlineEstimate& e) {
+  return std::abs(e.value_si[1] - truth[Param::kFrictionAngle]) / kDegToRad <= test::kPhiBound_deg &&
+         std::abs(e.value_si[2] / truth[c.shear_param] - 1.0) <= test::kShearModulusBoundRel &&
+         test::cohesion_within(e.value_si[0], truth[Param::kCohesion]);
+}
+
+struct Tally {
+  double hours = 0.0;
+  long false_alarms = 0;
+  long steps = 0, detected = 0, detected_in_time = 0;
+  double delay_sum_s = 0.0;
+  long converged = 0, converged_outside = 0;
+  void add(const Tally& o) {
+    hours += o.hours;
+    false_alarms += o.false_alarms;
+    steps += o.steps;
+    detected += o.detected;
+    detected_in_time += o.detected_in_time;
+    delay_sum_s += o.delay_sum_s;
+    converged += o.converged;
+    converged_outside += o.converged_outside;
+  }
+};
+
+/// Feeds one sample, updates when due; counts converged estimates outside
+/// the bounds of both `a` and `b`.
+void step_once(Estimator* e, Drive* d, const test::AccuracyCase& c, const Params<double>& a, const Params<double>& b,
+               Tally* t) {
+  FitSample s;
+  if (!d->next(&s)) return;
+  e->est.push(s);
+  if (!e->est.solve_due()) return;
+  e->est.update();
+  const OnlineEstimate& x = e->est.estimate();
+  if (!x.converged) return;
+  ++t->converged;
+  if (!inside(c, a, x) && !inside(c, b, x)) ++t->converged_outside;
+}
+
+Tally false_alarm_run(const Cell& cell, double hours, unsigned seed) {
+  const test::AccuracyCase c = test::accuracy_cases()[static_cast<std::size_t>(cell.soil)];
+  const ModelConfig truth = test::paper_config(c.file);
+  Drive d(c, cell, seed);
+  d.set_truth(truth);
+  Estimator e(c, truth);
+  Tally t;
+  const long n = static_cast<long>(hours * 3600.0 / kDt_s);
+  for (long i = 0; i < n; ++i) step_once(&e, &d, c, truth.params, truth.params, &t);
+  t.hours = hours;
+  t.false_alarms = static_cast<long>(e.est.changes_detected());
+  return t;
+}
+
+ModelConfig stepped(const test::AccuracyCase& c, ModelConfig m, int kind) {
+  switch (kind) {
+    case 0: m.params[Param::kFrictionAngle] += test::kPhiBound_deg * kDegToRad; break;
+    case 1: {
+      const double c0 = m.params[Param::kCohesion];
+      m.params[Param::kCohesion] += std::max(test::kCohesionBoundAbs_Pa, test::kCohesionBoundRel * c0);
+      break;
+    }
+    default: m.params[c.shear_param] *= 1.0 + test::kShearModulusBoundRel; break;
+  }
+  return m;
+}
+
+Tally step_run(const Cell& cell, int kind, unsigned seed) {
+  const test::AccuracyCase c = test::accuracy_cases()[static_cast<std::size_t>(cell.soil)];
+  const ModelConfig a = test::paper_config(c.file);
+  const ModelConfig b = stepped(c, a, kind);
+  Drive d(c, cell, seed);
+  d.set_truth(a);
+  Estimator e(c, a);
+  Tally t;
+  while (d.time_s() < kWarmup_s) step_once(&e, &d, c, a.params, a.params, &t);
+  const std::uint64_t before = e.est.changes_detected();
+  t.false_alarms = static_cast<long>(before);
+  d.set_truth(b);
+  const double switch_s = d.time_s();
+  double found_s = -1.0;
+  while (d.time_s() < switch_s + kAfterStep_s) {
+    step_once(&e, &d, c, a.params, b.params, &t);
+    if (found_s < 0.0 && e.est.changes_detected() > before) found_s = d.time_s() - switch_s;
+  }
+  t.hours = kWarmup_s / 3600.0;
+  t.steps = 1;
+  t.detected = found_s >= 0.0 ? 1 : 0;
+  t.detected_in_time = found_s >= 0.0 && found_s <= kDetectWithin_s ? 1 : 0;
+  t.delay_sum_s = std::max(found_s, 0.0);
+  return t;
+}
+
+std::string cell_name(const Cell& cell) {
+  static const char* soils[] = {"FJS-1", "sand", "clay"};
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%s | %.2f | %.1f | x%.1f | %.1f %%", soils[cell.soil], cell.slip_noise, cell.rho,
+                cell.sigma_factor, 100.0 * cell.glitch_rate);
+  return buf;
+}
+
+void print_row(const std::string& name, const Tally& t) {
+  std::printf("| %s | %.1f | %ld | %ld / %ld | %.1f | %ld / %ld |\n", name.c_str(), t.hours, t.false_alarms,
+              t.detected_in_time, t.steps, t.detected > 0 ? t.delay_sum_s / t.detected : 0.0, t.converged_outside,
+              t.converged);
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int from = 0, to = -1, steps = 20;
+  double hours = 2.0;
+  const std::vector<Cell> cells = all_cells();
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--list") {
+      for (std::size_t k = 0; k < cells.size(); ++k) std::printf("%zu | %s\n", k, cell_name(cells[k]).c_str());
+      return 0;
+    } else if (a == "--cells" && i + 1 < argc) {
+      if (std::sscanf(argv[++i], "%d:%d", &from, &to) != 2) return 64;
+    } else if (a == "--hours" && i + 1 < argc) {
+      hours = std::atof(argv[++i]);
+    } else if (a == "--steps" && i + 1 < argc) {
+      steps = std::atoi(argv[++i]);
+    } else {
+      std::fprintf(stderr, "usage: %s [--list] [--cells A:B] [--hours H] [--steps N]\n", argv[0]);
+      return 64;
+    }
+  }
+  if (to < 0 || to > static_cast<int>(cells.size())) to = static_cast<int>(cells.size());
+  std::printf("| soil | slip noise | rho | stated sigma | glitches | hours | false alarms | detected in 10 s | "
+              "mean delay [s] | converged outside bounds |\n|---|---|---|---|---|---|---|---|---|---|\n");
+  Tally total;
+  for (int k = from; k < to; ++k) {
+    const Cell& cell = cells[static_cast<std::size_t>(k)];
+    Tally t = false_alarm_run(cell, hours, 1000u + static_cast<unsigned>(k));
+    for (int r = 0; r < steps; ++r) t.add(step_run(cell, r % 3, 5000u + static_cast<unsigned>(k * 1000 + r)));
+    print_row(cell_name(cell), t);
+    total.add(t);
+  }
+  print_row("**cells " + std::to_string(from) + ":" + std::to_string(to) + "** | | | |", total);
+  return 0;
+}
