@@ -1,5 +1,7 @@
 #include "wtim/node/replay.h"
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <fstream>
 #include <memory>
@@ -36,6 +38,8 @@ class MergedLogs {
   double next_time_s() const { return next_is_frame() ? record_.frame.time_s() : utime_to_s(event_->timestamp); }
   const drivers::CanFrame& frame() const { return record_.frame; }
   const lcm::LogEvent& event() const { return *event_; }
+  /// The candump line of the next frame.
+  std::size_t line_number() const { return can_.lines_read(); }
   void pop() { next_is_frame() ? advance_can() : advance_lcm(); }
   /// The candump lines that were not frames, in order.
   const std::vector<drivers::CandumpReader::Error>& malformed() const { return malformed_; }
@@ -65,10 +69,21 @@ class MergedLogs {
   const lcm::LogEvent* event_ = nullptr;
 };
 
-void pace(double log_t0_s, double log_t_s, std::chrono::steady_clock::time_point wall_t0, double speed) {
+constexpr double kPaceSlice_s = 0.05;  ///< the longest sleep between looks at the stop flag
+
+/// Sleeps until log time log_t_s is due at `speed`, waking on the stop flag.
+void pace(double log_elapsed_s, std::chrono::steady_clock::time_point wall_t0, double speed,
+          const std::atomic<bool>* stop) {
   if (speed <= 0.0) return;
-  std::this_thread::sleep_until(wall_t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                              std::chrono::duration<double>((log_t_s - log_t0_s) / speed)));
+  const auto due = wall_t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                 std::chrono::duration<double>(log_elapsed_s / speed));
+  const auto slice = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(kPaceSlice_s));
+  while (!(stop != nullptr && stop->load())) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= due) return;
+    std::this_thread::sleep_until(std::min(due, now + slice));
+  }
 }
 
 }  // namespace
@@ -104,11 +119,20 @@ int run_replay(const NodeConfig& live_config, const ReplayOptions& replay, const
   const auto wall_t0 = std::chrono::steady_clock::now();
   const double log_t0 = logs.done() ? 0.0 : logs.next_time_s();
   double t = log_t0;
+  double skipped_s = 0.0;  // log time jumped over (beyond max_gap_s), left out of the pacing
   drivers::WheelMeasurement m;
   while (!logs.done() && !(options.stop != nullptr && options.stop->load())) {
+    const double previous = t;
     t = logs.next_time_s();
-    if (options.duration_s > 0.0 && t - log_t0 >= options.duration_s) break;
-    pace(log_t0, t, wall_t0, replay.speed);
+    if (t - previous > replay.max_gap_s) {
+      err << "wtim-node: " << (logs.next_is_frame() ? replay.can_log : replay.lcm_log) << ": "
+          << (logs.next_is_frame() ? "line " + std::to_string(logs.line_number()) : std::string("an event"))
+          << ": log time jumps +" << (t - previous) << " s (beyond --replay-max-gap " << replay.max_gap_s
+          << " s): not slept through\n";
+      skipped_s += t - previous;
+    }
+    if (options.duration_s > 0.0 && t - log_t0 - skipped_s >= options.duration_s) break;
+    pace(t - log_t0 - skipped_s, wall_t0, replay.speed, options.stop);
     if (logs.next_is_frame()) {
       if (front_end.handle(logs.frame(), m)) loop.on_measurement(m);
     } else {

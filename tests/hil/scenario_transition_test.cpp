@@ -79,7 +79,7 @@ TEST(HilScenario, TerrainTransitionFjs1ToFirm) {
   const bool restarted = std::any_of(log.estimates.begin(), log.estimates.end(), [&](const soil_estimate_t& e) {
     return log.bus_time_s(e.estimate_utime) > kSwitch_s && (e.quality_flags & soil_estimate_t::QUALITY_RESET) != 0;
   });
-  report.figures["changes_detected (CUSUM)"] = last.changes_detected;
+  report.figures["changes_detected"] = last.changes_detected;
   report.figures["estimate_restarted_after_switch"] = restarted;
 
   const std::optional<double> on_b = entered_for_good(log, b, kSwitch_s);

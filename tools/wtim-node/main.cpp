@@ -66,6 +66,11 @@ int main(int argc, char** argv) {
   app.add_option("--replay-speed", replay.speed, "with --replay: 1 = recorded speed, 0 = as fast as possible")
       ->check(CLI::NonNegativeNumber)
       ->needs(replay_opt);
+  app.add_option("--replay-max-gap", replay.max_gap_s,
+                 "with --replay: a jump of log time beyond this many seconds is reported with its line and not slept "
+                 "through")
+      ->check(CLI::PositiveNumber)
+      ->needs(replay_opt);
   bool calibrate = false;
   wtim::node::CalibrationOptions calibration;
   auto* calibrate_opt = app.add_flag(

@@ -83,6 +83,38 @@ TEST(NodeReplay, ARecordedRunReplaysDeterministicallyToThePlantSoil) {
   EXPECT_NE(d.out.find("skipped"), std::string::npos) << d.out;
 }
 
+// Issue 14, item 1: one bad timestamp ahead of a paced replay once made it
+// sleep for 54 years, deaf to SIGINT and SIGTERM.  The jump is reported with
+// its line and not slept through, and a signal ends a paced replay at once.
+TEST(NodeReplay, APacedReplaySkipsATimeJumpAndStopsOnSigterm) {
+  if (!test::lcm_tools_available()) {
+    if (test::tools_required()) FAIL() << "lcm-logger or unshare -rn missing, WTIM_REQUIRE_TOOLS=1";
+    GTEST_SKIP() << "needs unshare -rn for wtim-plant (WTIM_REQUIRE_TOOLS=1 to fail)";
+  }
+  const fs::path dir = scratch("replay_pace");
+  const fs::path bus = dir / "bus.log", jumped = dir / "jumped.log";
+  const ShellResult rec = shell(kNetns + kBin + "wtim-plant --config " + kData + "plant/rover4_rear_heavy.toml --log " +
+                                    bus.string() + " --duration 3'",
+                                dir);
+  ASSERT_EQ(rec.exit_code, 0) << rec.out;
+  {
+    std::ofstream out(jumped);
+    out << "(0000000000.000000) can0 021#0000000008000100\n";
+    std::ifstream in(bus);
+    std::string line;
+    for (int i = 0; i < 2000 && std::getline(in, line); ++i) out << line << "\n";
+  }
+  const std::string node = kBin + "wtim-node --config " + kData + "node/sim.toml --lcm-url memq:// --quiet --replay ";
+  // 2000 frames of a four-wheel bus are about 1 s of log time.
+  const ShellResult paced = shell("timeout -k 5 20 " + node + jumped.string() + " --replay-speed 1", dir);
+  EXPECT_EQ(paced.exit_code, 0) << paced.out;
+  EXPECT_NE(paced.out.find("jumped.log: line 2: log time jumps +"), std::string::npos) << paced.out;
+  // SIGTERM after 1 s of a 3 s paced replay: timeout says 124 when the node
+  // stopped on the signal, 137 when it had to be killed 5 s later.
+  const ShellResult stopped = shell("timeout -k 5 1 " + node + bus.string() + " --replay-speed 1", dir);
+  EXPECT_EQ(stopped.exit_code, 124) << stopped.out;
+}
+
 TEST(NodeCalibration, TheLiftedPlantsDrivetrainLossIsRecovered) {
   const fs::path dir = scratch("calibration");
   const ShellResult r = shell(kBin + "wtim-node --sim --calibrate-drivetrain", dir);

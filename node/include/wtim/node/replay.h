@@ -17,6 +17,9 @@ struct ReplayOptions {
   std::string can_log;  ///< candump -L
   std::string lcm_log;  ///< lcm-logger file; empty: CAN only
   double speed = 0.0;   ///< 1 = recorded speed, 2 = twice as fast, 0 = as fast as possible
+  /// A jump of log time forward by more than this is reported with its line
+  /// and not slept through (one bad timestamp once hung the paced replay).
+  double max_gap_s = 10.0;
 };
 
 /// Replays and publishes like run_node.  Returns 0, 1 on a runtime failure
