@@ -10,12 +10,8 @@ namespace wtim::estimator {
 
 namespace {
 constexpr double kMadToSigma = 1.4826;  // a normal's sigma per median absolute deviation
-/// The scales never go below the sigma the estimator uses (stated, or
-/// learned and floored): residuals finer than the noise model are not
-/// resolved.  Noise-free telemetry fits to 1e-6 N m, far below that floor,
-/// and every step of the tracking estimate moved such innovations by many
-/// of their own scales (7 false alarms in 30 s of the noise-free sim).
-constexpr double kNoiseModelScale = 1.0;
+/// A scale, in units of the stated sigma, where no resolution is given.
+constexpr double kMinScale = 1e-9;
 constexpr double kSecondsPerHour = 3600.0;
 
 int channel_count(std::uint8_t present) {
@@ -97,7 +93,8 @@ const ChangeDetector::Reference& ChangeDetector::active() const {
   return references_[static_cast<std::size_t>((newest_ - back + depth) % depth)];
 }
 
-void ChangeDetector::measure_scales(const NormalisedResidual* samples, int n, Reference* ref) {
+void ChangeDetector::measure_scales(const NormalisedResidual* samples, int n,
+                                    const std::array<double, kNumChannels>& resolution, Reference* ref) {
   for (int c = 0; c < kNumChannels; ++c) {
     const auto k = static_cast<std::size_t>(c);
     int m = 0;
@@ -110,7 +107,12 @@ void ChangeDetector::measure_scales(const NormalisedResidual* samples, int n, Re
     }
     const double median = quantile(&work_, m, 0.5);
     for (int i = 0; i < m; ++i) work_[static_cast<std::size_t>(i)] = std::abs(work_[static_cast<std::size_t>(i)] - median);
-    ref->scale[k] = std::max(kMadToSigma * quantile(&work_, m, 0.5), kNoiseModelScale);
+    // Never below the channel's resolution: noise-free telemetry fits to
+    // 1e-6 N m, far below the estimator's sigma floor, and every step of the
+    // tracking estimate moved such innovations by many of their own scales
+    // (7 false alarms in 30 s of the noise-free sim).
+    const double floor = resolution[k] > 0.0 ? resolution[k] : kMinScale;
+    ref->scale[k] = std::max(kMadToSigma * quantile(&work_, m, 0.5), floor);
   }
 }
 
@@ -182,7 +184,8 @@ void ChangeDetector::measure_thresholds(int n, Reference* ref) const {
   }
 }
 
-void ChangeDetector::set_reference(const NormalisedResidual* samples, int n, int free_count, double sample_period_s) {
+void ChangeDetector::set_reference(const NormalisedResidual* samples, int n, int free_count, double sample_period_s,
+                                   const std::array<double, kNumChannels>& resolution) {
   const int depth = static_cast<int>(references_.size());
   newest_ = (newest_ + 1) % depth;
   references_set_ = std::min(references_set_ + 1, depth);
@@ -190,7 +193,7 @@ void ChangeDetector::set_reference(const NormalisedResidual* samples, int n, int
   ref = Reference{};
   n = std::min(n, static_cast<int>(ref_d_.size()));
   if (n < settings_.min_reference || n <= free_count || !(sample_period_s > 0.0)) return;
-  measure_scales(samples, n, &ref);
+  measure_scales(samples, n, resolution, &ref);
   for (int i = 0; i < n; ++i) ref_d_[static_cast<std::size_t>(i)] = distance_with(ref.scale, samples[i]);
   std::copy(ref_d_.begin(), ref_d_.begin() + n, work_.begin());
   const double tau_in_sample = quantile(&work_, n, 1.0 - settings_.exceed_probability);
@@ -203,8 +206,10 @@ void ChangeDetector::set_reference(const NormalisedResidual* samples, int n, int
   // In-sample residuals are smaller than a new sample's innovation: by
   // (n - k) / n in variance for the fit, and the estimate's own error adds
   // about k / n.  Scale tau so that p0 holds for new samples.
-  // And never below tau under the noise model itself: the (1 - p0) quantile
-  // of sqrt(chi2_C / C) for the reference's C channels.
+  // And never below tau under Gaussian noise of the scales themselves: the
+  // (1 - p0) quantile of sqrt(chi2_C / C) for the reference's C channels.
+  // Where the resolution floors the scales, the residuals under it are
+  // quantisation, not a distribution to take a quantile of.
   int channels = 0;
   for (int i = 0; i < n; ++i) channels = std::max(channels, channel_count(samples[i].present));
   const double nominal = std::sqrt(

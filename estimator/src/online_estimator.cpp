@@ -13,6 +13,8 @@
 namespace wtim::estimator {
 
 namespace {
+// The channels' resolution: no learned sigma goes below it, and the change
+// detector resolves no innovation finer.
 constexpr std::array<double, kNumChannels> kSigmaFloor = {1e-3, 1e-3, 1e-4, 1e-5};  // N, N, N m, m
 constexpr double kProvisionalFraction = 0.05;  // 5 % of a channel's RMS until residuals say more
 }  // namespace
@@ -62,6 +64,7 @@ bool OnlineEstimator::init(const ModelConfig& model, const FreeParameters& free,
 void OnlineEstimator::reset() {
   window_.clear();
   detector_.reset();
+  multi_start_interval_ = settings_.multi_start_every;
   for (int i = 0; i < model_.free.size(); ++i)
     theta_[static_cast<std::size_t>(i)] = prior_.mean_si[static_cast<std::size_t>(i)];
   estimate_ = OnlineEstimate{};
@@ -175,6 +178,7 @@ void OnlineEstimator::restart_after_change(std::uint64_t onset_sequence) {
   }
   ++changes_;
   detector_.reset();
+  multi_start_interval_ = settings_.multi_start_every;
   robust_sigma_.fill(0.0);
   for (int i = 0; i < model_.free.size(); ++i)
     theta_[static_cast<std::size_t>(i)] = prior_.mean_si[static_cast<std::size_t>(i)];
@@ -202,7 +206,18 @@ void OnlineEstimator::set_change_reference(int n, const ResidualTable& res) {
                                   [](const NormalisedResidual& r) { return r.present == 0; });
   const int m = static_cast<int>(end - reference_.begin());
   const double span_s = samples_[static_cast<std::size_t>(n - 1)].time_s - samples_[0].time_s;
-  detector_.set_reference(reference_.data(), m, model_.free.size(), n > 1 ? span_s / (n - 1) : 0.0);
+  // Each channel's resolution, kSigmaFloor, in units of its mean sigma.
+  std::array<double, kNumChannels> resolution{}, sigma_sum{}, count{};
+  for (int i = 0; i < n; ++i) {
+    for (int c = 0; c < kNumChannels; ++c) {
+      if (!samples_[static_cast<std::size_t>(i)].has(c)) continue;
+      sigma_sum[static_cast<std::size_t>(c)] += samples_[static_cast<std::size_t>(i)].sigma[static_cast<std::size_t>(c)];
+      count[static_cast<std::size_t>(c)] += 1.0;
+    }
+  }
+  for (std::size_t c = 0; c < resolution.size(); ++c)
+    resolution[c] = count[c] > 0.0 ? kSigmaFloor[c] / (sigma_sum[c] / count[c]) : 0.0;
+  detector_.set_reference(reference_.data(), m, model_.free.size(), n > 1 ? span_s / (n - 1) : 0.0, resolution);
 }
 
 int OnlineEstimator::gather() {
@@ -233,12 +248,21 @@ bool OnlineEstimator::update() {
   const int n = gather();
   if (n < settings_.min_samples) return false;
   const bool wrong_basin =
-      estimate_.valid && !estimate_.residual_consistent && solves_since_multi_start_ >= settings_.multi_start_every;
+      estimate_.valid && !estimate_.residual_consistent && solves_since_multi_start_ >= multi_start_interval_;
   if (settings_.multi_start && (!estimate_.valid || wrong_basin)) {
     const std::array<double, kMaxFreeParams> best = best_start(model_, prior_, samples_.data(), n, theta_, {});
     if (best != theta_) {
       theta_ = best;
       for (int k = 0; k < n; ++k) sinkage_[static_cast<std::size_t>(k)] = 0.0;  // re-seat at the new start
+      multi_start_interval_ = settings_.multi_start_every;
+    } else if (wrong_basin) {
+      // The estimate's basin was the best one: its residuals do not match
+      // the noise for another reason (a misstated sigma, model error), and a
+      // multi-start every few solves was wasted work, most of the update's
+      // time when sigma is misstated.  Back off, but retry at least once per
+      // window turnover, when the data are all new.
+      const int turnover = std::max(settings_.multi_start_every, settings_.window_capacity / settings_.solve_every_samples);
+      multi_start_interval_ = std::min(2 * multi_start_interval_, turnover);
     }
     solves_since_multi_start_ = 0;
   }

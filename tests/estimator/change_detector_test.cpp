@@ -99,15 +99,10 @@ TEST(ChangeDetector, FalseAlarmsStayBelowTheStatedRateWhateverTheNoiseScale) {
     const DriveResult run = drive(&s, static_cast<long>(kHours * 3600.0 / kDt_s), measurable_rate(kPerHour));
     std::printf("noise = stated sigma x %.1f: %ld false alarms in %.0f h at a design rate of %.0f per hour\n", sigma,
                 run.alarms, kHours, kPerHour);
-    // The union bound makes the stated rate an upper limit.  Where the
-    // noise is at least the stated sigma, a detector that never alarms at
-    // this rate would be far more conservative than stated; with noise
-    // below it (x 0.5) the scales stop at the noise model's and the test is
-    // conservative on purpose.
+    // The union bound makes the stated rate an upper limit; a detector that
+    // never alarms at this rate would be far more conservative than stated.
     EXPECT_LE(run.alarms, kPerHour * kHours) << "sigma x " << sigma;
-    if (sigma >= 1.0) {
-      EXPECT_GE(run.alarms, kPerHour * kHours / kConservativeAtMost) << "sigma x " << sigma << ": far below the design";
-    }
+    EXPECT_GE(run.alarms, kPerHour * kHours / kConservativeAtMost) << "sigma x " << sigma << ": far below the design";
   }
 }
 

@@ -3,7 +3,8 @@
 //
 // A reference is the window of one solve: its in-sample residuals,
 // normalised by their stated sigma, give each channel a robust scale s_c
-// (1.4826 MAD) and each sample a distance d = sqrt(mean_c (r_c / s_c)^2).
+// (1.4826 MAD, never below the channel's resolution) and each sample a
+// distance d = sqrt(mean_c (r_c / s_c)^2).
 // tau is the (1 - p0) quantile of the reference's d.  On an unchanged soil a
 // new sample's innovation exceeds tau with probability about p0, whatever the
 // noise's true scale, shape or the model's systematic misfit, because tau
@@ -74,8 +75,10 @@ class ChangeDetector {
   bool allocate(const ChangeSettings& s, int reference_capacity, std::string* error);
 
   /// The reference from the last solve's window (time order), its free
-  /// parameter count and its sample period.
-  void set_reference(const NormalisedResidual* samples, int n, int free_count, double sample_period_s);
+  /// parameter count, its sample period, and each channel's resolution in
+  /// units of its sigma: scales never go below it (NaN or <= 0: none).
+  void set_reference(const NormalisedResidual* samples, int n, int free_count, double sample_period_s,
+                     const std::array<double, kNumChannels>& resolution = {});
   /// Whether the detector can run: a reference of at least min_reference
   /// samples, and at least one test length that can alarm at all.
   bool ready() const { return active().ready; }
@@ -112,7 +115,8 @@ class ChangeDetector {
     std::array<double, 3> long_run{};
   };
   const Reference& active() const;
-  void measure_scales(const NormalisedResidual* samples, int n, Reference* r);
+  void measure_scales(const NormalisedResidual* samples, int n, const std::array<double, kNumChannels>& resolution,
+                      Reference* r);
   void measure_long_run(int n, Reference* r);
   void measure_thresholds(int n, Reference* r) const;
   std::uint64_t change_point(int length) const;

@@ -72,7 +72,9 @@ struct OnlineSettings {
   double converged_step_sigmas = 0.5;
   /// Multi-start (see multi_start.h) on the first solve after init, reset or
   /// a change, and again every `multi_start_every` solves while the window's
-  /// residuals do not match the noise (a wrong basin).
+  /// residuals do not match the noise (a wrong basin); that interval doubles
+  /// after each such multi-start that kept the estimate's basin, up to one
+  /// window turnover.
   bool multi_start = true;
   int multi_start_every = 5;
 };
@@ -164,6 +166,9 @@ class OnlineEstimator {
   double last_solve_time_s_ = -1e300;
   std::uint64_t changes_ = 0;
   int solves_since_multi_start_ = 0;
+  /// multi_start_every, doubled after each wrong-basin multi-start that kept
+  /// the estimate's basin, up to a window turnover (see update).
+  int multi_start_interval_ = 5;
   std::array<double, kNumChannels> robust_sigma_{};  ///< for channels with no stated sigma
   std::array<double, kNumChannels> sum_sq_{};        ///< running, for the first provisional sigma
   std::array<double, kNumChannels> count_{};
