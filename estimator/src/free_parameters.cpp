@@ -102,11 +102,18 @@ FreeParameters FreeParameters::of(const std::vector<Param>& ids) {
 
 FreeParameters FreeParameters::parse(const std::string& list) {
   std::vector<Param> ids;
+  const std::string whole = trimmed(list);
+  if (!whole.empty() && whole.back() == ',') {  // getline yields no empty last item
+    throw std::invalid_argument("--free: empty item at the end of '" + list + "' (a list such as c,phi,K)");
+  }
   std::istringstream in(list);
   std::string item;
   while (std::getline(in, item, ',')) {
     const std::string name = trimmed(item);
-    if (name.empty()) continue;
+    if (name.empty()) {
+      throw std::invalid_argument("--free: empty item in '" + list +
+                                  "' (a list such as c,phi,K; two commas, or one at an end, leave an item empty)");
+    }
     Param p;
     if (!resolve_param_name(name, &p)) {
       throw std::invalid_argument("--free: unknown parameter '" + name +

@@ -154,7 +154,18 @@ MeasurementTable parse_measurement_csv(std::istream& in, const std::string& sour
   std::vector<std::string> header;
   while (header.empty() && std::getline(in, line)) {
     ++line_no;
+    // A UTF-8 byte-order mark (spreadsheets write one) would hide the first column's name.
+    constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
+    if (line_no == 1 && line.compare(0, kUtf8Bom.size(), kUtf8Bom) == 0) line.erase(0, kUtf8Bom.size());
     if (line.find_first_not_of(" \t\r") != std::string::npos) header = split_csv_line(line);
+  }
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (header[i] == header[j]) {
+        throw std::runtime_error(fmt::format("{}: header names column '{}' twice (columns {} and {}): which one is meant?",
+                                             source_name, header[i], j + 1, i + 1));
+      }
+    }
   }
   if (std::find(header.begin(), header.end(), "load_N") == header.end()) {
     throw std::runtime_error(fmt::format("{}: header has no 'load_N' column", source_name));

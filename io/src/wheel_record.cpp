@@ -1,5 +1,7 @@
 #include "wtim/io/wheel_record.h"
 
+#include <string_view>
+
 #include <fmt/format.h>
 
 #include "wtim/io/status_message.h"
@@ -37,15 +39,26 @@ std::string csv_escape(const std::string& cell) {
   return out + "\"";
 }
 
-std::string wheel_record_csv_header() {
+namespace {
+bool skipped(std::size_t field, SlipField slip) {
+  return slip == SlipField::kOmit && std::string_view(kWheelRecordFields[field]) == "slip";
+}
+}  // namespace
+
+std::string wheel_record_csv_header(SlipField slip) {
   std::string h;
-  for (const char* f : kWheelRecordFields) h += std::string(f) + ",";
+  for (std::size_t i = 0; i < kWheelRecordFields.size(); ++i) {
+    if (!skipped(i, slip)) h += std::string(kWheelRecordFields[i]) + ",";
+  }
   return h + "status,message";
 }
 
-std::string wheel_record_csv_row(const WheelOutput<double>& out, const Status& st) {
+std::string wheel_record_csv_row(const WheelOutput<double>& out, const Status& st, SlipField slip) {
   std::string row;
-  for (double v : wheel_record_values(out)) row += st.ok() ? fmt::format("{:.10g},", v) : std::string(",");
+  const auto values = wheel_record_values(out);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!skipped(i, slip)) row += st.ok() ? fmt::format("{:.10g},", values[i]) : std::string(",");
+  }
   return row + status_name(st.code) + "," + csv_escape(st.ok() ? "" : status_message(st));
 }
 

@@ -21,6 +21,8 @@ TEST(FreeParameters, RejectsUnknownRepeatedAndTooMany) {
   EXPECT_THROW(FreeParameters::parse("c,soil.cohesoin"), std::invalid_argument);
   EXPECT_THROW(FreeParameters::parse("c,soil.cohesion"), std::invalid_argument);
   EXPECT_THROW(FreeParameters::parse(""), std::invalid_argument);
+  EXPECT_THROW(FreeParameters::parse("c,,phi"), std::invalid_argument) << "an empty item is skipped silently";
+  EXPECT_THROW(FreeParameters::parse("c,phi,"), std::invalid_argument);
   EXPECT_THROW(FreeParameters::parse("c,phi,K,soil.k_c,soil.k_phi,soil.sinkage_exponent,soil.unit_weight"),
                std::invalid_argument);
 }

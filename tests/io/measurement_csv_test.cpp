@@ -70,6 +70,24 @@ TEST(MeasurementCsv, HeaderWithoutRequiredColumnsIsAnError) {
   EXPECT_THROW(parse(""), std::runtime_error);
 }
 
+// Issue 14, item 11: a duplicated column used to be read from its first
+// copy without a word, and a byte-order mark hid the first column's name.
+TEST(MeasurementCsv, ADuplicatedColumnIsAnErrorNamingIt) {
+  try {
+    parse("slip,load_N,torque_Nm,torque_Nm\n0.1,60,1,2\n");
+    FAIL() << "a duplicated column was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'torque_Nm' twice (columns 3 and 4)"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MeasurementCsv, AUtf8ByteOrderMarkIsStripped) {
+  const MeasurementTable t = parse("\xEF\xBB\xBFslip,load_N,torque_Nm\n0.1,60,1.5\n");
+  ASSERT_EQ(t.rows.size(), 1u);
+  EXPECT_DOUBLE_EQ(t.rows[0].slip, 0.1);
+  EXPECT_TRUE(t.notes.empty()) << t.notes.front();
+}
+
 constexpr double kRadius_m = 0.092;
 constexpr double kSlipRoundTripTol = 1e-12;
 

@@ -25,6 +25,9 @@ TEST(WheelRecord, CsvRowMatchesTheHeaderAndEscapesMessages) {
   const auto cells = [](const std::string& s) { return std::count(s.begin(), s.end(), ',') + 1; };
   const Status bad = make_status(StatusCode::kInvalidInput, "slip", 2, "must be in [-1, 1]");
   EXPECT_EQ(cells(wheel_record_csv_header()), cells(wheel_record_csv_row({}, Status::Ok())));
+  EXPECT_EQ(cells(wheel_record_csv_header(SlipField::kOmit)), cells(wheel_record_csv_row({}, Status::Ok(), SlipField::kOmit)));
+  EXPECT_EQ(cells(wheel_record_csv_header(SlipField::kOmit)) + 1, cells(wheel_record_csv_header()));
+  EXPECT_EQ(wheel_record_csv_header(SlipField::kOmit).find("slip"), std::string::npos);
   const std::string row = wheel_record_csv_row({}, bad);
   EXPECT_NE(row.find("\"slip = 2: must be in [-1, 1]\""), std::string::npos) << row;
   EXPECT_EQ(csv_escape("plain"), "plain");

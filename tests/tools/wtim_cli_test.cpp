@@ -103,6 +103,7 @@ TEST(WtimSweep, OneRowPerPointWithTheEvalFields) {
   std::string header, line;
   std::getline(in, header);
   EXPECT_EQ(header.rfind("slip,slip_angle_deg,load_N,Fx_N,Fy_N,Fz_N,", 0), 0u) << header;
+  EXPECT_EQ(header.find("slip", 1), header.find("slip_angle_deg")) << "a second slip column (pandas: slip.1): " << header;
   int rows = 0;
   while (std::getline(in, line)) {
     EXPECT_NE(line.find(",ok,"), std::string::npos) << line;
@@ -177,6 +178,36 @@ TEST(WtimSweep, MeasurementsIncludeMeasurementModelEffects) {
   for (std::size_t i = 0; i < 3; ++i) {  // driving: omega > 0, so + T_c
     EXPECT_NEAR(*with.rows[i].channel(Channel::kTorque) - *base.rows[i].channel(Channel::kTorque), 0.5, 1e-9);
   }
+}
+
+/// A measurement CSV from the model itself, in the build tree.
+std::string synthetic_csv(const std::string& name) {
+  const std::string path = std::string(WTIM_BINARY_DIR) + "/wtim_cli_test." + name + ".csv";
+  const CliRun r = wtim("sweep --config " + kWheelA +
+                        " --load 50,80 --slip 0.05:0.8:0.05 --as-measurements --drawbar-sigma 0.5 --torque-sigma 0.02 "
+                        "--seed 5");
+  std::ofstream(path) << r.out;
+  return path;
+}
+
+// Issue 14, item 7: every output path and value is checked before the work.
+TEST(WtimFit, AnUnwritableOutputFailsBeforeTheFitNamingThePath) {
+  const CliRun r = wtim("fit --config " + kWheelA + " --data " + synthetic_csv("output") +
+                        " --output /nonexistent/x.json");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("--output"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/nonexistent/x.json"), std::string::npos) << r.err;
+}
+
+TEST(WtimFit, StartValuesAndFreeListsAreValidated) {
+  const std::string data = synthetic_csv("start");
+  const CliRun start = wtim("fit --config " + kWheelA + " --data " + data + " --start soil.sinkage_exponent=0");
+  EXPECT_NE(start.exit_code, 0) << start.out;
+  EXPECT_NE(start.err.find("--start"), std::string::npos) << start.err;
+  EXPECT_NE(start.err.find("sinkage_exponent"), std::string::npos) << start.err;
+  const CliRun free = wtim("fit --config " + kWheelA + " --data " + data + " --free c,,phi");
+  EXPECT_NE(free.exit_code, 0) << free.out;
+  EXPECT_NE(free.err.find("empty item"), std::string::npos) << free.err;
 }
 
 TEST(WtimBench, PrintsTheTimingKeys) {

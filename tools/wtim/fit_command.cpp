@@ -14,6 +14,8 @@
 #include "wtim/estimator/estimator_config.h"
 #include "wtim/estimator/fit_report.h"
 #include "wtim/io/measurement_csv.h"
+#include "wtim/io/status_message.h"
+#include "wtim/validate.h"
 
 namespace wtim::cli {
 
@@ -41,6 +43,21 @@ void apply_start(const std::string& text, Params<double>* p) {
   }
 }
 
+/// The start values pass the model's own checks, as a config's would.
+void check_start(const std::string& text, const ModelConfig& model) {
+  const Status st = validate_params(model.params, model.options);
+  if (!st.ok()) throw CLI::ValidationError("--start", "'" + text + "' gives an invalid model: " + status_message(st));
+}
+
+/// Opens --output before any work, so that an unwritable path is not found
+/// after the fit (the result used to be lost with exit code 0).
+std::unique_ptr<std::ofstream> open_output(const std::string& path) {
+  if (path.empty()) return nullptr;
+  auto out = std::make_unique<std::ofstream>(path);
+  if (!*out) throw CLI::ValidationError("--output", "cannot write '" + path + "'");
+  return out;
+}
+
 int run_fit(const FitFlags& f) {
   const ConfigReader reader = ConfigReader::from_file(f.config);
   FitInput input;
@@ -50,10 +67,14 @@ int run_fit(const FitFlags& f) {
   FitReportInputs report{f.config, f.data, 0, {}, {}, nullptr};
   const std::shared_ptr<const SoilLibrary> library = load_prior_library(reader, &report.notes);
   input.free = FreeParameters::parse(f.free);
-  if (!f.start.empty()) apply_start(f.start, &input.model.params);
+  if (!f.start.empty()) {
+    apply_start(f.start, &input.model.params);
+    check_start(f.start, input.model);
+  }
   input.prior = read_prior(reader, input.free, input.model.params, library.get());
   read_online_settings(reader);  // [online] belongs to the same file; check it too
   reader.reject_unknown();
+  const std::unique_ptr<std::ofstream> output = open_output(f.output);
 
   const MeasurementTable table = read_measurement_csv(f.data, SlipDerivation{input.model.params.radius_m()});
   report.rows_read = static_cast<int>(table.rows.size());
@@ -80,10 +101,11 @@ int run_fit(const FitFlags& f) {
     std::cerr << "wtim fit: " << e.what() << "\n";
     code = 2;
   }
-  if (f.output.empty()) {
+  if (!output) {
     std::cout << out.dump(2) << "\n";
-  } else {
-    std::ofstream(f.output) << out.dump(2) << "\n";
+  } else if (!(*output << out.dump(2) << "\n" << std::flush)) {
+    std::cerr << "wtim fit: --output: writing '" << f.output << "' failed\n";
+    return 1;
   }
   return code;
 }

@@ -66,9 +66,10 @@ std::vector<SweepPoint> run_points(const ModelConfig& cfg, const SweepFlags& f) 
 }
 
 void print_records(const std::vector<SweepPoint>& points) {
-  std::cout << "slip,slip_angle_deg,load_N," << wheel_record_csv_header() << "\n";
+  // The record's own slip would repeat the input's (pandas read it as slip.1).
+  std::cout << "slip,slip_angle_deg,load_N," << wheel_record_csv_header(SlipField::kOmit) << "\n";
   for (const SweepPoint& p : points) {
-    std::cout << p.slip << "," << p.slip_angle_deg << "," << p.load_N << "," << wheel_record_csv_row(p.out, p.status)
+    std::cout << p.slip << "," << p.slip_angle_deg << "," << p.load_N << "," << wheel_record_csv_row(p.out, p.status, SlipField::kOmit)
               << "\n";
   }
 }

@@ -24,9 +24,13 @@ std::array<double, kWheelRecordFields.size()> wheel_record_values(const WheelOut
 /// null, `status` is the code name and `message` names the field and value.
 nlohmann::json wheel_record_json(const WheelOutput<double>& out, const Status& st);
 
+/// Whether a CSV record repeats the slip, for a table whose inputs have it already.
+enum class SlipField { kInclude, kOmit };
+
 /// CSV header and row of the same fields plus `status,message`.
-std::string wheel_record_csv_header();
-std::string wheel_record_csv_row(const WheelOutput<double>& out, const Status& st);
+std::string wheel_record_csv_header(SlipField slip = SlipField::kInclude);
+std::string wheel_record_csv_row(const WheelOutput<double>& out, const Status& st,
+                                 SlipField slip = SlipField::kInclude);
 
 /// A CSV cell: quoted when it holds a comma, quote or newline.
 std::string csv_escape(const std::string& cell);
