@@ -45,7 +45,13 @@ namespace {
 TEST(ParseNumber, AcceptsOnlyWholeFiniteNumbers) {
   EXPECT_EQ(parse_finite_number("1.5"), 1.5);
   EXPECT_EQ(parse_finite_number("-2e3"), -2000.0);
-  for (const char* bad : {"", "1.5x", "x", "nan", "inf", "-inf", "1e999", " "}) {
+  EXPECT_EQ(parse_finite_number("+0.25"), 0.25);
+  // An underflow is a finite number, not an error (issue 14, item 12).
+  ASSERT_TRUE(parse_finite_number("1e-320").has_value());
+  EXPECT_GT(*parse_finite_number("1e-320"), 0.0);
+  EXPECT_LT(*parse_finite_number("1e-320"), 1e-300);
+  // Hexadecimal is not a measurement: std::stod read "0x40" as 64.
+  for (const char* bad : {"", "1.5x", "x", "nan", "inf", "-inf", "1e999", " ", "0x40", "0X1p3", "++1", "+-1", " 1"}) {
     EXPECT_FALSE(parse_finite_number(bad).has_value()) << "'" << bad << "'";
   }
 }

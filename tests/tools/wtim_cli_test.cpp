@@ -210,6 +210,18 @@ TEST(WtimFit, StartValuesAndFreeListsAreValidated) {
   EXPECT_NE(free.err.find("empty item"), std::string::npos) << free.err;
 }
 
+// Issue 14, items 9 and 12: number flags are finite decimal numbers.
+TEST(WtimFlags, NumbersAreFiniteAndDecimal) {
+  const CliRun hex = wtim("eval --config " + kWheelA + " --load 0x40 --slip 0.3");
+  EXPECT_NE(hex.exit_code, 0) << hex.out;
+  EXPECT_NE(hex.err.find("--load"), std::string::npos) << hex.err;
+  EXPECT_NE(hex.err.find("0x40"), std::string::npos) << hex.err;
+  const CliRun inf = wtim("sweep --config " + kWheelA + " --load 60 --slip 0.1 --as-measurements --drawbar-sigma inf");
+  EXPECT_NE(inf.exit_code, 0) << inf.out;
+  EXPECT_EQ(inf.out.find("inf"), std::string::npos) << "inf cells written: " << inf.out;
+  EXPECT_NE(inf.err.find("--drawbar-sigma"), std::string::npos) << inf.err;
+}
+
 TEST(WtimBench, PrintsTheTimingKeys) {
   const CliRun r = wtim("bench --iterations 200");
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -50,4 +50,21 @@ std::vector<double> parse_range(const std::string& flag, const std::string& text
   return out;
 }
 
+CLI::Validator finite_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        return parse_finite_number(text) ? std::string() : "'" + text + "' is not a finite decimal number";
+      },
+      "NUMBER");
+}
+
+CLI::Validator non_negative_finite_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const std::optional<double> v = parse_finite_number(text);
+        return v && *v >= 0.0 ? std::string() : "'" + text + "' is not a finite decimal number >= 0";
+      },
+      "NUMBER >= 0");
+}
+
 }  // namespace wtim::cli

@@ -2,6 +2,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli_values.h"
 #include "commands.h"
 #include "config_priors.h"
 #include "wtim/config/model_config.h"
@@ -39,11 +40,15 @@ void add_eval_command(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand("eval", "Evaluate one wheel and print a JSON object");
   auto f = std::make_shared<EvalFlags>();
   cmd->add_option("--config", f->config, "model config (TOML)")->required()->check(CLI::ExistingFile);
-  CLI::Option* load = cmd->add_option("--load", f->load_N, "wheel load W [N]: solve the equilibrium F_z = W");
-  CLI::Option* sinkage = cmd->add_option("--sinkage", f->sinkage_m, "sinkage at the wheel centre [m]");
+  CLI::Option* load = cmd->add_option("--load", f->load_N, "wheel load W [N]: solve the equilibrium F_z = W")
+                          ->check(finite_number());
+  CLI::Option* sinkage =
+      cmd->add_option("--sinkage", f->sinkage_m, "sinkage at the wheel centre [m]")->check(finite_number());
   load->excludes(sinkage);
-  cmd->add_option("--slip", f->slip, "slip ratio s in [-1, 1] (eq 20)")->capture_default_str();
-  cmd->add_option("--slip-angle", f->slip_angle_deg, "slip angle beta [deg]")->capture_default_str();
+  cmd->add_option("--slip", f->slip, "slip ratio s in [-1, 1] (eq 20)")->capture_default_str()->check(finite_number());
+  cmd->add_option("--slip-angle", f->slip_angle_deg, "slip angle beta [deg]")
+      ->capture_default_str()
+      ->check(finite_number());
   cmd->callback([f, load, sinkage, exit_code] {
     if (load->count() == 0 && sinkage->count() == 0) {
       throw CLI::RequiredError("eval: one of --load or --sinkage");

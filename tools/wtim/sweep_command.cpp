@@ -120,10 +120,10 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
   cmd->add_option("--slip", f->slips, "slip range FROM:TO:STEP")->required();
   cmd->add_option("--slip-angle", f->angles, "slip angles D1,D2,... [deg]")->capture_default_str();
   cmd->add_flag("--as-measurements", f->as_measurements, "write the measurement CSV of `wtim fit`");
-  cmd->add_option("--drawbar-sigma", f->drawbar_sigma_N, "with --as-measurements: noise sigma [N]");
-  cmd->add_option("--lateral-sigma", f->lateral_sigma_N, "with --as-measurements: noise sigma [N]");
-  cmd->add_option("--torque-sigma", f->torque_sigma_Nm, "with --as-measurements: noise sigma [N m]");
-  cmd->add_option("--sinkage-sigma", f->sinkage_sigma_m, "with --as-measurements: noise sigma [m]");
+  cmd->add_option("--drawbar-sigma", f->drawbar_sigma_N, "with --as-measurements: noise sigma [N]")->check(non_negative_finite_number());
+  cmd->add_option("--lateral-sigma", f->lateral_sigma_N, "with --as-measurements: noise sigma [N]")->check(non_negative_finite_number());
+  cmd->add_option("--torque-sigma", f->torque_sigma_Nm, "with --as-measurements: noise sigma [N m]")->check(non_negative_finite_number());
+  cmd->add_option("--sinkage-sigma", f->sinkage_sigma_m, "with --as-measurements: noise sigma [m]")->check(non_negative_finite_number());
   cmd->add_option("--seed", f->seed, "noise seed")->capture_default_str();
   cmd->add_option("--channels", f->channels,
                   "with --as-measurements: channels to write (a channel without a sigma is noise-free)")
