@@ -5,16 +5,55 @@
 
 #include "wtim/estimator/multi_start.h"
 #include "wtim/estimator/residual_stats.h"
+#include "wtim/evaluator.h"
+#include "wtim/io/status_message.h"
 
 namespace wtim::estimator {
 
 namespace {
-std::vector<FitSample> with_channels(const std::vector<FitSample>& samples) {
+/// The samples with a measured channel, and their indices in `samples`.
+std::vector<FitSample> with_channels(const std::vector<FitSample>& samples, std::vector<int>* index) {
   std::vector<FitSample> out;
-  for (const FitSample& s : samples) {
-    if (s.present != 0) out.push_back(s);
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    if (samples[i].present == 0) continue;
+    out.push_back(samples[i]);
+    index->push_back(static_cast<int>(i));
   }
   return out;
+}
+
+/// Leaves out the samples the model cannot evaluate at theta (an invalid
+/// state, such as a 90 deg slip angle under longitudinal slip), with their
+/// reasons: Ceres stops with FAILURE at iteration 0 when any residual
+/// cannot be evaluated at the start.
+void reject_unevaluable(const FitModel& m, const double* theta, std::vector<FitSample>* samples,
+                        std::vector<double>* sinkage, std::vector<int>* index, std::vector<RejectedSample>* rejected) {
+  const Params<double> p = m.with(theta);
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < samples->size(); ++i) {
+    const FitSample& s = (*samples)[i];
+    WheelOutput<double> out;
+    const Status st = evaluate_at_sinkage(p, m.options, (*sinkage)[i], s.slip, s.slip_angle_rad, &out);
+    if (!st.ok()) {
+      rejected->push_back({(*index)[i], status_message(st)});
+      continue;
+    }
+    (*samples)[kept] = s;
+    (*sinkage)[kept] = (*sinkage)[i];
+    (*index)[kept] = (*index)[i];
+    ++kept;
+  }
+  samples->resize(kept);
+  sinkage->resize(kept);
+  index->resize(kept);
+}
+
+/// Whether the solve is a result (see FitResult::failed): the reason, or "".
+std::string solve_failure(const SolveOutcome& o) {
+  if (o.termination == "FAILURE") return "the solver failed: " + o.message;
+  if (o.termination == "NO_CONVERGENCE") return "";  // judged by its gradient (fit_batch)
+  if (!o.converged) return "the solver stopped without converging (" + o.termination + "): " + o.message;
+  return "";
 }
 
 /// Replaces each robust-estimated sigma by 1.4826 MAD of its residuals.
@@ -68,27 +107,42 @@ std::string missing_data_reason(const std::vector<FitSample>& samples, int free_
 FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
   const std::string missing = missing_data_reason(input.samples, input.free.size());
   if (!missing.empty()) throw FitError(missing);
-  std::vector<FitSample> samples = with_channels(input.samples);
+  std::vector<int> index;
+  std::vector<FitSample> samples = with_channels(input.samples, &index);
   const auto source = resolve_noise(input.noise, provisional_sigmas(samples), &samples);
 
   const FitModel model{input.model.params, input.model.options, input.free, settings.residual};
   std::array<double, kMaxFreeParams> theta{};
   for (int i = 0; i < input.free.size(); ++i) theta[static_cast<std::size_t>(i)] = input.model.params[input.free.id(i)];
-  if (settings.multi_start) {
-    theta = best_start(model, input.prior, samples.data(), static_cast<int>(samples.size()), theta,
-                       {settings.multi_start_samples, settings.multi_start_iterations});
-  }
   std::vector<double> sinkage(samples.size(), 0.0);
-  const int n = static_cast<int>(samples.size());
-  initialise_sinkages(model, theta.data(), samples.data(), n, sinkage.data());
-
+  initialise_sinkages(model, theta.data(), samples.data(), static_cast<int>(samples.size()), sinkage.data());
   FitResult r;
+  reject_unevaluable(model, theta.data(), &samples, &sinkage, &index, &r.rejected_samples);
+  const std::string left = missing_data_reason(samples, input.free.size());
+  if (!left.empty()) {
+    throw FitError(left + " after " + std::to_string(r.rejected_samples.size()) +
+                   " samples the model cannot evaluate were left out" +
+                   (r.rejected_samples.empty() ? "" : " (the first: " + r.rejected_samples.front().reason + ")"));
+  }
+  const int n = static_cast<int>(samples.size());
+  if (settings.multi_start) {
+    const std::array<double, kMaxFreeParams> best =
+        best_start(model, input.prior, samples.data(), n, theta, {settings.multi_start_samples, settings.multi_start_iterations});
+    if (best != theta) {
+      theta = best;
+      std::fill(sinkage.begin(), sinkage.end(), 0.0);  // re-seat at the new start
+      initialise_sinkages(model, theta.data(), samples.data(), n, sinkage.data());
+    }
+  }
   r.free = input.free;
   r.prior = input.prior;
-  r.samples_without_channels = static_cast<int>(input.samples.size()) - n;
+  r.samples_without_channels =
+      static_cast<int>(input.samples.size()) - n - static_cast<int>(r.rejected_samples.size());
+  int successful_steps = 0;
   for (int pass = 0;; ++pass) {
     r.solve = solve_window(model, input.prior, settings.budget, samples.data(), n, theta.data(), sinkage.data());
     r.total_iterations += r.solve.iterations;
+    successful_steps += r.solve.successful_steps;
     ++r.solves;
     const ResidualTable res = residual_table(model, theta.data(), samples.data(), n, sinkage.data());
     if (pass >= settings.robust_noise_passes || !update_robust_sigmas(source, res, &samples)) break;
@@ -101,11 +155,31 @@ FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
   r.chi2_per_dof = res.chi2_per_dof(input.free.size());
   r.dof = res.measurements - input.free.size();
   r.channels = channel_reports(res, samples, source);
-  int info_failed = 0;
-  const Eigen::MatrixXd info =
-      marginal_information(model, samples.data(), n, theta.data(), sinkage.data(), &info_failed);
-  r.posterior = analyse_posterior(info, input.prior, settings.identifiable_ratio);
+  const MarginalQuadratic q = marginal_quadratic(model, samples.data(), n, theta.data(), sinkage.data());
+  r.posterior = analyse_posterior(q.information, input.prior, settings.identifiable_ratio);
   fill_ranges(samples, &r);
+  r.failure = solve_failure(r.solve);
+  // Ceres' CONVERGENCE rests on the relative change of the cost, which one
+  // absurd cell can dominate (a drawbar pull of FLT_MAX: CONVERGENCE at the
+  // start, no step taken).  When the solve never left its start, the
+  // gradient there says whether the start is an optimum.  (Only then: after
+  // steps under a misfit, with many residuals in Huber's linear part, the
+  // Gauss-Newton model over-predicts the step a converged solve has left.)
+  const GaussNewtonStep step = gauss_newton_step(q.gradient, r.posterior, input.prior, theta.data());
+  // A solve that ran out of its budget is a result when it ended near the
+  // optimum by the same test (as the online estimator's budgeted solves).
+  if (r.failure.empty() && r.solve.termination == "NO_CONVERGENCE" && !step.near_optimum()) {
+    r.failure = "the solver ran out of its budget (" + std::to_string(r.solve.iterations) +
+                " iterations) with one more Gauss-Newton step moving " + param_info(input.free.id(step.largest)).path +
+                " by " + std::to_string(step.largest_sigmas) + " posterior sigmas";
+  }
+  if (r.failure.empty() && successful_steps == 0 && !step.near_optimum()) {
+    r.failure = "the solver reported " + r.solve.termination + " without leaving its start, but one Gauss-Newton step would move " +
+                param_info(input.free.id(step.largest)).path + " by " + std::to_string(step.largest_sigmas) +
+                " posterior sigmas";
+  }
+  r.failed = !r.failure.empty();
+  if (r.failed) std::fill(r.posterior.identifiable.begin(), r.posterior.identifiable.end(), false);  // nothing identified
   return r;
 }
 

@@ -62,7 +62,7 @@ json channels_json(const FitResult& r) {
 
 json solver_json(const FitResult& r) {
   return {{"iterations", r.total_iterations}, {"solves", r.solves},
-          {"converged", r.solve.converged},   {"termination", r.solve.termination},
+          {"converged", r.solve.converged && !r.failed}, {"termination", r.solve.termination},
           {"message", r.solve.message},       {"initial_cost", r.solve.initial_cost},
           {"final_cost", r.solve.final_cost}, {"time_s", r.solve.solver_time_s}};
 }
@@ -70,8 +70,13 @@ json solver_json(const FitResult& r) {
 json samples_json(const FitResult& r, const FitReportInputs& in) {
   json rejected = json::array();
   for (const RejectedRow& row : in.rejected) rejected.push_back({{"line", row.line}, {"reason", row.reason}});
+  for (const RejectedSample& s : r.rejected_samples) {
+    const auto i = static_cast<std::size_t>(s.index);
+    const json line = i < in.sample_lines.size() ? json(in.sample_lines[i]) : json(nullptr);
+    rejected.push_back({{"line", line}, {"reason", "the model cannot evaluate it: " + s.reason}});
+  }
   return {{"rows_read", in.rows_read},
-          {"rejected_rows", in.rejected.size()},
+          {"rejected_rows", in.rejected.size() + r.rejected_samples.size()},
           {"rejected", rejected},
           {"used", r.samples_used},
           {"without_channels", r.samples_without_channels},
@@ -95,6 +100,8 @@ double config_units(const FreeParameters& free, int i, double si) { return si / 
 
 nlohmann::json fit_report_json(const FitResult& r, const FitReportInputs& in) {
   json out;
+  out["failed"] = r.failed;
+  if (r.failed) out["failure"] = r.failure;
   out["config"] = in.config_path;
   out["data"] = in.data_path;
   out["params"] = params_json(r);

@@ -304,19 +304,8 @@ SolveOutcome OnlineEstimator::solve(int n) {
 }
 
 bool OnlineEstimator::near_optimum(const MarginalQuadratic& q, const Posterior& post) const {
-  // One more Gauss-Newton step from here: delta = -(H + P^-1)^-1 (g + P^-1 (theta - mu)),
-  // predicted to lower the cost by delta^T (H + P^-1) delta / 2 = -g_total^T delta / 2.
-  const int k = model_.free.size();
-  Eigen::VectorXd g_total = q.gradient;
-  for (int i = 0; i < k; ++i) {
-    const auto j = static_cast<std::size_t>(i);
-    g_total[i] += (theta_[j] - prior_.mean_si[j]) / (prior_.std_si[j] * prior_.std_si[j]);
-  }
-  const Eigen::VectorXd delta = -post.covariance_si * g_total;
-  bool small_step = true;
-  for (int i = 0; i < k; ++i)
-    small_step = small_step && std::abs(delta[i]) <= settings_.converged_step_sigmas * post.std_si[i];
-  return small_step || -0.5 * g_total.dot(delta) <= settings_.converged_cost_change;
+  return gauss_newton_step(q.gradient, post, prior_, theta_.data())
+      .near_optimum(settings_.converged_step_sigmas, settings_.converged_cost_change);
 }
 
 void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable) {

@@ -1,5 +1,7 @@
 #include "wtim/estimator/posterior.h"
 
+#include <cmath>
+
 #include <Eigen/Eigenvalues>
 
 namespace wtim::estimator {
@@ -32,6 +34,27 @@ Posterior analyse_posterior(const Eigen::MatrixXd& data_information, const Prior
   }
   for (Eigen::Index i = 0; i < k; ++i) post.identifiable.push_back(post.std_ratio[i] <= identifiable_ratio);
   return post;
+}
+
+GaussNewtonStep gauss_newton_step(const Eigen::VectorXd& data_gradient, const Posterior& post, const Prior& prior,
+                                  const double* theta) {
+  const auto k = data_gradient.size();
+  Eigen::VectorXd g = data_gradient;
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const auto j = static_cast<std::size_t>(i);
+    g[i] += (theta[j] - prior.mean_si[j]) / (prior.std_si[j] * prior.std_si[j]);
+  }
+  GaussNewtonStep step;
+  step.delta_si = -post.covariance_si * g;
+  step.cost_decrease = -0.5 * g.dot(step.delta_si);
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const double sigmas = std::abs(step.delta_si[i]) / post.std_si[i];
+    if (sigmas > step.largest_sigmas || step.largest < 0) {
+      step.largest_sigmas = sigmas;
+      step.largest = static_cast<int>(i);
+    }
+  }
+  return step;
 }
 
 }  // namespace wtim::estimator

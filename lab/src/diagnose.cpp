@@ -29,7 +29,11 @@ estimator::FitResult fit(const ModelConfig& model, const FreeParameters& free, c
   in.prior = settings.prior ? settings.prior(free, model.params) : estimator::weak_prior(free, model.params);
   in.noise = noise;
   in.samples = samples;
-  return estimator::fit_batch(in, settings.fit);
+  estimator::FitResult r = estimator::fit_batch(in, settings.fit);
+  // A failed fit is never a result: a failed candidate is not scored (and so
+  // never recommended), a failed baseline is an error (issue 14, item 4).
+  if (r.failed) throw estimator::FitError("the fit failed: " + r.failure);
+  return r;
 }
 
 /// Fits on the full data (for AIC/BIC and the reported parameters; skipped

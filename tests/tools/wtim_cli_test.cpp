@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -208,6 +209,70 @@ TEST(WtimFit, StartValuesAndFreeListsAreValidated) {
   const CliRun free = wtim("fit --config " + kWheelA + " --data " + data + " --free c,,phi");
   EXPECT_NE(free.exit_code, 0) << free.out;
   EXPECT_NE(free.err.find("empty item"), std::string::npos) << free.err;
+}
+
+/// `csv` with one cell of its data row `row` (1 = the first) replaced.
+std::string with_cell(const std::string& csv, int row, const std::string& column, const std::string& value) {
+  std::istringstream in(csv);
+  std::string line, out, header;
+  std::getline(in, header);
+  out = header + "\n";
+  std::size_t col = 0;
+  for (std::size_t pos = 0, next; (next = header.find(',', pos)) != std::string::npos && header.substr(pos, next - pos) != column;
+       pos = next + 1) {
+    ++col;
+  }
+  for (int i = 1; std::getline(in, line); ++i) {
+    if (i == row) {
+      std::vector<std::string> cells;
+      std::stringstream ss(line);
+      for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+      cells.at(col) = value;
+      line.clear();
+      for (std::size_t k = 0; k < cells.size(); ++k) line += (k ? "," : "") + cells[k];
+    }
+    out += line + "\n";
+  }
+  return out;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Issue 14, item 4: one row the model cannot evaluate is rejected with its
+// line and reason, and the fit goes on with the rest.
+TEST(WtimFit, ARowTheModelCannotEvaluateIsRejectedNotTheWholeFit) {
+  const std::string path = std::string(WTIM_BINARY_DIR) + "/wtim_cli_test.beta90.csv";
+  std::ofstream(path) << with_cell(read_file(synthetic_csv("beta90_src")), 3, "slip_angle_deg", "90");
+  const CliRun r = wtim("fit --config " + kWheelA + " --data " + path);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["failed"].get<bool>());
+  EXPECT_TRUE(j["solver"]["converged"].get<bool>());
+  ASSERT_EQ(j["samples"]["rejected"].size(), 1u) << j["samples"].dump();
+  EXPECT_EQ(j["samples"]["rejected"][0]["line"], 4);
+  EXPECT_NE(j["samples"]["rejected"][0]["reason"].get<std::string>().find("slip_angle_deg = 90"), std::string::npos);
+  EXPECT_NEAR(j["params"]["soil.friction_angle_deg"]["value"].get<double>(), 37.2, 1.5);
+}
+
+// Issue 14, items 4 and 5: a solve that Ceres calls converged at its start,
+// because one absurd cell (FLT_MAX, a sensor sentinel) dominates the cost's
+// relative change, is reported as failed: exit 2, the whole JSON, failed
+// true, solver.converged false, nothing identifiable.
+TEST(WtimFit, ASolveThatNeverLeftItsStartIsReportedAsFailed) {
+  const std::string path = std::string(WTIM_BINARY_DIR) + "/wtim_cli_test.fltmax.csv";
+  std::ofstream(path) << with_cell(read_file(synthetic_csv("fltmax_src")), 3, "drawbar_N", "3.4e38");
+  const CliRun r = wtim("fit --config " + kWheelA + " --data " + path + " --start c=5000,phi=20,K=0.05");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["failed"].get<bool>());
+  EXPECT_FALSE(j["solver"]["converged"].get<bool>());
+  EXPECT_FALSE(j["identifiable"].get<bool>());
+  EXPECT_NE(r.err.find("FAILED"), std::string::npos) << r.err;
 }
 
 // Issue 14, items 9 and 12: number flags are finite decimal numbers.

@@ -64,7 +64,9 @@ int run_fit(const FitFlags& f) {
   input.model = read_model_config(reader);
   input.noise = read_noise_config(reader);
   const BatchFitSettings settings = read_fit_settings(reader);
-  FitReportInputs report{f.config, f.data, 0, {}, {}, nullptr};
+  FitReportInputs report;
+  report.config_path = f.config;
+  report.data_path = f.data;
   const std::shared_ptr<const SoilLibrary> library = load_prior_library(reader, &report.notes);
   input.free = FreeParameters::parse(f.free);
   if (!f.start.empty()) {
@@ -80,7 +82,10 @@ int run_fit(const FitFlags& f) {
   report.rows_read = static_cast<int>(table.rows.size());
   report.rejected = table.rejected;
   report.notes.insert(report.notes.end(), table.notes.begin(), table.notes.end());
-  for (const Measurement& m : table.rows) input.samples.push_back(to_fit_sample(m));
+  for (const Measurement& m : table.rows) {
+    input.samples.push_back(to_fit_sample(m));
+    report.sample_lines.push_back(m.line);
+  }
   for (const RejectedRow& row : table.rejected) std::cerr << "wtim fit: rejected " << row.reason << "\n";
 
   nlohmann::json out;
@@ -95,6 +100,14 @@ int run_fit(const FitFlags& f) {
       report.classification = &cls;
     }
     out = fit_report_json(result, report);
+    for (const RejectedSample& s : result.rejected_samples) {
+      std::cerr << "wtim fit: rejected " << f.data << ":" << report.sample_lines[static_cast<std::size_t>(s.index)]
+                << ": the model cannot evaluate it: " << s.reason << "\n";
+    }
+    if (result.failed) {  // the whole report, but never as a result
+      std::cerr << "wtim fit: FAILED: " << result.failure << "\n";
+      code = 2;
+    }
   } catch (const FitError& e) {
     out = {{"error", e.what()},
            {"samples", {{"rows_read", report.rows_read}, {"rejected_rows", table.rejected.size()}}}};

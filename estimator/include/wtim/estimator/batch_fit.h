@@ -23,7 +23,12 @@ class FitError : public std::runtime_error {
 };
 
 struct BatchFitSettings {
-  SolverBudget budget{200, 1e6};
+  /// A fit that runs out of it is a result only when it ended near the
+  /// optimum (FitResult::failed).  200 left the lab's baseline fits of data
+  /// with a hidden effect still crawling along their ridge, 1-18 posterior
+  /// sigmas from the optimum; they converge within 400.  A fit that converges
+  /// sooner is not slowed.
+  SolverBudget budget{1000, 1e6};
   ResidualSettings residual;
   double identifiable_ratio = kIdentifiableStdRatio;
   int robust_noise_passes = 2;  ///< re-solves after re-estimating a robust sigma
@@ -51,7 +56,20 @@ struct ChannelReport {
   NoiseSource source = NoiseSource::kAbsent;
 };
 
+/// A sample the model cannot evaluate at the fit's start, left out with the
+/// reason (one such row used to make the whole cost fail at iteration 0).
+struct RejectedSample {
+  int index = 0;  ///< into FitInput::samples
+  std::string reason;
+};
+
 struct FitResult {
+  /// The solve failed (Ceres FAILURE), ran out of its budget without
+  /// converging (NO_CONVERGENCE), or never left its start: the parameters
+  /// are not a result, whatever they read.  `failure` says which.
+  bool failed = false;
+  std::string failure;
+  std::vector<RejectedSample> rejected_samples;
   FreeParameters free;
   Params<double> params;  ///< every parameter, SI, free ones at the solution
   Prior prior;

@@ -1,7 +1,8 @@
 // The JSON report of `wtim fit`.  Values are in config units (phi in deg):
 //   params["soil.friction_angle_deg"].value / .std / .identifiable
 //   correlation, information (eigen-analysis), rms per channel, noise source,
-//   solver (iterations, convergence, termination), samples (rejected rows).
+//   solver (iterations, convergence, termination), samples (rejected rows),
+//   failed / failure: the solve is not a result (FitResult::failed).
 #pragma once
 
 #include <string>
@@ -20,6 +21,7 @@ struct FitReportInputs {
   std::string data_path;
   int rows_read = 0;                  ///< valid rows of the CSV
   std::vector<RejectedRow> rejected;  ///< rows the CSV reader rejected
+  std::vector<int> sample_lines;      ///< the CSV line of each FitInput sample, for the model's rejections
   std::vector<std::string> notes;     ///< e.g. ignored columns
   const Classification* classification = nullptr;
 };

@@ -66,10 +66,10 @@ struct OnlineSettings {
   /// at the solution, would lower the cost (1/2 chi^2) by at most this much:
   /// a step of d sigma lowers it by d^2 / 2, so 0.1 means the estimate is
   /// within about half a sigma of the window's optimum.
-  double converged_cost_change = 0.1;
+  double converged_cost_change = kConvergedCostChange;
   /// Or when that step would move no free parameter by more than this many
   /// posterior sigmas.
-  double converged_step_sigmas = 0.5;
+  double converged_step_sigmas = kConvergedStepSigmas;
   /// Multi-start (see multi_start.h) on the first solve after init, reset or
   /// a change, and again every `multi_start_every` solves while the window's
   /// residuals do not match the noise (a wrong basin); that interval doubles

@@ -32,4 +32,25 @@ struct Posterior {
 Posterior analyse_posterior(const Eigen::MatrixXd& data_information, const Prior& prior,
                             double identifiable_ratio = kIdentifiableStdRatio);
 
+/// A solve ended at its optimum when one more Gauss-Newton step would move
+/// no parameter by more than this many posterior sigmas ...
+constexpr double kConvergedStepSigmas = 0.5;
+/// ... or lower the cost (1/2 chi^2) by at most this much: a step of d sigma
+/// lowers it by d^2 / 2, so 0.1 is within about half a sigma.
+constexpr double kConvergedCostChange = 0.1;
+
+/// One more Gauss-Newton step from theta: delta = -(H + P^-1)^-1 (g + P^-1
+/// (theta - mu)), from the data gradient g = J^T r and the posterior.
+struct GaussNewtonStep {
+  Eigen::VectorXd delta_si;
+  double cost_decrease = 0.0;  ///< predicted, of 1/2 chi^2
+  double largest_sigmas = 0.0;  ///< max_i |delta_i| / posterior sigma_i
+  int largest = -1;             ///< its parameter index
+  bool near_optimum(double step_sigmas = kConvergedStepSigmas, double cost_change = kConvergedCostChange) const {
+    return largest_sigmas <= step_sigmas || cost_decrease <= cost_change;
+  }
+};
+GaussNewtonStep gauss_newton_step(const Eigen::VectorXd& data_gradient, const Posterior& post, const Prior& prior,
+                                  const double* theta);
+
 }  // namespace wtim::estimator
