@@ -2,7 +2,9 @@
 // item 4), measured in simulated time, deterministically, through the real
 // online estimator.  Not a test: hours of CPU.  Each cell is a soil x slip
 // noise x AR(1) rho x stated-sigma factor x glitch rate:
-//   - false alarms: `--hours H` of driving on one soil per cell;
+//   - false alarms: `--hours H` of driving on one soil per cell (the first
+//     60 s of each step run, acquisition from a generic start, are counted
+//     apart);
 //   - detection: `--steps N` runs per cell of 60 s on the soil, then a step of
 //     phi by 1.5 deg, c by its accuracy bound or K by 15 %, with the delay to
 //     the first alarm (goal: >= 95 % within 10 s);
@@ -161,7 +163,12 @@ struct Tally {
   long steps = 0, detected = 0, detected_in_time = 0;
   double delay_sum_s = 0.0;
   long converged = 0, converged_outside = 0;
+  long tested = 0, exceeded = 0;  ///< on the unchanged soil: their ratio should be about p0
+  long acquisition_alarms = 0;    ///< in the first 60 s of a step run, from the generic start
   void add(const Tally& o) {
+    acquisition_alarms += o.acquisition_alarms;
+    tested += o.tested;
+    exceeded += o.exceeded;
     hours += o.hours;
     false_alarms += o.false_alarms;
     steps += o.steps;
@@ -199,6 +206,8 @@ Tally false_alarm_run(const Cell& cell, double hours, unsigned seed) {
   for (long i = 0; i < n; ++i) step_once(&e, &d, c, truth.params, truth.params, &t);
   t.hours = hours;
   t.false_alarms = static_cast<long>(e.est.changes_detected());
+  t.tested = static_cast<long>(e.est.change_detector().tested());
+  t.exceeded = static_cast<long>(e.est.change_detector().exceedances());
   return t;
 }
 
@@ -225,7 +234,7 @@ Tally step_run(const Cell& cell, int kind, unsigned seed) {
   Tally t;
   while (d.time_s() < kWarmup_s) step_once(&e, &d, c, a.params, a.params, &t);
   const std::uint64_t before = e.est.changes_detected();
-  t.false_alarms = static_cast<long>(before);
+  t.acquisition_alarms = static_cast<long>(before);
   d.set_truth(b);
   const double switch_s = d.time_s();
   double found_s = -1.0;
@@ -233,7 +242,6 @@ Tally step_run(const Cell& cell, int kind, unsigned seed) {
     step_once(&e, &d, c, a.params, b.params, &t);
     if (found_s < 0.0 && e.est.changes_detected() > before) found_s = d.time_s() - switch_s;
   }
-  t.hours = kWarmup_s / 3600.0;
   t.steps = 1;
   t.detected = found_s >= 0.0 ? 1 : 0;
   t.detected_in_time = found_s >= 0.0 && found_s <= kDetectWithin_s ? 1 : 0;
@@ -250,9 +258,10 @@ std::string cell_name(const Cell& cell) {
 }
 
 void print_row(const std::string& name, const Tally& t) {
-  std::printf("| %s | %.1f | %ld | %ld / %ld | %.1f | %ld / %ld |\n", name.c_str(), t.hours, t.false_alarms,
-              t.detected_in_time, t.steps, t.detected > 0 ? t.delay_sum_s / t.detected : 0.0, t.converged_outside,
-              t.converged);
+  std::printf("| %s | %.1f | %ld | %.3f | %ld / %ld | %ld / %ld | %.1f | %ld / %ld |\n", name.c_str(), t.hours,
+              t.false_alarms, t.tested > 0 ? static_cast<double>(t.exceeded) / t.tested : 0.0, t.acquisition_alarms,
+              t.steps, t.detected_in_time, t.steps,
+              t.detected > 0 ? t.delay_sum_s / t.detected : 0.0, t.converged_outside, t.converged);
   std::fflush(stdout);
 }
 
@@ -279,8 +288,9 @@ int main(int argc, char** argv) {
     }
   }
   if (to < 0 || to > static_cast<int>(cells.size())) to = static_cast<int>(cells.size());
-  std::printf("| soil | slip noise | rho | stated sigma | glitches | hours | false alarms | detected in 10 s | "
-              "mean delay [s] | converged outside bounds |\n|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| soil | slip noise | rho | stated sigma | glitches | hours driven | false alarms | exceedance share "
+              "(p0 0.1) | runs with an alarm in the first 60 s | steps detected in 10 s | mean delay [s] | converged "
+              "outside bounds |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   Tally total;
   for (int k = from; k < to; ++k) {
     const Cell& cell = cells[static_cast<std::size_t>(k)];

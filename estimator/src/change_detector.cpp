@@ -68,8 +68,9 @@ bool ChangeDetector::allocate(const ChangeSettings& s, int reference_capacity, s
   work_.assign(cap, 0.0);
   ref_d_.assign(cap, 0.0);
   ref_ind_.assign(cap, 0.0);
-  exceeded_.assign(static_cast<std::size_t>(longest), 0);
-  sequence_.assign(static_cast<std::size_t>(longest), 0);
+  // The tests' samples, and older ones for the innovations' long-run factor.
+  exceeded_.assign(static_cast<std::size_t>(longest) + cap, 0);
+  sequence_.assign(static_cast<std::size_t>(longest) + cap, 0);
   references_.assign(static_cast<std::size_t>(s.reference_lag + 1), Reference{});
   reset();
   return true;
@@ -143,12 +144,12 @@ bool ChangeDetector::outlier(const NormalisedResidual& s) const {
   return false;
 }
 
-void ChangeDetector::measure_long_run(int n, Reference* ref) {
-  // Bartlett-weighted autocorrelation of the reference's centred exceedance
-  // indicators: Var(sum of m) = m gamma_0 f_m.  Lags up to n / 3, where
-  // the estimates of rho_k still rest on enough pairs.
+void ChangeDetector::measure_long_run(const double* centred, int n, std::array<double, 3>* f_out) const {
+  // Bartlett-weighted autocorrelation of centred exceedance indicators:
+  // Var(sum of m) = m gamma_0 f_m.  Lags up to n / 3, where the estimates of
+  // rho_k still rest on enough pairs.
   double gamma0 = 0.0;
-  for (int i = 0; i < n; ++i) gamma0 += ref_ind_[static_cast<std::size_t>(i)] * ref_ind_[static_cast<std::size_t>(i)];
+  for (int i = 0; i < n; ++i) gamma0 += centred[i] * centred[i];
   for (std::size_t j = 0; j < settings_.test_lengths.size(); ++j) {
     const int m = settings_.test_lengths[j];
     double f = 1.0;
@@ -156,13 +157,35 @@ void ChangeDetector::measure_long_run(int n, Reference* ref) {
       const int max_lag = std::min(m - 1, n / 3);
       for (int k = 1; k <= max_lag; ++k) {
         double gamma = 0.0;
-        for (int i = 0; i + k < n; ++i)
-          gamma += ref_ind_[static_cast<std::size_t>(i)] * ref_ind_[static_cast<std::size_t>(i + k)];
+        for (int i = 0; i + k < n; ++i) gamma += centred[i] * centred[i + k];
         f += 2.0 * (1.0 - static_cast<double>(k) / m) * gamma / gamma0;
       }
     }
-    ref->long_run[j] = std::clamp(f, 1.0, static_cast<double>(std::max(m, 1)));
+    (*f_out)[j] = std::clamp(f, 1.0, static_cast<double>(std::max(m, 1)));
   }
+}
+
+void ChangeDetector::innovations_long_run(std::array<double, 3>* f_out) {
+  // The tested samples older than the longest test, oldest first.  In-sample
+  // residuals understate how long errors stay correlated: the fit absorbs
+  // their slow part, the next samples' innovations keep it (AR(1) slip
+  // error, rho 0.9: the exceedance share stayed at 0.10, but the alarms came
+  // at 28 times the stated rate).
+  const int cap = static_cast<int>(exceeded_.size());
+  const int longest = *std::max_element(settings_.test_lengths.begin(), settings_.test_lengths.end());
+  const int n = std::min(size_ - longest, static_cast<int>(ref_ind_.size()));
+  if (n < settings_.min_reference) return;
+  double share = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const auto at = static_cast<std::size_t>((head_ - size_ + i + 2 * cap) % cap);
+    ref_ind_[static_cast<std::size_t>(i)] = exceeded_[at];
+    share += exceeded_[at];
+  }
+  share /= n;
+  for (int i = 0; i < n; ++i) ref_ind_[static_cast<std::size_t>(i)] -= share;
+  std::array<double, 3> f{};
+  measure_long_run(ref_ind_.data(), n, &f);
+  for (std::size_t j = 0; j < f.size(); ++j) (*f_out)[j] = std::max((*f_out)[j], f[j]);
 }
 
 void ChangeDetector::measure_thresholds(int n, Reference* ref) const {
@@ -202,7 +225,8 @@ void ChangeDetector::set_reference(const NormalisedResidual* samples, int n, int
   share /= n;
   for (int i = 0; i < n; ++i)
     ref_ind_[static_cast<std::size_t>(i)] = (ref_d_[static_cast<std::size_t>(i)] > tau_in_sample ? 1.0 : 0.0) - share;
-  measure_long_run(n, &ref);
+  measure_long_run(ref_ind_.data(), n, &ref.long_run);
+  innovations_long_run(&ref.long_run);
   // In-sample residuals are smaller than a new sample's innovation: by
   // (n - k) / n in variance for the fit, and the estimate's own error adds
   // about k / n.  Scale tau so that p0 holds for new samples.
@@ -235,6 +259,8 @@ bool ChangeDetector::update(double d, std::uint64_t sequence) {
   if (!ref.ready) return false;
   const int cap = static_cast<int>(exceeded_.size());
   exceeded_[static_cast<std::size_t>(head_)] = !(d <= ref.tau) ? 1 : 0;  // NaN and infinity exceed
+  ++tested_;
+  exceedances_ += exceeded_[static_cast<std::size_t>(head_)];
   sequence_[static_cast<std::size_t>(head_)] = sequence;
   head_ = (head_ + 1) % cap;
   size_ = std::min(size_ + 1, cap);

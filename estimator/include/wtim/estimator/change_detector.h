@@ -14,7 +14,8 @@
 // itself uncertain) when samples are independent; consecutive samples that
 // share errors (block means, a drifting ground speed, a misfit that follows
 // the slip sweep) inflate its variance by the long-run factor f_m of the
-// reference's own exceedance sequence (Bartlett weights), and the count is
+// reference's own exceedance sequence, or of the older innovations' where
+// that is larger (Bartlett weights), and the count is
 // tested in units of f_m, with effective sizes m / f_m and n / f_m.  The
 // count needed to alarm at length m is the smallest whose tail probability is
 // below alpha = (false alarms per hour) x (sample period) / 3600 / (number of
@@ -103,6 +104,10 @@ class ChangeDetector {
   int needed(int i) const { return active().needed[static_cast<std::size_t>(i)]; }
   double long_run_factor(int i) const { return active().long_run[static_cast<std::size_t>(i)]; }
   double threshold() const { return active().tau; }
+  /// Samples tested and how many exceeded tau, since allocate(): on an
+  /// unchanged soil their ratio should be about p0 (exceed_probability).
+  std::uint64_t tested() const { return tested_; }
+  std::uint64_t exceedances() const { return exceedances_; }
   double alpha() const { return alpha_; }
 
  private:
@@ -117,7 +122,8 @@ class ChangeDetector {
   const Reference& active() const;
   void measure_scales(const NormalisedResidual* samples, int n, const std::array<double, kNumChannels>& resolution,
                       Reference* r);
-  void measure_long_run(int n, Reference* r);
+  void measure_long_run(const double* centred, int n, std::array<double, 3>* f) const;
+  void innovations_long_run(std::array<double, 3>* f);
   void measure_thresholds(int n, Reference* r) const;
   std::uint64_t change_point(int length) const;
   int count_last(int m) const;
@@ -126,6 +132,7 @@ class ChangeDetector {
   double alpha_ = 0.0;
   double statistic_ = 0.0;
   std::uint64_t onset_ = 0;
+  std::uint64_t tested_ = 0, exceedances_ = 0;
   // The references, a ring of reference_lag + 1.
   std::vector<Reference> references_;
   int newest_ = -1, references_set_ = 0;
