@@ -29,11 +29,17 @@ std::vector<std::string> cells_of(const std::string& line) {
 }
 
 /// What a numeric column must satisfy, in words for the error.
+constexpr double kNoLimit = 1e308;
+
 struct NumberRule {
   const char* column;
   bool required;
   std::function<bool(double)> ok;
   const char* must_be;
+  /// The physical range, checked after `ok`: a value that passes "> 0" can
+  /// still be absurd (a plate of 1e-200 m crashed the covariance's SVD).
+  double min = -kNoLimit, max = kNoLimit;
+  const char* physical = "";
 };
 
 /// One data row by column name; throws std::invalid_argument naming the column and value.
@@ -53,6 +59,10 @@ class Row {
     if (!v) throw std::invalid_argument(fmt::format("column '{}' has '{}', not a finite number", rule.column, text));
     if (!rule.ok(*v))
       throw std::invalid_argument(fmt::format("column '{}' has {}, must be {}", rule.column, text, rule.must_be));
+    if (!(*v >= rule.min && *v <= rule.max)) {
+      throw std::invalid_argument(fmt::format("column '{}' has {}, outside the physical range [{:g}, {:g}] ({})",
+                                              rule.column, text, rule.min, rule.max, rule.physical));
+    }
     return v;
   }
   std::string label(const char* column) const {
@@ -121,14 +131,17 @@ std::ifstream open(const std::string& path) {
   return in;
 }
 
-const NumberRule kWidth{"plate_width_m", true, kPositive, "> 0"};
-const NumberRule kSinkage{"sinkage_m", true, kPositive, "> 0"};
-const NumberRule kPressure{"pressure_Pa", true, kPositive, "> 0"};
-const NumberRule kPressureStd{"pressure_std_Pa", false, kPositive, "> 0"};
-const NumberRule kNormal{"normal_stress_Pa", true, kPositive, "> 0"};
-const NumberRule kDisplacement{"shear_displacement_m", true, kNonNegative, ">= 0"};
-const NumberRule kShear{"shear_stress_Pa", true, kAny, "finite"};
-const NumberRule kShearStd{"shear_stress_std_Pa", false, kPositive, "> 0"};
+// Physical ranges no soil test leaves: plates of 1 mm to 10 m, sinkage and
+// shear travel up to 10 m, stresses up to 1 GPa (rock is ~0.1 GPa).
+constexpr double kMaxStress_Pa = 1e9;
+const NumberRule kWidth{"plate_width_m", true, kPositive, "> 0", 1e-3, 10.0, "a plate of 1 mm to 10 m"};
+const NumberRule kSinkage{"sinkage_m", true, kPositive, "> 0", 0.0, 10.0, "up to 10 m"};
+const NumberRule kPressure{"pressure_Pa", true, kPositive, "> 0", 0.0, kMaxStress_Pa, "up to 1 GPa"};
+const NumberRule kPressureStd{"pressure_std_Pa", false, kPositive, "> 0", 0.0, kMaxStress_Pa, "up to 1 GPa"};
+const NumberRule kNormal{"normal_stress_Pa", true, kPositive, "> 0", 0.0, kMaxStress_Pa, "up to 1 GPa"};
+const NumberRule kDisplacement{"shear_displacement_m", true, kNonNegative, ">= 0", 0.0, 10.0, "up to 10 m"};
+const NumberRule kShear{"shear_stress_Pa", true, kAny, "finite", -kMaxStress_Pa, kMaxStress_Pa, "up to 1 GPa"};
+const NumberRule kShearStd{"shear_stress_std_Pa", false, kPositive, "> 0", 0.0, kMaxStress_Pa, "up to 1 GPa"};
 
 }  // namespace
 

@@ -33,7 +33,11 @@ LeastSquaresSolution solve_block(ceres::Problem* problem, double* x, int n, int 
   ceres::Covariance covariance(cov_options);
   const std::vector<std::pair<const double*, const double*>> blocks = {{x, x}};
   s.covariance = Eigen::MatrixXd::Zero(n, n);
-  s.covariance_ok = quality->dof > 0 && covariance.Compute(blocks, problem);
+  // Only at a finite, usable solution: Ceres' SVD of a Jacobian with
+  // non-finite entries read out of bounds (SIGSEGV on a plate of 1e-200 m).
+  bool finite = summary.IsSolutionUsable() && std::isfinite(summary.final_cost);
+  for (int i = 0; i < n; ++i) finite = finite && std::isfinite(x[i]);
+  s.covariance_ok = finite && quality->dof > 0 && covariance.Compute(blocks, problem);
   if (s.covariance_ok) {
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> c(n, n);
     covariance.GetCovarianceBlock(x, x, c.data());

@@ -172,6 +172,23 @@ TEST(SoilTestCsv, BadRowsAreRejectedWithLineColumnAndValue) {
   EXPECT_NE(t.rejected[3].reason.find("'pressure_Pa' has 'nan'"), std::string::npos) << t.rejected[3].reason;
 }
 
+// Issue 14, item 3: a plate of 1e-200 m passed "> 0" and crashed the fit.
+TEST(SoilTestCsv, ValuesOutsideThePhysicalRangeAreRejectedWithTheRange) {
+  std::istringstream in(
+      "plate_width_m,sinkage_m,pressure_Pa\n"
+      "1e-200,0.01,12000\n"
+      "0.05,0.02,1e12\n"
+      "0.05,0.03,14000\n");
+  const PlateTable t = parse_plate_csv(in, "plates.csv");
+  EXPECT_EQ(t.rows.size(), 1u);
+  ASSERT_EQ(t.rejected.size(), 2u);
+  EXPECT_NE(t.rejected[0].reason.find("column 'plate_width_m' has 1e-200, outside the physical range [0.001, 10]"),
+            std::string::npos)
+      << t.rejected[0].reason;
+  EXPECT_NE(t.rejected[1].reason.find("'pressure_Pa' has 1e12, outside the physical range"), std::string::npos)
+      << t.rejected[1].reason;
+}
+
 TEST(SoilTestCsv, HeaderErrorsNameTheColumn) {
   std::istringstream unknown("normal_stress_Pa,shear_displacement_m,shear_stres_Pa\n1,2,3\n");
   EXPECT_THROW(
