@@ -27,6 +27,7 @@ wtim_add_library(estimator
     src/classifier.cpp
     src/feed_forward.cpp
     src/linearized_baseline.cpp
+    src/solver_logging.cpp
   PUBLIC wtim::firmware wtim::config wtim::io Ceres::ceres nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus
   PACKAGES Ceres)

@@ -84,44 +84,44 @@ bool resolve_param_name(const std::string& name, Param* out) {
   return find_param(name.c_str(), out);
 }
 
-FreeParameters FreeParameters::of(const std::vector<Param>& ids) {
-  if (ids.empty()) throw std::invalid_argument("--free: no parameter named");
+FreeParameters FreeParameters::of(const std::vector<Param>& ids, const std::string& what) {
+  if (ids.empty()) throw std::invalid_argument(what + ": no parameter named");
   if (static_cast<int>(ids.size()) > kMaxFreeParams) {
-    throw std::invalid_argument("--free: at most " + std::to_string(kMaxFreeParams) + " parameters, got " +
+    throw std::invalid_argument(what + ": at most " + std::to_string(kMaxFreeParams) + " parameters, got " +
                                 std::to_string(ids.size()));
   }
   FreeParameters f;
   for (Param p : ids) {
     if (f.index_of(p) >= 0) {
-      throw std::invalid_argument(std::string("--free: '") + param_info(p).path + "' is named twice");
+      throw std::invalid_argument(what + ": '" + param_info(p).path + "' is named twice");
     }
     f.ids_.push_back(p);
   }
   return f;
 }
 
-FreeParameters FreeParameters::parse(const std::string& list) {
+FreeParameters FreeParameters::parse(const std::string& list, const std::string& what) {
   std::vector<Param> ids;
   const std::string whole = trimmed(list);
   if (!whole.empty() && whole.back() == ',') {  // getline yields no empty last item
-    throw std::invalid_argument("--free: empty item at the end of '" + list + "' (a list such as c,phi,K)");
+    throw std::invalid_argument(what + ": empty item at the end of '" + list + "' (a list such as c,phi,K)");
   }
   std::istringstream in(list);
   std::string item;
   while (std::getline(in, item, ',')) {
     const std::string name = trimmed(item);
     if (name.empty()) {
-      throw std::invalid_argument("--free: empty item in '" + list +
+      throw std::invalid_argument(what + ": empty item in '" + list +
                                   "' (a list such as c,phi,K; two commas, or one at an end, leave an item empty)");
     }
     Param p;
     if (!resolve_param_name(name, &p)) {
-      throw std::invalid_argument("--free: unknown parameter '" + name +
+      throw std::invalid_argument(what + ": unknown parameter '" + name +
                                   "' (use c, phi, K or a dotted config path such as soil.cohesion)");
     }
     ids.push_back(p);
   }
-  return of(ids);
+  return of(ids, what);
 }
 
 int FreeParameters::index_of(Param p) const {

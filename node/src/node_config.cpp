@@ -93,6 +93,16 @@ drivers::DrivetrainConfig read_drivetrain(const ConfigReader& r) {
   return d;
 }
 
+
+/// The node config's key for a field of the drivers' wheel table (which
+/// names it "wheels.node_id", "wheels.gear_ratio"...): prefixing it once more
+/// gave "wheels.wheels.node_id", a key no config has.
+std::string config_key_of(const std::string& driver_field) {
+  const std::string name = driver_field.substr(driver_field.find('.') + 1);
+  if (name == "node_id" || name == "index") return "wheels.node_ids";
+  return "drivetrain." + name;
+}
+
 void read_wheels(const ConfigReader& r, NodeConfig* c) {
   std::size_t n = 0;
   const std::vector<double> ids = wheel_list(r, "wheels.node_ids", &n, true);
@@ -119,9 +129,7 @@ void read_wheels(const ConfigReader& r, NodeConfig* c) {
     c->placement[i] = {xs.empty() ? 0.0 : xs[i], ys.empty() ? 0.0 : ys[i]};
   }
   drivers::WheelConfigError e;
-  if (!drivers::validate(c->wheels, e)) {
-    fail(r, std::string("wheels.") + e.field, std::string(e.reason) + ", got " + format_number(e.value));
-  }
+  if (!drivers::validate(c->wheels, e)) fail(r, config_key_of(e.field), std::string(e.reason) + ", got " + format_number(e.value));
 }
 
 void read_node_table(const ConfigReader& r, NodeConfig* c) {

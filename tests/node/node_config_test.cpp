@@ -40,6 +40,9 @@ TEST(NodeConfig, BadValuesNameTheirKey) {
   expect_refused(sim_config_text_with("static_load_N = [50.0, 50.0, 79.36, 79.36]", "static_load_N = [64.68]"),
                  "wheels.static_load_N", "1");
   expect_refused(sim_config_text_with("node_ids      = [1, 2, 3, 4]", "node_ids = [1, 2, 3, 3]"), "wheels", "3");
+  // The key a config has (issue 14, item 12: the error named 'wheels.wheels.node_id').
+  expect_refused(sim_config_text_with("node_ids      = [1, 2, 3, 4]", "node_ids = [1, 2, 3, 3]"), "'wheels.node_ids'",
+                 "used by two wheels");
   expect_refused(sim_config_text_with("gear_ratio = 20.0", "gear_ratio = -2.0"), "drivetrain.gear_ratio", "-2");
   expect_refused(sim_config_text_with("protocol = \"odrive\"", "protocol = \"j1939\""), "can.protocol", "j1939");
   expect_refused(sim_config_text_with("free = \"c,phi,K\"", "free = \"c,psi\""), "node.free", "psi");

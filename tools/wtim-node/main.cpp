@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "wtim/config/config_reader.h"
+#include "wtim/estimator/solver_logging.h"
 #include "wtim/node/drivetrain_calibration.h"
 #include "wtim/node/node.h"
 #include "wtim/node/node_config.h"
@@ -32,6 +33,7 @@ void install_signal_handlers() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  wtim::estimator::init_solver_logging(argv[0]);
   CLI::App app{
       "wtim-node: the onboard soil estimator.  Reads motor telemetry from SocketCAN (ODrive CAN Simple or "
       "CANopen CiA 402), the robot's ground speed and optional loads, drawbar pull and sinkage from LCM, fits "

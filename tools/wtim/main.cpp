@@ -3,8 +3,10 @@
 
 #include "commands.h"
 #include "wtim/config/config_reader.h"
+#include "wtim/estimator/solver_logging.h"
 
 int main(int argc, char** argv) {
+  wtim::estimator::init_solver_logging(argv[0]);
   CLI::App app{"wtim: the wheel-terrain interaction model (WTIM) on the command line"};
   app.require_subcommand(1);
   int exit_code = 0;

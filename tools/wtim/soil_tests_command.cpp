@@ -36,7 +36,7 @@ void fit_one(const char* what, const std::optional<Data>& data, Run run, std::op
 int run_soil_tests(const SoilTestsFlags& f) {
   if (f.plate.empty() && f.shear.empty()) throw CLI::ValidationError("--plate/--shear", "give at least one test file");
   lab::SoilTestReport r;
-  r.prior_params = estimator::FreeParameters::parse(f.priors).ids();
+  r.prior_params = estimator::FreeParameters::parse(f.priors, "--priors").ids();
   if (!f.plate.empty()) r.plate_data = lab::read_plate_csv(f.plate);
   if (!f.shear.empty()) r.shear_data = lab::read_shear_csv(f.shear);
   const ShearLaw law = f.shear_law == "wong" ? ShearLaw::kWong : ShearLaw::kJanosi;

@@ -34,9 +34,10 @@ Bounds physical_bounds(Param id);
 class FreeParameters {
  public:
   /// Parses "c,phi,K" or "soil.cohesion,model.theta_m.0".  Throws
-  /// std::invalid_argument naming an unknown or repeated name, or too many.
-  static FreeParameters parse(const std::string& list);
-  static FreeParameters of(const std::vector<Param>& ids);
+  /// std::invalid_argument naming an unknown or repeated name, or too many,
+  /// after `what`: the flag or key the list came from.
+  static FreeParameters parse(const std::string& list, const std::string& what = "--free");
+  static FreeParameters of(const std::vector<Param>& ids, const std::string& what = "--free");
 
   int size() const { return static_cast<int>(ids_.size()); }
   Param id(int i) const { return ids_[static_cast<std::size_t>(i)]; }
