@@ -47,9 +47,16 @@ ConfigReader::ConfigReader(toml::table table, std::string source)
 ConfigReader ConfigReader::from_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw ConfigError("config: cannot open '" + path + "'");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return from_string(buffer.str(), path);
+  // Read at most one byte past the limit: --config /dev/zero read until
+  // memory ran out.  The largest config here is a few kB.
+  std::string text(kMaxConfigBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxConfigBytes) {
+    throw ConfigError("config: '" + path + "' is larger than " + std::to_string(kMaxConfigBytes / 1024) +
+                      " KiB: not a config");
+  }
+  return from_string(text, path);
 }
 
 ConfigReader ConfigReader::from_string(const std::string& text, const std::string& source_name) {

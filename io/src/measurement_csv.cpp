@@ -143,6 +143,19 @@ void note_derived_slip(const SlipDerivation& how, MeasurementTable* table) {
   table->notes.push_back(fmt::format(
       "slip of {} rows derived from omega_rad_s and ground_speed_m_s with wheel radius {} m (eq 20)", derived,
       *how.wheel_radius_m));
+  // 0 / 0: slip_from_speeds says 0 by convention, which is no measurement of
+  // slip; the rows are kept, but never without a word.
+  std::string lines;
+  int at_rest = 0;
+  for (const Measurement& m : table->rows) {
+    if (!m.slip_derived || *m.omega_rad_s != 0.0 || *m.ground_speed_m_s != 0.0) continue;
+    lines += (at_rest++ == 0 ? "" : ", ") + std::to_string(m.line);
+  }
+  if (at_rest > 0) {
+    table->notes.push_back(fmt::format("{} rows of a wheel at rest (omega_rad_s 0, ground_speed_m_s 0) got slip 0 by "
+                                       "convention, lines {}",
+                                       at_rest, lines));
+  }
 }
 
 }  // namespace

@@ -69,6 +69,16 @@ TEST(ModelConfig, ValuesArriveInSiUnits) {
   EXPECT_EQ(c.options.exit_angle, ExitAngleLaw::kLinearInSlip);
 }
 
+// Issue 14, item 10: --config /dev/zero read until memory ran out.
+TEST(ModelConfig, AFileLargerThanAnyConfigIsRefusedUnread) {
+  try {
+    (void)ConfigReader::from_file("/dev/zero");
+    FAIL() << "/dev/zero was read as a config";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("larger than 1024 KiB"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ModelConfig, UnknownKeyIsNamed) {
   const std::string e = error_of(kValid + "[effects]\nfoo = 1\n");
   EXPECT_NE(e.find("'effects.foo'"), std::string::npos) << e;

@@ -107,6 +107,17 @@ TEST(BadInput, EquilibriumReportsLoadProblems) {
   EquilibriumSettings tight;
   tight.max_evaluations = 3;
   EXPECT_EQ(solve_equilibrium(c.params, c.options, 64.68, 0.3, 0.0, tight, &r).code, StatusCode::kNotConverged);
+  // Issue 14, item 12: ok means F_z = W within tolerance.  A soil this stiff
+  // jumps past W within the finest sinkage step, and was called ok.
+  ModelConfig stiff = c;
+  stiff.params[Param::kCohesion] = 1e15;
+  const Status st = solve_equilibrium(stiff.params, stiff.options, 64.68, 0.3, 0.0, {}, &r);
+  if (st.ok()) {
+    EXPECT_NEAR(r.output.wrench.force_N.z(), 64.68, EquilibriumSettings{}.accept_tolerance * 64.68);
+  } else {
+    EXPECT_EQ(st.code, StatusCode::kNotConverged);
+    EXPECT_STREQ(st.field, "load_N");
+  }
 }
 
 TEST(BadInput, UnsupportedGridIsNamed) {

@@ -157,6 +157,17 @@ TEST(MeasurementCsv, RowsWithoutSlipOrSpeedsAreRejectedNamingTheColumns) {
   EXPECT_NE(t.rejected[2].reason.find("-3"), std::string::npos) << t.rejected[2].reason;
 }
 
+// Issue 14, item 12: a wheel at rest used to become slip 0 without a word.
+TEST(MeasurementCsv, AWheelAtRestIsNamedInTheNotes) {
+  const MeasurementTable t =
+      parse_with_radius("omega_rad_s,ground_speed_m_s,load_N,torque_Nm\n0,0,60,1.0\n4.0,0.184,60,1\n0,0,60,1.0\n");
+  ASSERT_EQ(t.rows.size(), 3u);
+  bool named = false;
+  for (const std::string& n : t.notes) named = named || n.find("2 rows of a wheel at rest") != std::string::npos;
+  EXPECT_TRUE(named) << (t.notes.empty() ? "no notes" : t.notes.back());
+  EXPECT_NE(t.notes.back().find("lines 2, 4"), std::string::npos) << t.notes.back();
+}
+
 TEST(MeasurementCsv, WithoutARadiusSlipCannotBeDerived) {
   // Empty slip cells with no radius: the row is rejected and says so.
   const MeasurementTable t = parse_with_radius("slip,omega_rad_s,ground_speed_m_s,load_N\n,3,0.2,60\n", std::nullopt);

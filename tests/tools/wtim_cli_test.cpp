@@ -275,6 +275,15 @@ TEST(WtimFit, ASolveThatNeverLeftItsStartIsReportedAsFailed) {
   EXPECT_NE(r.err.find("FAILED"), std::string::npos) << r.err;
 }
 
+// Issue 14, item 10: every axis is capped, and so is their product.
+TEST(WtimSweep, TheProductOfTheAxesIsCapped) {
+  const CliRun r = wtim("sweep --config " + kWheelA + " --load 50,60,70,80,90,100,110,120,130,140 --slip 0:0.99999:0.00001 " +
+                        "--slip-angle 0,1,2,3,4,5,6,7,8,9");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(r.out.empty()) << r.out.substr(0, 200);
+  EXPECT_NE(r.err.find("more than 1000000"), std::string::npos) << r.err;
+}
+
 // Issue 14, items 9 and 12: number flags are finite decimal numbers.
 TEST(WtimFlags, NumbersAreFiniteAndDecimal) {
   const CliRun hex = wtim("eval --config " + kWheelA + " --load 0x40 --slip 0.3");

@@ -5,6 +5,8 @@
 #include <random>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "cli_values.h"
 #include "commands.h"
 #include "config_priors.h"
@@ -48,11 +50,20 @@ struct SweepPoint {
   Status status;
 };
 
+constexpr double kMaxSweepRows = 1e6;  ///< about 200 MB of CSV
+
 std::vector<SweepPoint> run_points(const ModelConfig& cfg, const SweepFlags& f) {
   std::vector<SweepPoint> points;
   const auto loads = parse_list("--load", f.loads);
   const auto slips = parse_range("--slip", f.slips);
   const auto angles = parse_list("--slip-angle", f.angles);
+  // Each axis is capped; so is their product (1e5 x 1e5 x 1e5 rows ran unbounded).
+  const double rows = static_cast<double>(loads.size()) * static_cast<double>(slips.size()) * angles.size();
+  if (rows > kMaxSweepRows) {
+    throw CLI::ValidationError("--load x --slip x --slip-angle", fmt::format("{} x {} x {} = {:.0f} rows, more than {}",
+                                                                             loads.size(), slips.size(), angles.size(),
+                                                                             rows, kMaxSweepRows));
+  }
   for (double load : loads) {
     for (double angle : angles) {
       for (double slip : slips) {

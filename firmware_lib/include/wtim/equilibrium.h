@@ -17,6 +17,11 @@ struct EquilibriumSettings {
   double load_tolerance = 1e-9;  ///< |F_z - W| <= load_tolerance * W
   double sinkage_tolerance_m = 1e-13;
   double initial_sinkage_m = 0.0;  ///< warm start; 0 picks radius / 16
+  /// An ok equilibrium has |F_z - W| <= accept_tolerance * W.  Brent also
+  /// stops when the sinkage is resolved to sinkage_tolerance_m, which a soil
+  /// too stiff to resolve reaches with F_z far from W (a cohesion of 1e15 Pa
+  /// was called ok); this is the bound on what that may leave.
+  double accept_tolerance = 1e-6;
 };
 
 struct EquilibriumResult {
@@ -154,6 +159,10 @@ Status solve_equilibrium(const Params<double>& p, const ModelOptions& opt, doubl
   const int used = result->evaluations;
   const Status final_st = evaluate(p, opt, h, slip, slip_angle_rad, &result->output);
   result->evaluations = used + 1;
+  if (final_st.ok() && !(std::abs(result->output.wrench.force_N.z() - load_N) <= cfg.accept_tolerance * load_N)) {
+    return make_status(StatusCode::kNotConverged, "load_N", load_N,
+                       "F_z cannot be brought to the load at any resolvable sinkage (a soil too stiff to resolve)");
+  }
   return final_st;
 }
 

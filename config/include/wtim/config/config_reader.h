@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -20,6 +21,9 @@ class ConfigError : public std::runtime_error {
  public:
   explicit ConfigError(const std::string& what) : std::runtime_error(what) {}
 };
+
+/// The largest config file read: 1 MiB, hundreds of times the largest here.
+constexpr std::size_t kMaxConfigBytes = 1 << 20;
 
 class ConfigReader {
  public:
