@@ -9,10 +9,9 @@
 #include <thread>
 #include <vector>
 
-#include <lcm/lcm-cpp.hpp>
-
 #include "monitored_sink.h"
 #include "wtim/drivers/candump_log.hpp"
+#include "wtim/io/lcm_log.h"
 #include "wtim/node/can_front_end.h"
 #include "wtim/node/estimation_loop.h"
 #include "wtim/node/lcm_bus.h"
@@ -26,18 +25,18 @@ constexpr double kNoTimeLimit_s = 1e6;
 /// The two logs as one time-ordered stream.
 class MergedLogs {
  public:
-  MergedLogs(std::istream& can, lcm::LogFile* lcm) : can_(can), lcm_(lcm) {
+  MergedLogs(std::istream& can, LcmLogReader* lcm) : can_(can), lcm_(lcm) {
     advance_can();
     advance_lcm();
   }
-  bool done() const { return !has_frame_ && event_ == nullptr; }
+  bool done() const { return !has_frame_ && !has_event_; }
   bool next_is_frame() const {
     if (!has_frame_) return false;
-    return event_ == nullptr || record_.frame.time_s() <= utime_to_s(event_->timestamp);
+    return !has_event_ || record_.frame.time_s() <= utime_to_s(event_.timestamp_us);
   }
-  double next_time_s() const { return next_is_frame() ? record_.frame.time_s() : utime_to_s(event_->timestamp); }
+  double next_time_s() const { return next_is_frame() ? record_.frame.time_s() : utime_to_s(event_.timestamp_us); }
   const drivers::CanFrame& frame() const { return record_.frame; }
-  const lcm::LogEvent& event() const { return *event_; }
+  const LcmLogEvent& event() const { return event_; }
   /// The candump line of the next frame.
   std::size_t line_number() const { return can_.lines_read(); }
   void pop() { next_is_frame() ? advance_can() : advance_lcm(); }
@@ -59,14 +58,15 @@ class MergedLogs {
       malformed_.push_back(can_.last_error());
     }
   }
-  void advance_lcm() { event_ = lcm_ != nullptr ? lcm_->readNextEvent() : nullptr; }
+  void advance_lcm() { has_event_ = lcm_ != nullptr && lcm_->next(&event_); }
 
   std::vector<drivers::CandumpReader::Error> malformed_;
   drivers::CandumpReader can_;
-  lcm::LogFile* lcm_;
+  LcmLogReader* lcm_;
   drivers::CandumpRecord record_;
   bool has_frame_ = false;
-  const lcm::LogEvent* event_ = nullptr;
+  LcmLogEvent event_;
+  bool has_event_ = false;
 };
 
 constexpr double kPaceSlice_s = 0.05;  ///< the longest sleep between looks at the stop flag
@@ -102,11 +102,13 @@ int run_replay(const NodeConfig& live_config, const ReplayOptions& replay, const
     err << "wtim-node: --replay: cannot open '" << replay.can_log << "'\n";
     return 1;
   }
-  std::unique_ptr<lcm::LogFile> lcm_log;
+  // The project's own reader: liblcm's crashed on a corrupt header (issue 14).
+  std::unique_ptr<LcmLogReader> lcm_log;
   if (!replay.lcm_log.empty()) {
-    lcm_log = std::make_unique<lcm::LogFile>(replay.lcm_log, "r");
-    if (!lcm_log->good()) {
-      err << "wtim-node: --replay-lcm: cannot open '" << replay.lcm_log << "' as an LCM log\n";
+    lcm_log = std::make_unique<LcmLogReader>();
+    std::string error;
+    if (!lcm_log->open(replay.lcm_log, &error)) {
+      err << "wtim-node: --replay-lcm: " << error << "\n";
       return 1;
     }
   }
@@ -136,8 +138,8 @@ int run_replay(const NodeConfig& live_config, const ReplayOptions& replay, const
     if (logs.next_is_frame()) {
       if (front_end.handle(logs.frame(), m)) loop.on_measurement(m);
     } else {
-      const lcm::LogEvent& e = logs.event();
-      dispatch_input(e.channel, e.data, static_cast<std::size_t>(e.datalen), &loop);
+      const LcmLogEvent& e = logs.event();
+      dispatch_input(e.channel, e.data.data(), e.data.size(), &loop);
     }
     logs.pop();
     loop.tick(t, front_end.stats());
@@ -147,6 +149,15 @@ int run_replay(const NodeConfig& live_config, const ReplayOptions& replay, const
     err << "wtim-node: " << replay.can_log << ":" << e.line_number << ": skipped, "
         << drivers::log_line_error_name(e.reason) << "\n";
   }
+  const std::size_t corrupt = lcm_log ? lcm_log->corruptions().size() : 0;
+  for (std::size_t i = 0; i < corrupt; ++i) {
+    const LcmLogCorruption& c = lcm_log->corruptions()[i];
+    err << "wtim-node: " << replay.lcm_log << ": byte " << c.offset << ": corrupt (" << c.reason << "), skipped "
+        << c.skipped_bytes << " bytes to the next valid event\n";
+  }
+  if (lcm_log && lcm_log->events_read() == 0) {
+    err << "wtim-node: " << replay.lcm_log << ": no valid LCM event in " << lcm_log->bytes_skipped() << " bytes\n";
+  }
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_t0).count();
   summary.frames_received = front_end.stats().frames_received;
   summary.measurements = front_end.stats().measurements;
@@ -154,7 +165,7 @@ int run_replay(const NodeConfig& live_config, const ReplayOptions& replay, const
   summary.soil_estimates = static_cast<std::uint64_t>(loop.soil_estimates_published());
   summary.messages_published = bus.published();
   summary.publish_failures = bus.publish_failures();
-  return logs.malformed().empty() ? 0 : 3;
+  return logs.malformed().empty() && corrupt == 0 ? 0 : 3;
 }
 
 }  // namespace wtim::node

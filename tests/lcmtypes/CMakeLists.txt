@@ -3,8 +3,8 @@ if(NOT TARGET wtim::lcmtypes)
   return()
 endif()
 wtim_add_gtest(NAME lcmtypes_test
-  SOURCES lcmtypes_test.cpp
-  LIBS wtim::lcmtypes wtim::drivers wtim::firmware
+  SOURCES lcmtypes_test.cpp lcm_log_reader_test.cpp
+  LIBS wtim::lcmtypes wtim::drivers wtim::firmware wtim::io
   LABELS unit)
 target_compile_definitions(lcmtypes_test PRIVATE WTIM_LCM_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../lcmtypes")
 

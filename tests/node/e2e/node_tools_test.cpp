@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -81,6 +82,23 @@ TEST(NodeReplay, ARecordedRunReplaysDeterministicallyToThePlantSoil) {
   EXPECT_EQ(d.exit_code, 3) << d.out;
   EXPECT_NE(d.out.find("damaged.log:"), std::string::npos) << d.out;
   EXPECT_NE(d.out.find("skipped"), std::string::npos) << d.out;
+
+  // A corrupt LCM log (issue 14, item 2): the first event's data length
+  // 0x7fffffff made liblcm's reader write through NULL.  Now it is named by
+  // its byte offset, skipped, and the replay goes on from the next event.
+  const fs::path corrupt = dir / "corrupt.lcmlog";
+  fs::copy_file(inputs, corrupt);
+  {
+    std::fstream f(corrupt, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(24);
+    f.write("\x7f\xff\xff\xff", 4);
+  }
+  const ShellResult c = shell(kBin + "wtim-node --config " + kData + "node/sim.toml --lcm-url memq:// --replay " +
+                                  bus.string() + " --replay-lcm " + corrupt.string(),
+                              dir);
+  EXPECT_EQ(c.exit_code, 3) << c.out;
+  EXPECT_NE(c.out.find("corrupt.lcmlog: byte 0: corrupt (a data length of 2147483647"), std::string::npos) << c.out;
+  EXPECT_FALSE(std::isnan(last_estimate(c.out, "phi"))) << "no estimate after the corrupt event: " << c.out;
 }
 
 // Issue 14, item 1: one bad timestamp ahead of a paced replay once made it

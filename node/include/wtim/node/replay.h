@@ -23,8 +23,9 @@ struct ReplayOptions {
 };
 
 /// Replays and publishes like run_node.  Returns 0, 1 on a runtime failure
-/// (unreadable file), 3 when a log has malformed lines (they are reported
-/// with their line numbers and skipped, never silently).
+/// (unreadable file), 3 when a log has malformed lines or corrupt LCM events
+/// (they are reported with their line numbers or byte offsets and skipped,
+/// never silently).
 int run_replay(const NodeConfig& config, const ReplayOptions& replay, const RunOptions& options, std::ostream& out,
                std::ostream& err, RunSummary* summary = nullptr);
 
