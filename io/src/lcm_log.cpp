@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <fstream>
 
 namespace wtim {
 
@@ -17,24 +18,30 @@ std::uint64_t big_endian(const std::uint8_t* p, int bytes) {
 }  // namespace
 
 bool LcmLogReader::open(const std::string& path, std::string* error) {
-  in_.open(path, std::ios::binary);
-  if (!in_) {
+  auto file = std::make_unique<std::ifstream>(path, std::ios::binary);
+  if (!*file) {
     if (error != nullptr) *error = "cannot open '" + path + "'";
     return false;
   }
-  in_.seekg(0, std::ios::end);
-  size_ = static_cast<std::uint64_t>(in_.tellg());
-  in_.seekg(0);
-  position_ = events_ = 0;
-  corruptions_.clear();
+  open(std::move(file));
   return true;
 }
 
+void LcmLogReader::open(std::unique_ptr<std::istream> in) {
+  in_ = std::move(in);
+  in_->seekg(0, std::ios::end);
+  const std::streamoff end = in_->tellg();
+  size_ = end > 0 ? static_cast<std::uint64_t>(end) : 0;
+  in_->seekg(0);
+  position_ = events_ = 0;
+  corruptions_.clear();
+}
+
 bool LcmLogReader::read_at(std::uint64_t at, void* out, std::size_t n) {
-  in_.clear();
-  in_.seekg(static_cast<std::streamoff>(at));
-  in_.read(static_cast<char*>(out), static_cast<std::streamsize>(n));
-  return static_cast<std::size_t>(in_.gcount()) == n;
+  in_->clear();
+  in_->seekg(static_cast<std::streamoff>(at));
+  in_->read(static_cast<char*>(out), static_cast<std::streamsize>(n));
+  return static_cast<std::size_t>(in_->gcount()) == n;
 }
 
 LcmLogReader::Header LcmLogReader::read_header(std::uint64_t at, LcmLogEvent* e, std::int32_t* channel_len,

@@ -5,9 +5,9 @@
 # also a libFuzzer executable fuzz_<target>, run by run_fuzzers.sh:
 #   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DWTIM_FUZZ=ON && cmake --build build-fuzz --target wtim_fuzzers
 #   build-fuzz/bin/fuzz_candump_line -max_total_time=60 tests/fuzz/corpus/candump_line
-set(WTIM_FUZZ_TARGETS odrive cia402 candump_line raw_frame model_config measurement_csv)
+set(WTIM_FUZZ_TARGETS odrive cia402 candump_line raw_frame model_config measurement_csv lcm_log)
 
-add_library(wtim_fuzz_targets STATIC promise.cpp drivers_targets.cpp config_targets.cpp csv_targets.cpp)
+add_library(wtim_fuzz_targets STATIC promise.cpp drivers_targets.cpp config_targets.cpp csv_targets.cpp lcm_log_target.cpp)
 target_link_libraries(wtim_fuzz_targets PUBLIC wtim::drivers wtim::config wtim::io PRIVATE wtim_warnings)
 
 wtim_add_gtest(NAME fuzz_replay_test

@@ -24,7 +24,8 @@ struct Case {
 
 const Case kCases[] = {{"odrive", odrive},       {"cia402", cia402},
                        {"candump_line", candump_line}, {"raw_frame", raw_frame},
-                       {"model_config", model_config}, {"measurement_csv", measurement_csv}};
+                       {"model_config", model_config}, {"measurement_csv", measurement_csv},
+                       {"lcm_log", lcm_log}};
 
 std::vector<std::vector<std::uint8_t>> corpus(const std::string& name) {
   std::vector<std::vector<std::uint8_t>> inputs;

@@ -1,6 +1,6 @@
 // One fuzz target per parser of outside input: the CAN decoders (ODrive CAN
 // Simple, CiA 402), a candump -L line, a raw socket frame, the model config
-// (TOML) and the measurement CSV.  Each takes arbitrary bytes, runs the
+// (TOML), the measurement CSV and an LCM log.  Each takes arbitrary bytes, runs the
 // parser, and checks its promises (an accepted frame has finite values in
 // range, what is read writes and reads back the same, a rejected input is
 // counted or named, ...).  A broken promise calls std::abort(), which
@@ -22,5 +22,6 @@ int candump_line(const std::uint8_t* data, std::size_t size);
 int raw_frame(const std::uint8_t* data, std::size_t size);
 int model_config(const std::uint8_t* data, std::size_t size);
 int measurement_csv(const std::uint8_t* data, std::size_t size);
+int lcm_log(const std::uint8_t* data, std::size_t size);
 
 }  // namespace wtim::fuzz

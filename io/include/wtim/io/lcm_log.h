@@ -11,7 +11,8 @@
 #pragma once
 
 #include <cstdint>
-#include <fstream>
+#include <istream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,8 @@ class LcmLogReader {
 
   /// False with the reason in *error when the file cannot be opened.
   bool open(const std::string& path, std::string* error);
+  /// Any seekable stream of a log (in memory, for tests and fuzzing).
+  void open(std::unique_ptr<std::istream> in);
   /// The next valid event, or false at the end of the file.
   bool next(LcmLogEvent* event);
 
@@ -53,7 +56,7 @@ class LcmLogReader {
   /// The offset of the next valid event at or after `from`, or the file's size.
   std::uint64_t resync(std::uint64_t from);
 
-  std::ifstream in_;
+  std::unique_ptr<std::istream> in_;
   std::uint64_t size_ = 0;
   std::uint64_t position_ = 0;
   std::uint64_t events_ = 0;
