@@ -120,4 +120,16 @@ OnlineSettings read_online_settings(const ConfigReader& r) {
   return s;
 }
 
+MeasurementLimits read_measurement_limits(const ConfigReader& r) {
+  MeasurementLimits l;
+  for (int c = 0; c < kNumChannels; ++c) {
+    if (c == static_cast<int>(Channel::kSinkage)) continue;  // in radii, below
+    const auto k = static_cast<std::size_t>(c);
+    l.max_abs[k] = positive(r, std::string("limits.") + kChannelColumns[k], l.max_abs[k]);
+  }
+  l.max_sinkage_radii = positive(r, "limits.sinkage_radii", l.max_sinkage_radii);
+  l.max_load_N = positive(r, "limits.load_N", l.max_load_N);
+  return l;
+}
+
 }  // namespace wtim::estimator

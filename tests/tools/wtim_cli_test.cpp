@@ -266,7 +266,11 @@ TEST(WtimFit, ARowTheModelCannotEvaluateIsRejectedNotTheWholeFit) {
 TEST(WtimFit, ASolveThatNeverLeftItsStartIsReportedAsFailed) {
   const std::string path = std::string(WTIM_BINARY_DIR) + "/wtim_cli_test.fltmax.csv";
   std::ofstream(path) << with_cell(read_file(synthetic_csv("fltmax_src")), 3, "drawbar_N", "3.4e38");
-  const CliRun r = wtim("fit --config " + kWheelA + " --data " + path + " --start c=5000,phi=20,K=0.05");
+  // [limits] would reject the cell at the edge; widened, the solver's own
+  // check is what must catch it.
+  const std::string config = std::string(WTIM_BINARY_DIR) + "/wtim_cli_test.wide_limits.toml";
+  std::ofstream(config) << read_file(kWheelA) << "\n[limits]\ndrawbar_N = 1e39\n";
+  const CliRun r = wtim("fit --config " + config + " --data " + path + " --start c=5000,phi=20,K=0.05");
   EXPECT_EQ(r.exit_code, 2) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j["failed"].get<bool>());
@@ -282,6 +286,26 @@ TEST(WtimSweep, TheProductOfTheAxesIsCapped) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_TRUE(r.out.empty()) << r.out.substr(0, 200);
   EXPECT_NE(r.err.find("more than 1000000"), std::string::npos) << r.err;
+}
+
+// Issue 14, item 5: a cell beyond any wheel's range is rejected at the edge
+// with its line and value, and the fit goes on with the rest.
+TEST(WtimFit, ACellBeyondThePhysicalLimitsIsRejectedWithItsLine) {
+  const std::string path = std::string(WTIM_BINARY_DIR) + "/wtim_cli_test.limits.csv";
+  std::ofstream(path) << with_cell(read_file(synthetic_csv("limits_src")), 3, "drawbar_N", "1e10");
+  const CliRun r = wtim("fit --config " + kWheelA + " --data " + path + " --start c=5000,phi=20,K=0.05");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["samples"]["rejected"].size(), 1u);
+  EXPECT_EQ(j["samples"]["rejected"][0]["line"], 4);
+  EXPECT_NE(j["samples"]["rejected"][0]["reason"].get<std::string>().find("'drawbar_N' has 1e+10, beyond [limits]"),
+            std::string::npos)
+      << j["samples"]["rejected"][0]["reason"];
+  EXPECT_NEAR(j["params"]["soil.friction_angle_deg"]["value"].get<double>(), 37.2, 1.5);
+  // A stated sigma of 1e-300 (a null sigma in the report) is rejected too.
+  std::ofstream(path) << with_cell(read_file(synthetic_csv("limits_src")), 5, "drawbar_std_N", "1e-300");
+  const CliRun tiny = wtim("compare --config " + kWheelA + " --data " + path);
+  EXPECT_NE(tiny.err.find("'drawbar_std_N' has 1e-300"), std::string::npos) << tiny.err;
 }
 
 // Issue 14, items 9 and 12: number flags are finite decimal numbers.

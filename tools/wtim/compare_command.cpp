@@ -22,9 +22,10 @@ struct CompareFlags {
 
 int run_compare(const CompareFlags& f) {
   estimator::NoiseConfig noise;
-  const ModelConfig model = load_model_config_with_estimator_tables(f.config, &noise);  // [priors] etc. checked
+  MeasurementLimits limits;
+  const ModelConfig model = load_model_config_with_estimator_tables(f.config, &noise, &limits);  // [priors] etc. checked
 
-  const MeasurementTable table = read_measurement_csv(f.data, SlipDerivation{model.params.radius_m()});
+  const MeasurementTable table = read_measurements_within_limits(f.data, model, limits);
   for (const RejectedRow& row : table.rejected) std::cerr << "wtim compare: rejected " << row.reason << "\n";
   std::vector<estimator::FitSample> samples;
   for (const Measurement& m : table.rows) samples.push_back(estimator::to_fit_sample(m));

@@ -36,17 +36,27 @@ PriorFunction read_config_priors(const ConfigReader& reader, const Params<double
   };
 }
 
-ModelConfig load_model_config_with_estimator_tables(const std::string& path, estimator::NoiseConfig* noise) {
+ModelConfig load_model_config_with_estimator_tables(const std::string& path, estimator::NoiseConfig* noise,
+                                                   MeasurementLimits* limits) {
   const ConfigReader reader = ConfigReader::from_file(path);
   const ModelConfig model = read_model_config(reader);
   const estimator::NoiseConfig n = estimator::read_noise_config(reader);
   if (noise != nullptr) *noise = n;
+  const MeasurementLimits l = estimator::read_measurement_limits(reader);
+  if (limits != nullptr) *limits = l;
   std::vector<std::string> notes;
   read_config_priors(reader, model.params, &notes);
   estimator::read_fit_settings(reader);
   estimator::read_online_settings(reader);
   reader.reject_unknown();
   return model;
+}
+
+MeasurementTable read_measurements_within_limits(const std::string& path, const ModelConfig& model,
+                                                 const MeasurementLimits& limits) {
+  MeasurementTable table = read_measurement_csv(path, SlipDerivation{model.params.radius_m()});
+  apply_limits(limits, model.params.radius_m(), path, &table);
+  return table;
 }
 
 }  // namespace wtim::cli

@@ -14,6 +14,8 @@
 #include "wtim/estimator/noise_model.h"
 #include "wtim/estimator/prior.h"
 #include "wtim/estimator/soil_library.h"
+#include "wtim/io/measurement_csv.h"
+#include "wtim/io/measurement_limits.h"
 
 namespace wtim::cli {
 
@@ -33,6 +35,12 @@ PriorFunction read_config_priors(const ConfigReader& reader, const Params<double
 /// [priors], [fit], [online]): they are checked, not used, so that one file
 /// serves every command (`eval`, `sweep`, `bench`, `compare`).  Throws
 /// ConfigError naming an unknown or bad key.
-ModelConfig load_model_config_with_estimator_tables(const std::string& path, estimator::NoiseConfig* noise = nullptr);
+ModelConfig load_model_config_with_estimator_tables(const std::string& path, estimator::NoiseConfig* noise = nullptr,
+                                                   MeasurementLimits* limits = nullptr);
+
+/// The measurement CSV, its slip derived with the config's wheel radius, and
+/// rows outside `limits` ([limits]) rejected with their line and value.
+MeasurementTable read_measurements_within_limits(const std::string& path, const ModelConfig& model,
+                                                 const MeasurementLimits& limits);
 
 }  // namespace wtim::cli

@@ -63,6 +63,7 @@ int run_diagnose(const DiagnoseFlags& f) {
   settings.prior = read_config_priors(reader, model.params, &notes);  // as wtim fit reads [priors]
   settings.fit = estimator::read_fit_settings(reader);
   estimator::read_online_settings(reader);
+  const MeasurementLimits limits = estimator::read_measurement_limits(reader);
   reader.reject_unknown();
   settings.free_list = f.free;
   settings.folds = f.folds;
@@ -80,7 +81,7 @@ int run_diagnose(const DiagnoseFlags& f) {
     };
   }
 
-  const MeasurementTable table = read_measurement_csv(f.data, SlipDerivation{model.params.radius_m()});
+  const MeasurementTable table = read_measurements_within_limits(f.data, model, limits);
   for (const RejectedRow& row : table.rejected) std::cerr << "wtim diagnose: rejected " << row.reason << "\n";
   std::vector<estimator::FitSample> samples;
   for (const Measurement& m : table.rows) samples.push_back(estimator::to_fit_sample(m));

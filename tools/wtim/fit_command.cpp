@@ -75,10 +75,11 @@ int run_fit(const FitFlags& f) {
   }
   input.prior = read_prior(reader, input.free, input.model.params, library.get());
   read_online_settings(reader);  // [online] belongs to the same file; check it too
+  const MeasurementLimits limits = read_measurement_limits(reader);
   reader.reject_unknown();
   const std::unique_ptr<std::ofstream> output = open_output(f.output);
 
-  const MeasurementTable table = read_measurement_csv(f.data, SlipDerivation{input.model.params.radius_m()});
+  const MeasurementTable table = read_measurements_within_limits(f.data, input.model, limits);
   report.rows_read = static_cast<int>(table.rows.size());
   report.rejected = table.rejected;
   report.notes.insert(report.notes.end(), table.notes.begin(), table.notes.end());

@@ -18,6 +18,7 @@
 #include "wtim/config/config_reader.h"
 #include "wtim/estimator/batch_fit.h"
 #include "wtim/estimator/online_estimator.h"
+#include "wtim/io/measurement_limits.h"
 #include "wtim/estimator/prior.h"
 #include "wtim/estimator/soil_library.h"
 
@@ -39,5 +40,7 @@ std::optional<std::string> read_prior_class(const ConfigReader& reader);
 
 BatchFitSettings read_fit_settings(const ConfigReader& reader);
 OnlineSettings read_online_settings(const ConfigReader& reader);
+/// [limits]: drawbar_N, lateral_N, torque_Nm, load_N, sinkage_radii (each > 0).
+MeasurementLimits read_measurement_limits(const ConfigReader& reader);
 
 }  // namespace wtim::estimator
