@@ -122,6 +122,11 @@ int run_replay(const NodeConfig& live_config, const ReplayOptions& replay, const
   const double log_t0 = logs.done() ? 0.0 : logs.next_time_s();
   double t = log_t0;
   double skipped_s = 0.0;  // log time jumped over (beyond max_gap_s), left out of the pacing
+  // Frames whose log time runs behind the latest one: the estimator gates
+  // them out (time not increasing), so they are counted and named here.
+  double latest_frame_s = -1e300;
+  std::uint64_t frames = 0, backwards = 0;
+  std::size_t first_backwards_line = 0;
   drivers::WheelMeasurement m;
   while (!logs.done() && !(options.stop != nullptr && options.stop->load())) {
     const double previous = t;
@@ -136,6 +141,12 @@ int run_replay(const NodeConfig& live_config, const ReplayOptions& replay, const
     if (options.duration_s > 0.0 && t - log_t0 - skipped_s >= options.duration_s) break;
     pace(t - log_t0 - skipped_s, wall_t0, replay.speed, options.stop);
     if (logs.next_is_frame()) {
+      ++frames;
+      if (t < latest_frame_s) {
+        if (backwards++ == 0) first_backwards_line = logs.line_number();
+      } else {
+        latest_frame_s = t;
+      }
       if (front_end.handle(logs.frame(), m)) loop.on_measurement(m);
     } else {
       const LcmLogEvent& e = logs.event();
@@ -165,6 +176,13 @@ int run_replay(const NodeConfig& live_config, const ReplayOptions& replay, const
   summary.soil_estimates = static_cast<std::uint64_t>(loop.soil_estimates_published());
   summary.messages_published = bus.published();
   summary.publish_failures = bus.publish_failures();
+  if (backwards > 0) {
+    err << "wtim-node: " << replay.can_log << ": " << (frames - backwards) << " of " << frames
+        << " frames usable (time runs backwards at line " << first_backwards_line << ")\n";
+  }
+  if (frames > 0 && static_cast<double>(frames - backwards) < replay.min_usable * static_cast<double>(frames)) {
+    return kReplayMostlyUnusable;
+  }
   return logs.malformed().empty() && corrupt == 0 ? 0 : 3;
 }
 

@@ -73,6 +73,11 @@ int main(int argc, char** argv) {
                  "through")
       ->check(CLI::PositiveNumber)
       ->needs(replay_opt);
+  app.add_option("--replay-min-usable", replay.min_usable,
+                 "with --replay: exit 4 when fewer than this fraction of the frames are usable (log time running "
+                 "backwards)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->needs(replay_opt);
   bool calibrate = false;
   wtim::node::CalibrationOptions calibration;
   auto* calibrate_opt = app.add_flag(

@@ -14,6 +14,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "shell_support.h"
 #include "wtim/config/config_reader.h"
@@ -127,6 +128,19 @@ TEST(NodeReplay, APacedReplaySkipsATimeJumpAndStopsOnSigterm) {
   const ShellResult paced = shell("timeout -k 5 20 " + node + jumped.string() + " --replay-speed 1", dir);
   EXPECT_EQ(paced.exit_code, 0) << paced.out;
   EXPECT_NE(paced.out.find("jumped.log: line 2: log time jumps +"), std::string::npos) << paced.out;
+  // Issue 14, item 8: time running backwards used to leave 0 of 8400 frames
+  // used with exit 0 and no word.
+  const fs::path reversed = dir / "reversed.log";
+  {
+    std::ifstream in(bus);
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    std::ofstream out(reversed);
+    for (auto it = lines.rbegin(); it != lines.rend(); ++it) out << *it << "\n";
+  }
+  const ShellResult back = shell(node + reversed.string(), dir);
+  EXPECT_EQ(back.exit_code, 4) << back.out;
+  EXPECT_NE(back.out.find(" frames usable (time runs backwards at line "), std::string::npos) << back.out;
   // SIGTERM after 1 s of a 3 s paced replay: timeout says 124 when the node
   // stopped on the signal, 137 when it had to be killed 5 s later.
   const ShellResult stopped = shell("timeout -k 5 1 " + node + bus.string() + " --replay-speed 1", dir);

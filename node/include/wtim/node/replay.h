@@ -20,12 +20,18 @@ struct ReplayOptions {
   /// A jump of log time forward by more than this is reported with its line
   /// and not slept through (one bad timestamp once hung the paced replay).
   double max_gap_s = 10.0;
+  /// Below this fraction of frames usable (log time not running backwards),
+  /// the replay exits 4 naming the first line where time went back.
+  double min_usable = 0.5;
 };
+
+/// Exit code of a replay whose frames were mostly unusable.
+constexpr int kReplayMostlyUnusable = 4;
 
 /// Replays and publishes like run_node.  Returns 0, 1 on a runtime failure
 /// (unreadable file), 3 when a log has malformed lines or corrupt LCM events
 /// (they are reported with their line numbers or byte offsets and skipped,
-/// never silently).
+/// never silently), 4 when fewer than min_usable of the frames were usable.
 int run_replay(const NodeConfig& config, const ReplayOptions& replay, const RunOptions& options, std::ostream& out,
                std::ostream& err, RunSummary* summary = nullptr);
 
