@@ -11,6 +11,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "wheel_state_log.h"
 #include "wtim/io/lcm_log.h"
 #include "wtim/wheel_state_t.hpp"
 
@@ -25,26 +26,7 @@ std::string temp_log(const std::string& name) {
       .string();
 }
 
-/// kEvents wheel states written by liblcm.
-void write_log(const std::string& path) {
-  lcm::LogFile log(path, "w");
-  EXPECT_TRUE(log.good());
-  for (int i = 0; i < kEvents; ++i) {
-    wtim::wheel_state_t w{};
-    w.utime = 1000 + i;
-    w.wheel_index = static_cast<int8_t>(i);
-    w.wheel_torque_Nm = 1.5 * i;
-    std::vector<std::uint8_t> buf(static_cast<std::size_t>(w.getEncodedSize()));
-    w.encode(buf.data(), 0, static_cast<int>(buf.size()));
-    lcm::LogEvent event;
-    event.eventnum = i;
-    event.timestamp = w.utime;
-    event.channel = "WTIM_WHEEL_STATE";
-    event.datalen = static_cast<int32_t>(buf.size());
-    event.data = buf.data();
-    EXPECT_EQ(log.writeEvent(&event), 0);
-  }
-}
+void write_log(const std::string& path) { ASSERT_TRUE(test::write_wheel_state_log(path, kEvents)); }
 
 std::vector<LcmLogEvent> read_all(const std::string& path, LcmLogReader* reader) {
   std::string error;

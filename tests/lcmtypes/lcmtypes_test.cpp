@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "wheel_state_log.h"
 #include "wtim/attitude_t.hpp"
 #include "wtim/command_t.hpp"
 #include "wtim/drawbar_t.hpp"
@@ -207,25 +208,7 @@ TEST(LcmTypes, HealthCarriesRejectCountersByReason) {
 TEST(LcmTypes, LogFileRoundTrip) {
   const std::string path =
       (std::filesystem::temp_directory_path() / ("wtim_lcmtypes_" + std::to_string(::getpid()) + ".lcmlog")).string();
-  {
-    lcm::LogFile log(path, "w");
-    ASSERT_TRUE(log.good());
-    for (int i = 0; i < 3; ++i) {
-      wtim::wheel_state_t w{};
-      w.utime = 1000 + i;
-      w.wheel_index = static_cast<int8_t>(i);
-      w.wheel_torque_Nm = 1.5 * i;
-      std::vector<std::uint8_t> buf(static_cast<std::size_t>(w.getEncodedSize()));
-      w.encode(buf.data(), 0, static_cast<int>(buf.size()));
-      lcm::LogEvent event;
-      event.eventnum = i;
-      event.timestamp = w.utime;
-      event.channel = "WTIM_WHEEL_STATE";
-      event.datalen = static_cast<int32_t>(buf.size());
-      event.data = buf.data();
-      ASSERT_EQ(log.writeEvent(&event), 0);
-    }
-  }
+  ASSERT_TRUE(wtim::test::write_wheel_state_log(path, 3));
   lcm::LogFile log(path, "r");
   ASSERT_TRUE(log.good());
   int n = 0;
