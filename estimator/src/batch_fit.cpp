@@ -166,17 +166,14 @@ FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
   // steps under a misfit, with many residuals in Huber's linear part, the
   // Gauss-Newton model over-predicts the step a converged solve has left.)
   const GaussNewtonStep step = gauss_newton_step(q.gradient, r.posterior, input.prior, theta.data());
-  // A solve that ran out of its budget is a result when it ended near the
-  // optimum by the same test (as the online estimator's budgeted solves).
-  if (r.failure.empty() && r.solve.termination == "NO_CONVERGENCE" && !step.near_optimum()) {
-    r.failure = "the solver ran out of its budget (" + std::to_string(r.solve.iterations) +
-                " iterations) with one more Gauss-Newton step moving " + param_info(input.free.id(step.largest)).path +
-                " by " + std::to_string(step.largest_sigmas) + " posterior sigmas";
-  }
-  if (r.failure.empty() && successful_steps == 0 && !step.near_optimum()) {
-    r.failure = "the solver reported " + r.solve.termination + " without leaving its start, but one Gauss-Newton step would move " +
-                param_info(input.free.id(step.largest)).path + " by " + std::to_string(step.largest_sigmas) +
-                " posterior sigmas";
+  // A solve that ran out of its budget is judged by the same test (as the
+  // online estimator's budgeted solves).
+  const bool out_of_budget = r.solve.termination == "NO_CONVERGENCE";
+  if (r.failure.empty() && (out_of_budget || successful_steps == 0) && !step.near_optimum()) {
+    r.failure = (out_of_budget ? "the solver ran out of its budget (" + std::to_string(r.solve.iterations) + " iterations)"
+                               : "the solver reported " + r.solve.termination + " without leaving its start") +
+                ", and one more Gauss-Newton step would move " + param_info(input.free.id(step.largest)).path + " by " +
+                std::to_string(step.largest_sigmas) + " posterior sigmas";
   }
   r.failed = !r.failure.empty();
   if (r.failed) std::fill(r.posterior.identifiable.begin(), r.posterior.identifiable.end(), false);  // nothing identified

@@ -6,17 +6,18 @@
 
 #include <boost/math/distributions/chi_squared.hpp>
 
+#include "wtim/estimator/noise_model.h"
+
 namespace wtim::estimator {
 
 namespace {
-constexpr double kMadToSigma = 1.4826;  // a normal's sigma per median absolute deviation
 /// A scale, in units of the stated sigma, where no resolution is given.
 constexpr double kMinScale = 1e-9;
 constexpr double kSecondsPerHour = 3600.0;
 
-int channel_count(std::uint8_t present) {
+int channel_count(const NormalisedResidual& s) {
   int n = 0;
-  for (int c = 0; c < kNumChannels; ++c) n += (present >> c) & 1u;
+  for (int c = 0; c < kNumChannels; ++c) n += s.has(c) ? 1 : 0;
   return n;
 }
 
@@ -100,7 +101,7 @@ void ChangeDetector::measure_scales(const NormalisedResidual* samples, int n,
     const auto k = static_cast<std::size_t>(c);
     int m = 0;
     for (int i = 0; i < n; ++i) {
-      if ((samples[i].present >> c) & 1u) work_[static_cast<std::size_t>(m++)] = samples[i].r[k];
+      if (samples[i].has(c)) work_[static_cast<std::size_t>(m++)] = samples[i].r[k];
     }
     if (m == 0) {
       ref->scale[k] = 1.0;
@@ -122,7 +123,7 @@ double distance_with(const std::array<double, kNumChannels>& scale, const Normal
   double sum = 0.0;
   int count = 0;
   for (int c = 0; c < kNumChannels; ++c) {
-    if (!((s.present >> c) & 1u)) continue;
+    if (!s.has(c)) continue;
     const double u = s.r[static_cast<std::size_t>(c)] / scale[static_cast<std::size_t>(c)];
     sum += u * u;
     ++count;
@@ -137,7 +138,7 @@ double ChangeDetector::distance(const NormalisedResidual& s) const { return dist
 bool ChangeDetector::outlier(const NormalisedResidual& s) const {
   const Reference& ref = active();
   for (int c = 0; c < kNumChannels; ++c) {
-    if (!((s.present >> c) & 1u)) continue;
+    if (!s.has(c)) continue;
     const double u = s.r[static_cast<std::size_t>(c)] / ref.scale[static_cast<std::size_t>(c)];
     if (!(std::abs(u) <= settings_.outlier_scales)) return true;
   }
@@ -235,7 +236,7 @@ void ChangeDetector::set_reference(const NormalisedResidual* samples, int n, int
   // Where the resolution floors the scales, the residuals under it are
   // quantisation, not a distribution to take a quantile of.
   int channels = 0;
-  for (int i = 0; i < n; ++i) channels = std::max(channels, channel_count(samples[i].present));
+  for (int i = 0; i < n; ++i) channels = std::max(channels, channel_count(samples[i]));
   const double nominal = std::sqrt(
       boost::math::quantile(boost::math::chi_squared(std::max(channels, 1)), 1.0 - settings_.exceed_probability) /
       std::max(channels, 1));

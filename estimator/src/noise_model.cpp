@@ -87,7 +87,7 @@ double robust_sigma(std::vector<double> residuals) {
   for (double& r : residuals) r = std::abs(r);
   const auto mid = residuals.begin() + static_cast<std::ptrdiff_t>(residuals.size() / 2);
   std::nth_element(residuals.begin(), mid, residuals.end());
-  return 1.4826 * *mid;
+  return kMadToSigma * *mid;
 }
 
 }  // namespace wtim::estimator

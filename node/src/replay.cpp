@@ -71,7 +71,7 @@ class MergedLogs {
 
 constexpr double kPaceSlice_s = 0.05;  ///< the longest sleep between looks at the stop flag
 
-/// Sleeps until log time log_t_s is due at `speed`, waking on the stop flag.
+/// Sleeps until `log_elapsed_s` of log time are due at `speed`, waking on the stop flag.
 void pace(double log_elapsed_s, std::chrono::steady_clock::time_point wall_t0, double speed,
           const std::atomic<bool>* stop) {
   if (speed <= 0.0) return;

@@ -67,6 +67,7 @@ struct ChangeSettings {
 struct NormalisedResidual {
   std::array<double, kNumChannels> r{};
   std::uint8_t present = 0;
+  bool has(int c) const { return (present >> c) & 1u; }
 };
 
 class ChangeDetector {

@@ -35,6 +35,9 @@ std::array<NoiseSource, kNumChannels> resolve_noise(const NoiseConfig& config,
 /// measured values, floored, so that a first fit weights channels sensibly.
 std::array<double, kNumChannels> provisional_sigmas(const std::vector<FitSample>& samples);
 
+/// A normal distribution's sigma per median absolute deviation.
+constexpr double kMadToSigma = 1.4826;
+
 /// 1.4826 * median |r|, the Gaussian-consistent MAD; 0 for no residuals.
 double robust_sigma(std::vector<double> residuals);
 
