@@ -28,7 +28,21 @@ add_custom_command(
   DEPENDS ${WTIM_LCM_FILES}
   COMMENT "lcm-gen --cpp: wtim message types"
   VERBATIM)
-add_custom_target(wtim_lcmtypes_cpp DEPENDS ${_headers})
+# The parameter ids of soil_estimate_t, generated from the one parameter
+# table (firmware_lib params.h): no .lcm file keeps a copy.
+add_executable(wtim_gen_param_ids param_ids/gen_param_ids.cpp)
+target_link_libraries(wtim_gen_param_ids PRIVATE wtim::firmware wtim_warnings)
+set(_param_ids_hpp "${_cpp_dir}/wtim/param_ids.hpp")
+set(_param_ids_json "${CMAKE_CURRENT_BINARY_DIR}/param_ids.json")
+add_custom_command(
+  OUTPUT "${_param_ids_hpp}" "${_param_ids_json}"
+  COMMAND ${CMAKE_COMMAND} -E make_directory "${_cpp_dir}/wtim"
+  COMMAND wtim_gen_param_ids "${_param_ids_hpp}" "${_param_ids_json}"
+  DEPENDS wtim_gen_param_ids
+  COMMENT "gen_param_ids: LCM parameter ids from the parameter table"
+  VERBATIM)
+list(APPEND _headers "${_param_ids_hpp}")
+add_custom_target(wtim_lcmtypes_cpp DEPENDS ${_headers} "${_param_ids_json}")
 
 add_library(wtim_lcmtypes INTERFACE)
 add_library(wtim::lcmtypes ALIAS wtim_lcmtypes)
@@ -47,7 +61,7 @@ target_compile_options(wtim_lcmtypes INTERFACE $<$<COMPILE_LANG_AND_ID:CXX,GNU,C
 set_property(GLOBAL APPEND PROPERTY WTIM_EXPORTED_TARGETS wtim_lcmtypes)
 set_property(GLOBAL APPEND PROPERTY WTIM_PACKAGE_DEPENDENCIES LCM)
 install(FILES ${_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/wtim)
-install(FILES ${WTIM_LCM_FILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/wtim/lcmtypes)
+install(FILES ${WTIM_LCM_FILES} "${_param_ids_json}" DESTINATION ${CMAKE_INSTALL_DATADIR}/wtim/lcmtypes)
 
 # Java classes for lcm-spy.  Built by default when possible; CI has a JDK.
 set(WTIM_LCMTYPES_JAR "" CACHE INTERNAL "lcm-spy jar, empty when not built")

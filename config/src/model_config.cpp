@@ -118,7 +118,7 @@ const char* paper_effect_switch(const std::string& name) {
 void read_effects(const ConfigReader& r, Params<double>* p, ModelOptions* opt) {
   RegisteredEffects::for_each([&](auto effect, int /*index*/, int offset) {
     for (std::size_t k = 0; k < decltype(effect)::kParams.size(); ++k) {
-      p->values[kNumCoreParams + offset + static_cast<int>(k)] = decltype(effect)::kParams[k].default_value;
+      p->values[kNumCoreParams + offset + static_cast<int>(k)] = decltype(effect)::kParams[k].default_si;
     }
   });
   read_effect_tables(r, "", p, opt);
@@ -137,8 +137,9 @@ void read_effect_tables(const ConfigReader& r, const std::string& prefix, Params
       found = true;
       opt->effects |= 1u << index;
       for (std::size_t k = 0; k < E::kParams.size(); ++k) {
+        const EffectParam& spec = E::kParams[k];
         p->values[kNumCoreParams + offset + static_cast<int>(k)] =
-            r.number_or(prefix + E::kParams[k].path, E::kParams[k].default_value);
+            r.number_or(prefix + spec.path, spec.default_si / spec.config_to_si) * spec.config_to_si;
       }
     });
     if (found) continue;

@@ -68,7 +68,7 @@ bool score(const SoilClass& c, const FreeParameters& free, const Eigen::VectorXd
   double log_det = 0.0;
   for (int a = 0; a < k; ++a) log_det += 2.0 * std::log(l(a, a));
   out->match = ClassMatch{c.id, d2, k, chi2_survival(d2, k), 0.0};
-  out->log_likelihood = -0.5 * (d2 + log_det + k * std::log(2.0 * M_PI));
+  out->log_likelihood = -0.5 * (d2 + log_det + k * std::log(2.0 * kPi));
   return true;
 }
 }  // namespace

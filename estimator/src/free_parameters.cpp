@@ -23,57 +23,6 @@ std::string trimmed(const std::string& s) {
 }
 }  // namespace
 
-Bounds physical_bounds(Param id) {
-  switch (id) {
-    case Param::kCohesion:
-      return {0.0, 1.0e5};  // dry sand .. stiff clay
-    case Param::kFrictionAngle:
-      return {1.0 * kDegToRad, 60.0 * kDegToRad};
-    case Param::kSinkageExponent:
-      return {0.2, 2.0};
-    case Param::kKc:
-      return {-1.0e6, 1.0e7};  // Wong lists negative k_c
-    case Param::kKphi:
-      return {1.0e3, 1.0e9};
-    case Param::kKcReece:
-      return {-1.0e3, 1.0e4};
-    case Param::kKphiReece:
-      return {-1.0e3, 1.0e5};
-    case Param::kUnitWeight:
-      return {0.0, 3.0e4};
-    case Param::kShearModulus:
-    case Param::kPeakShearDisplacement:
-    case Param::kShearModulusTangential:
-    case Param::kShearModulusLateral:
-    case Param::kPeakShearDisplacementTangential:
-    case Param::kPeakShearDisplacementLateral:
-      return {2.0e-4, 0.2};  // 0.2 mm .. 20 cm
-    case Param::kResidualShearRatio:
-      return {0.05, 1.0};
-    case Param::kRadius:
-      return {0.01, 2.0};
-    case Param::kWidth:
-      return {0.01, 2.0};
-    case Param::kGrouserHeight:
-      return {0.0, 0.1};
-    case Param::kGrouserAreaRatio:
-      return {0.0, 1.0};
-    case Param::kThetaMA0:
-    case Param::kThetaMA1:
-      return {-1.0, 1.0};
-    case Param::kExitB0:
-    case Param::kExitB1:
-      return {-1.0, 1.0};
-    case Param::kRutLambda0:
-    case Param::kRutLambda1:
-      return {-2.0, 2.0};
-    case Param::kCount:
-      break;
-  }
-  if (const EffectParam* e = effect_param_spec(id)) return {e->lower, e->upper};  // the module's own bounds
-  return {-1e30, 1e30};
-}
-
 bool resolve_param_name(const std::string& name, Param* out) {
   for (const ShortForm& s : kShortForms) {
     if (name == s.name) {

@@ -1,31 +1,9 @@
 #include "wtim/estimator/prior.h"
 
-#include <algorithm>
-#include <cmath>
 
 namespace wtim::estimator {
 
-double weak_prior_std(Param id, double value_si) {
-  const double magnitude = std::abs(value_si);
-  switch (id) {
-    case Param::kCohesion:
-      return std::max(magnitude, 2000.0);
-    case Param::kFrictionAngle:
-      return 10.0 * kDegToRad;
-    case Param::kShearModulus:
-    case Param::kPeakShearDisplacement:
-    case Param::kShearModulusTangential:
-    case Param::kShearModulusLateral:
-    case Param::kPeakShearDisplacementTangential:
-    case Param::kPeakShearDisplacementLateral:
-      return std::max(magnitude, 0.01);
-    default:
-      break;
-  }
-  if (const EffectParam* e = effect_param_spec(id)) return std::max(magnitude, e->prior_sigma);
-  const Bounds b = physical_bounds(id);
-  return std::max(magnitude, 1e-3 * (b.upper - b.lower));
-}
+double weak_prior_std(Param id, double value_si) { return param_info(id).prior.sigma_at(value_si); }
 
 Prior weak_prior(const FreeParameters& free, const Params<double>& params) {
   Prior prior;

@@ -81,7 +81,7 @@ std::vector<LabEffect> build_catalogue() {
     e.enable = [](ModelConfig* m) {
       m->options.enable<E>();
       for (int k = 0; k < static_cast<int>(E::kParams.size()); ++k) {
-        m->params[effect_param<E>(k)] = E::kParams[static_cast<std::size_t>(k)].default_value;
+        m->params[effect_param<E>(k)] = E::kParams[static_cast<std::size_t>(k)].default_si;
       }
     };
     // A second start half a prior sigma from the default, inside the bounds:
@@ -90,7 +90,7 @@ std::vector<LabEffect> build_catalogue() {
     e.alternative_starts.push_back([](ModelConfig* m) {
       for (int k = 0; k < static_cast<int>(E::kParams.size()); ++k) {
         const EffectParam& d = E::kParams[static_cast<std::size_t>(k)];
-        m->params[effect_param<E>(k)] = std::min(d.upper, d.default_value + 0.5 * d.prior_sigma);
+        m->params[effect_param<E>(k)] = std::min(d.bounds.upper, d.default_si + 0.5 * d.prior.floor_si);
       }
     });
     out.push_back(std::move(e));

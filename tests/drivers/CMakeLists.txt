@@ -1,7 +1,7 @@
 wtim_add_gtest(NAME drivers_test
   SOURCES raw_frame_test.cpp fd_transport_test.cpp can_socket_test.cpp bus_event_test.cpp
           odrive_can_simple_test.cpp cia402_tpdo_test.cpp wheel_measurement_test.cpp candump_log_test.cpp
-  LIBS wtim::drivers
+  LIBS wtim::drivers wtim::firmware
   LABELS unit)
 
 # Each of these has its own folder, whose directory LABELS property adds the

@@ -4,10 +4,12 @@
 
 #include <cmath>
 
+#include "wtim/constants.h"  // one pi for the tree
+
 namespace wtim::drivers::cia402 {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;  // not POSIX M_PI: strict C++17
+using wtim::kPi;
 constexpr double kRpmToRadS = 2.0 * kPi / 60.0;
 
 Scaling test_scaling() {

@@ -82,7 +82,7 @@ TEST(BadInput, MotionInputsAreChecked) {
   EXPECT_STREQ(evaluate_at_sinkage(c.params, c.options, kNaN, 0.3, 0.0, &o).field, "sinkage_m");
   EXPECT_STREQ(evaluate_at_sinkage(c.params, c.options, 0.02, 1.5, 0.0, &o).field, "slip");
   EXPECT_STREQ(evaluate_at_sinkage(c.params, c.options, 0.02, kNaN, 0.0, &o).field, "slip");
-  EXPECT_STREQ(evaluate_at_sinkage(c.params, c.options, 0.02, 0.3, M_PI / 2, &o).field, "slip_angle_deg");
+  EXPECT_STREQ(evaluate_at_sinkage(c.params, c.options, 0.02, 0.3, kPi / 2, &o).field, "slip_angle_deg");
   ContactState<double> s = single_wheel_state(0.092, 0.02, 0.3, 0.0, SlipDefinition::kLongitudinal);
   s.velocity_m_s.y() = kNaN;
   EXPECT_STREQ(evaluate(c.params, c.options, s, &o).field, "velocity_m_s.y");

@@ -25,9 +25,8 @@ TEST(Effects, EveryRegisteredEffectIsFullyDeclared) {
     for (std::size_t k = 0; k < E::kParams.size(); ++k) {
       const EffectParam& q = E::kParams[k];
       EXPECT_EQ(std::string(q.path).rfind("effects." + name + ".", 0), 0u) << q.path;
-      EXPECT_LE(q.lower, q.default_value) << q.path;
-      EXPECT_GE(q.upper, q.default_value) << q.path;
-      EXPECT_GT(q.prior_sigma, 0.0) << q.path;
+      EXPECT_TRUE(q.bounds.contains(q.default_si)) << q.path;
+      EXPECT_GT(q.prior.floor_si, 0.0) << q.path;
       Param id;
       ASSERT_TRUE(find_param(q.path, &id)) << q.path;
       EXPECT_EQ(static_cast<int>(id), kNumCoreParams + offset + static_cast<int>(k));
@@ -137,7 +136,7 @@ TEST(Effects, ConfigTablesSwitchEffectsOn) {
   EXPECT_TRUE(c.options.enabled<FrontBulldozing>());
   EXPECT_FALSE(c.options.enabled<DrivetrainFriction>());
   EXPECT_EQ(c.params[effect_param<SlipSinkage>(0)], 0.1);
-  EXPECT_EQ(c.params[effect_param<FrontBulldozing>(0)], FrontBulldozing::kParams[0].default_value);
+  EXPECT_EQ(c.params[effect_param<FrontBulldozing>(0)], FrontBulldozing::kParams[0].default_si);
   const auto error = [&](const std::string& extra) {
     try {
       parse(text.str() + extra);

@@ -97,6 +97,12 @@ TEST(JetDerivatives, EqualFiniteDifferencesWithSidewallsAndAnisotropy) {
   effects.options.enable<FrontBulldozing>();
   effects.params[effect_param<SlipSinkage>(0)] = 0.2;
   expect_jet_matches_finite_differences(effects, {0.02, 0.4, 6.0}, "effects");
+  ModelConfig hooks = test::paper_config("table4_fjs1_wheel_a.toml");
+  hooks.options.enable<Rut>();                      // contact geometry
+  hooks.options.enable<RimFriction>();              // shear stress
+  hooks.params[effect_param<Rut>(0)] = 0.004;
+  hooks.params[effect_param<RimFriction>(0)] = 22.0 * kDegToRad;
+  expect_jet_matches_finite_differences(hooks, {0.024, 0.3, 6.0}, "rut and rim friction");
   ModelConfig rut = test::paper_config("table4_fjs1_wheel_a.toml");
   rut.options.exit_angle = ExitAngleLaw::kRutRatio;
   rut.params[Param::kRutLambda0] = 0.3;

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <random>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -22,6 +23,7 @@
 #include "wtim/drivers/wheel_measurement.hpp"
 #include "wtim/ground_speed_t.hpp"
 #include "wtim/health_t.hpp"
+#include "wtim/param_ids.hpp"
 #include "wtim/params.h"
 #include "wtim/sinkage_t.hpp"
 #include "wtim/soil_estimate_t.hpp"
@@ -32,47 +34,13 @@
 namespace {
 
 // ---- ids shared with C++ enums: a mismatch fails the build ----------------
-static_assert(wtim::soil_estimate_t::PARAM_COHESION == static_cast<int>(wtim::Param::kCohesion));
-static_assert(wtim::soil_estimate_t::PARAM_FRICTION_ANGLE == static_cast<int>(wtim::Param::kFrictionAngle));
-static_assert(wtim::soil_estimate_t::PARAM_SINKAGE_EXPONENT == static_cast<int>(wtim::Param::kSinkageExponent));
-static_assert(wtim::soil_estimate_t::PARAM_K_C == static_cast<int>(wtim::Param::kKc));
-static_assert(wtim::soil_estimate_t::PARAM_K_PHI == static_cast<int>(wtim::Param::kKphi));
-static_assert(wtim::soil_estimate_t::PARAM_K_C_REECE == static_cast<int>(wtim::Param::kKcReece));
-static_assert(wtim::soil_estimate_t::PARAM_K_PHI_REECE == static_cast<int>(wtim::Param::kKphiReece));
-static_assert(wtim::soil_estimate_t::PARAM_UNIT_WEIGHT == static_cast<int>(wtim::Param::kUnitWeight));
-static_assert(wtim::soil_estimate_t::PARAM_SHEAR_MODULUS == static_cast<int>(wtim::Param::kShearModulus));
-static_assert(wtim::soil_estimate_t::PARAM_RESIDUAL_SHEAR_RATIO == static_cast<int>(wtim::Param::kResidualShearRatio));
-static_assert(wtim::soil_estimate_t::PARAM_PEAK_SHEAR_DISPLACEMENT ==
-              static_cast<int>(wtim::Param::kPeakShearDisplacement));
-static_assert(wtim::soil_estimate_t::PARAM_SHEAR_MODULUS_TANGENTIAL ==
-              static_cast<int>(wtim::Param::kShearModulusTangential));
-static_assert(wtim::soil_estimate_t::PARAM_SHEAR_MODULUS_LATERAL ==
-              static_cast<int>(wtim::Param::kShearModulusLateral));
-static_assert(wtim::soil_estimate_t::PARAM_PEAK_SHEAR_DISPLACEMENT_TANGENTIAL ==
-              static_cast<int>(wtim::Param::kPeakShearDisplacementTangential));
-static_assert(wtim::soil_estimate_t::PARAM_PEAK_SHEAR_DISPLACEMENT_LATERAL ==
-              static_cast<int>(wtim::Param::kPeakShearDisplacementLateral));
-static_assert(wtim::soil_estimate_t::PARAM_RADIUS == static_cast<int>(wtim::Param::kRadius));
-static_assert(wtim::soil_estimate_t::PARAM_WIDTH == static_cast<int>(wtim::Param::kWidth));
-static_assert(wtim::soil_estimate_t::PARAM_GROUSER_HEIGHT == static_cast<int>(wtim::Param::kGrouserHeight));
-static_assert(wtim::soil_estimate_t::PARAM_GROUSER_AREA_RATIO == static_cast<int>(wtim::Param::kGrouserAreaRatio));
-static_assert(wtim::soil_estimate_t::PARAM_THETA_M_A0 == static_cast<int>(wtim::Param::kThetaMA0));
-static_assert(wtim::soil_estimate_t::PARAM_THETA_M_A1 == static_cast<int>(wtim::Param::kThetaMA1));
-static_assert(wtim::soil_estimate_t::PARAM_EXIT_B0 == static_cast<int>(wtim::Param::kExitB0));
-static_assert(wtim::soil_estimate_t::PARAM_EXIT_B1 == static_cast<int>(wtim::Param::kExitB1));
-static_assert(wtim::soil_estimate_t::PARAM_RUT_LAMBDA0 == static_cast<int>(wtim::Param::kRutLambda0));
-static_assert(wtim::soil_estimate_t::PARAM_RUT_LAMBDA1 == static_cast<int>(wtim::Param::kRutLambda1));
-static_assert(wtim::soil_estimate_t::PARAM_SLIP_SINKAGE_N1 ==
-              static_cast<int>(wtim::effect_param<wtim::SlipSinkage>(0)));
-static_assert(wtim::soil_estimate_t::PARAM_DRIVETRAIN_COULOMB ==
-              static_cast<int>(wtim::effect_param<wtim::DrivetrainFriction>(0)));
-static_assert(wtim::soil_estimate_t::PARAM_DRIVETRAIN_VISCOUS ==
-              static_cast<int>(wtim::effect_param<wtim::DrivetrainFriction>(1)));
-static_assert(wtim::soil_estimate_t::PARAM_FRONT_BULLDOZING_SCALE ==
-              static_cast<int>(wtim::effect_param<wtim::FrontBulldozing>(0)));
-static_assert(wtim::soil_estimate_t::PARAM_TRENCH_BULLDOZING_SCALE ==
-              static_cast<int>(wtim::effect_param<wtim::TrenchBulldozing>(0)));
-static_assert(wtim::kNumParams == 30, "a new wtim::Param or effect parameter needs its PARAM_* id in soil_estimate_t.lcm");
+// The parameter ids are generated from the parameter table (param_ids.hpp):
+// every row has its id, in table order, under the table's path.
+static_assert(wtim::param_id::kCount == wtim::kNumParams);
+static_assert(wtim::param_id::PARAM_COHESION == static_cast<int>(wtim::Param::kCohesion));
+static_assert(wtim::param_id::PARAM_FRICTION_ANGLE == static_cast<int>(wtim::Param::kFrictionAngle));
+static_assert(wtim::param_id::PARAM_RUT_DEPTH_M == static_cast<int>(wtim::effect_param<wtim::Rut>(0)));
+static_assert(wtim::param_id::PARAM_RIM_FRICTION_ANGLE == static_cast<int>(wtim::effect_param<wtim::RimFriction>(0)));
 static_assert(wtim::soil_estimate_t::STATE_SIZE == 3 + wtim::soil_estimate_t::MAX_EXTRA_PARAMS);
 
 static_assert(wtim::health_t::NUM_REJECT_REASONS >= static_cast<int>(wtim::drivers::kNumRejectReasons));
@@ -167,9 +135,9 @@ TEST(LcmTypes, SoilEstimateFieldsSurvive) {
   e.friction_angle_rad = 0.52;
   e.shear_modulus_m = 0.018;
   e.num_extra_params = 2;
-  e.extra_param_id[0] = wtim::soil_estimate_t::PARAM_SINKAGE_EXPONENT;
+  e.extra_param_id[0] = wtim::param_id::PARAM_SINKAGE_EXPONENT;
   e.extra_param_value[0] = 1.1;
-  e.extra_param_id[1] = wtim::soil_estimate_t::PARAM_K_PHI;
+  e.extra_param_id[1] = wtim::param_id::PARAM_K_PHI;
   e.extra_param_value[1] = 1.5e6;
   for (int i = 0; i < 11; ++i) {
     for (int j = 0; j < 11; ++j) e.covariance[i][j] = i == j ? 1.0 + i : 0.01 * (i + j);
@@ -180,11 +148,34 @@ TEST(LcmTypes, SoilEstimateFieldsSurvive) {
   const wtim::soil_estimate_t back = through_bytes(e);
   EXPECT_EQ(back.sequence, 77);
   EXPECT_DOUBLE_EQ(back.cohesion_Pa, 850.0);
-  EXPECT_EQ(back.extra_param_id[1], +wtim::soil_estimate_t::PARAM_K_PHI);
+  EXPECT_EQ(back.extra_param_id[1], +wtim::param_id::PARAM_K_PHI);
   EXPECT_DOUBLE_EQ(back.extra_param_value[1], 1.5e6);
   EXPECT_DOUBLE_EQ(back.covariance[10][3], 0.13);
   EXPECT_DOUBLE_EQ(back.covariance[4][4], 5.0);
   EXPECT_EQ(back.terrain_class_id, 3);
+}
+
+TEST(LcmTypes, GeneratedParameterIdsFollowTheTable) {
+  std::set<std::string> names;
+  for (int i = 0; i < wtim::param_id::kCount; ++i) {
+    const wtim::param_id::Entry& e = wtim::param_id::kAll[i];
+    const wtim::ParamInfo& info = wtim::kParamInfo[static_cast<std::size_t>(i)];
+    EXPECT_EQ(e.id, static_cast<int>(info.id));
+    EXPECT_STREQ(e.path, info.path);
+    EXPECT_TRUE(names.insert(e.name).second) << e.name;
+    EXPECT_EQ(std::string(e.name).rfind("PARAM_", 0), 0u) << e.name;
+    // The message carries SI: a degree key travels in rad.
+    EXPECT_STREQ(e.si_unit, info.config_to_si == 1.0 ? info.unit : "rad") << e.path;
+  }
+}
+
+// Moving the PARAM_* constants out of soil_estimate_t.lcm must not change its
+// fingerprint: LCM hashes fields, not constants, so logs recorded before
+// still decode.  The value is the fingerprint of the message as it was with
+// the constants (main at dbd2bca); a field change must change this test on
+// purpose, with a legacy definition kept (docs/interfaces.md).
+TEST(LcmTypes, SoilEstimateFingerprintIsThatOfTheLoggedMessage) {
+  EXPECT_EQ(static_cast<std::uint64_t>(wtim::soil_estimate_t::getHash()), 0xc17ba0c30527499aULL);
 }
 
 TEST(LcmTypes, HealthCarriesRejectCountersByReason) {

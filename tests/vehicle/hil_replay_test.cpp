@@ -16,13 +16,14 @@
 #include <vector>
 
 #include "wtim/config/model_config.h"
+#include "wtim/constants.h"
 #include "wtim/node/node_config.h"
 #include "wtim/vehicle/vehicle_spec.h"
 
 namespace wtim::vehicle {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using wtim::kPi;
 /// Simulated driving [s]: 15 periods of the 4 s front/rear split.
 constexpr double kDurationS = 60.0;
 /// From this simulated time on, every estimate must stay inside the bounds.

@@ -19,7 +19,7 @@
 namespace wtim::vehicle {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = wtim::kDegToRad;
 
 struct Turn {
   double yaw_rate_rad_s = 0, speed_m_s = 0, radius_m = 0, yaw_at_5s_rad = 0;

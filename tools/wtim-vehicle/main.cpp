@@ -23,6 +23,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "wtim/constants.h"
 #include "wtim/vehicle/drawbar_pull.h"
 #include "wtim/vehicle/simulation.h"
 #ifdef WTIM_VEHICLE_HIL
@@ -31,7 +32,7 @@
 
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+using wtim::kRadToDeg;
 
 std::string shell_quote(const std::string& s) {
   std::string q = "'";

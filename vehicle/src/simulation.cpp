@@ -15,7 +15,6 @@
 namespace wtim::vehicle {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
 

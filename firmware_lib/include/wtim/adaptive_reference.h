@@ -109,11 +109,12 @@ inline Status evaluate_reference(const Params<double>& p, const ModelOptions& op
       std::abs(v.x()) + std::abs(v.y()) + std::abs(v.z()) + std::abs(s.angular_velocity_rad_s.y() * r);
   const double slip = out->slip;
   const StressLaw<double> law = make_stress_law(p, opt, speed_scale, slip);
+  const GroundLine<double> ground = contact_ground_line(p, opt, s, slip);
   const double force_scale = std::max(1e-12, out->wrench.force_N.norm() + out->wrench.moment_Nm.norm() / r);
   const double abs_tol = 1e-3 * kReferenceRelTol * force_scale;
 
   const auto section = [&](double y) -> Wrench6 {
-    const SectionGeometry<double> g = section_geometry(p, opt, s, y, slip);
+    const SectionGeometry<double> g = section_geometry(p, opt, ground, s.centre_distance_m, y, slip);
     if (!(g.sinkage_m > 0.0)) return Wrench6::Zero();
     const SectionMotion<double> m = section_motion(s, y);
     return adaptive_integral<512>(
@@ -129,7 +130,7 @@ inline Status evaluate_reference(const Params<double>& p, const ModelOptions& op
     const PassivePressure<double> pp = passive_pressure(p, s.gravity_z2);
     for (double y : {half_b, -half_b}) {
       const SideWall<double> wall{
-          y, section_sinkage(r, s, y), r, p.grouser_height_m(), p.grouser_area_ratio(), law.grousers};
+          y, ground.sinkage_at(y), r, p.grouser_height_m(), p.grouser_area_ratio(), law.grousers};
       if (!(wall.sinkage_m > 0.0)) continue;
       const SectionMotion<double> m = section_motion(s, y);
       total += adaptive_integral<256>(
@@ -146,7 +147,7 @@ inline Status evaluate_reference(const Params<double>& p, const ModelOptions& op
   }
   out->wrench = to_wrench(total);
   add_effect_wrenches(
-      p, opt, detail::wrench_context(p, ground_line(r, s).centre_sinkage_m, slip, s.velocity_m_s, out->theta_r_rad),
+      p, opt, detail::wrench_context(p, ground.centre_sinkage_m, slip, s.velocity_m_s, out->theta_r_rad),
       &out->wrench);
   return Status::Ok();
 }

@@ -12,6 +12,13 @@
 
 namespace wtim {
 
+/// Safeguarded Newton on a breakpoint stops when a step moves x by at most
+/// this relative amount: a few ulps, the root's own rounding.
+inline constexpr double kRootRelTol = 1e-15;
+/// Iterations of the safeguarded Newton: bisection alone halves the bracket
+/// 60 times, below double resolution on any bracket of the model.
+inline constexpr int kRootMaxIterations = 60;
+
 /// A fixed-capacity sorted set of split points in [lo, hi].
 template <typename T, int Capacity>
 class SplitPoints {
@@ -68,7 +75,7 @@ bool monotone_root(const T& a, const T& b, const G& g, const DG& dg, T* root) {
   const double g_hi = value_of(g(T(hi)));
   if (!(g_lo * g_hi < 0.0)) return false;
   double x = 0.5 * (lo + hi);
-  for (int it = 0; it < 60; ++it) {
+  for (int it = 0; it < kRootMaxIterations; ++it) {
     const double gx = value_of(g(T(x)));
     if (gx == 0.0) break;
     if ((gx < 0.0) == (g_lo < 0.0)) {
@@ -80,7 +87,7 @@ bool monotone_root(const T& a, const T& b, const G& g, const DG& dg, T* root) {
     const double d = value_of(dg(T(x)));
     double next = d != 0.0 ? x - gx / d : 0.5 * (lo + hi);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    if (std::abs(next - x) <= 1e-15 * (1.0 + std::abs(x))) {
+    if (std::abs(next - x) <= kRootRelTol * (1.0 + std::abs(x))) {
       x = next;
       break;
     }

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "wtim/contact_state.h"
+#include "wtim/effects/apply.h"
 #include "wtim/params.h"
 #include "wtim/scalar_math.h"
 
@@ -22,11 +23,14 @@ struct SectionGeometry {
   Angle<T> entry_concave;  ///< theta_fca with its cosine and sine
 };
 
-/// Eq 10 as a line in y: h_f(y) = h_0 - y tan(alpha), h_0 = r - d / cos(alpha).
+/// Eq 10 as a line in y: h_f(y) = h_0 - y tan(alpha), h_0 = r - d / cos(alpha),
+/// on the contact surface: a contact-geometry effect (a rut) lowers that
+/// surface by surface_depth_m below the reference surface d is measured from.
 template <typename T>
 struct GroundLine {
-  T centre_sinkage_m;  ///< h_f(0)
-  T tan_tilt;          ///< tan(alpha)
+  T centre_sinkage_m;           ///< h_f(0), on the contact surface
+  T tan_tilt;                   ///< tan(alpha)
+  T surface_depth_m = T(0);     ///< contact surface below the reference surface
 
   T sinkage_at(const T& y_m) const { return centre_sinkage_m - y_m * tan_tilt; }
 };
@@ -38,7 +42,17 @@ GroundLine<T> ground_line(const T& radius_m, const ContactState<T>& s) {
   return GroundLine<T>{radius_m - s.centre_distance_m / cos(s.tilt_rad), tan(s.tilt_rad)};
 }
 
-/// Eq 10: h_f(y) = r - d / cos(alpha) - y tan(alpha).
+/// The ground line on the contact surface, after the contact-geometry effects.
+template <typename T>
+GroundLine<T> contact_ground_line(const Params<T>& p, const ModelOptions& opt, const ContactState<T>& s,
+                                  const T& slip) {
+  GroundLine<T> g = ground_line(p.radius_m(), s);
+  g.surface_depth_m = contact_surface(p, opt, slip).depth_m;
+  g.centre_sinkage_m -= g.surface_depth_m;
+  return g;
+}
+
+/// Eq 10: h_f(y) = r - d / cos(alpha) - y tan(alpha), on the reference surface.
 template <typename T>
 T section_sinkage(const T& radius_m, const ContactState<T>& s, const T& y_m) {
   return ground_line(radius_m, s).sinkage_at(y_m);
@@ -69,7 +83,7 @@ SectionGeometry<T> section_geometry(const Params<T>& p, const ModelOptions& opt,
   g.sinkage_m = ground.sinkage_at(y_m);
   g.theta_f_rad = safe_acos(T(1) - g.sinkage_m / r);
   if (opt.exit_angle == ExitAngleLaw::kRutRatio) {
-    const T lambda = rut_ratio(p, T(r - centre_distance_m), slip);
+    const T lambda = rut_ratio(p, T(r - centre_distance_m - ground.surface_depth_m), slip);
     g.theta_r_rad = -safe_acos(T(1) - lambda * g.sinkage_m / r);  // eq 12
   } else {
     g.theta_r_rad = (p[Param::kExitB0] + p[Param::kExitB1] * slip) * g.theta_f_rad;  // eq 32
@@ -84,7 +98,7 @@ SectionGeometry<T> section_geometry(const Params<T>& p, const ModelOptions& opt,
     g.theta_fca_rad = safe_acos(T(1) - (g.sinkage_m - h_g) / (r - h_g));
     g.theta_mca_rad = max_stress_angle(p, slip, g.theta_fca_rad, g.theta_r_rad);
   } else {
-    g.theta_fca_rad = T(0) * g.theta_f_rad;
+    g.theta_fca_rad = zero_like(g.theta_f_rad);
     g.theta_mca_rad = g.theta_fca_rad;
   }
   g.entry = make_angle(g.theta_f_rad);
@@ -95,7 +109,7 @@ SectionGeometry<T> section_geometry(const Params<T>& p, const ModelOptions& opt,
 template <typename T>
 SectionGeometry<T> section_geometry(const Params<T>& p, const ModelOptions& opt, const ContactState<T>& s, const T& y_m,
                                     const T& slip) {
-  return section_geometry(p, opt, ground_line(p.radius_m(), s), s.centre_distance_m, y_m, slip);
+  return section_geometry(p, opt, contact_ground_line(p, opt, s, slip), s.centre_distance_m, y_m, slip);
 }
 
 }  // namespace wtim

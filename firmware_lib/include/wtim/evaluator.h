@@ -22,7 +22,7 @@ template <typename T>
 struct WheelOutput {
   Wrench<T> wrench;      ///< soil on wheel, Sigma_2, about the wheel centre
   T slip = T(0);         ///< eq 20
-  T sinkage_m = T(0);    ///< h_f at y = 0
+  T sinkage_m = T(0);    ///< h_f at y = 0 below the reference surface (what a sinkage sensor reads)
   T theta_f_rad = T(0);  ///< at y = 0
   T theta_r_rad = T(0);  ///< at y = 0
   T theta_m_rad = T(0);  ///< at y = 0
@@ -96,14 +96,14 @@ Status evaluate(const Params<T>& p, const ModelOptions& opt, const ContactState<
   using std::abs;
   const Vec3<T>& v = s.velocity_m_s;
   const T speed_scale = abs(v.x()) + abs(v.y()) + abs(v.z()) + abs(s.angular_velocity_rad_s.y() * r);
-  const GroundLine<T> ground = ground_line(r, s);
+  const GroundLine<T> ground = contact_ground_line(p, opt, s, slip);
   const EvaluationContext<T> ctx{&p,
                                  &opt,
                                  &s,
                                  make_stress_law(p, opt, speed_scale, slip),
                                  slip,
                                  ground,
-                                 section_geometry(p, opt, ground, s.centre_distance_m, T(0) * r, slip)};
+                                 section_geometry(p, opt, ground, s.centre_distance_m, zero_like(r), slip)};
 
   out->wrench = detail::integrate_on_grid(ctx, opt.grid);
   add_effect_wrenches(
@@ -111,7 +111,7 @@ Status evaluate(const Params<T>& p, const ModelOptions& opt, const ContactState<
       &out->wrench);
   out->slip = slip;
   const SectionGeometry<T>& centre = ctx.centre;
-  out->sinkage_m = centre.sinkage_m;
+  out->sinkage_m = centre.sinkage_m + ground.surface_depth_m;
   out->theta_f_rad = centre.theta_f_rad;
   out->theta_r_rad = centre.theta_r_rad;
   out->theta_m_rad = centre.theta_m_rad;

@@ -5,10 +5,11 @@
 
 #include <array>
 
+#include "wtim/constants.h"
+
 namespace wtim {
 
 namespace detail {
-constexpr double kPi = 3.14159265358979323846;
 
 // std::cos is not constexpr in C++17; a Taylor series on [-pi, pi] is exact to
 // rounding for the initial guesses needed here.
@@ -49,7 +50,7 @@ constexpr GaussLegendreRule<N> make_gauss_legendre() {
   static_assert(N >= 1 && N <= 64, "Gauss-Legendre rule size out of range");
   GaussLegendreRule<N> rule{};
   for (int i = 0; i < N; ++i) {
-    double x = -detail::constexpr_cos(detail::kPi * (i + 0.75) / (N + 0.5));
+    double x = -detail::constexpr_cos(kPi * (i + 0.75) / (N + 0.5));
     double p = 0, dp = 0;
     for (int it = 0; it < 100; ++it) {
       detail::legendre(N, x, &p, &dp);

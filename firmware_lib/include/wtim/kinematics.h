@@ -98,9 +98,6 @@ T radial_displacement(const SectionMotion<T>& m, const T& radius_m, const Angle<
   return (m.forward_m_s * (theta.cos - theta_f.cos) - m.vertical_m_s * (theta_f.sin - theta.sin)) / spin;
 }
 
-/// Eq 20, for driving and skid.  `radius_m` is the shear (grouser-tip) radius.
-/// With SlipDefinition::kTotalSpeed the translation speed is |(v_x, v_y)|, as
-/// some test rigs report slip.  A wheel at rest has slip 0.
 /// Eq 20 from measured speeds: the rim speed omega r against the speed over
 /// ground.  Driving (|r omega| >= |v|) divides by the rim speed, skid by the
 /// ground speed, so the result stays in [-1, 1] for speeds of one sign.
@@ -124,6 +121,9 @@ T slip_angle_from_velocity(const T& v_x_m_s, const T& v_y_m_s) {
   return atan2(-v_y_m_s, abs(v_x_m_s));
 }
 
+/// Eq 20, for driving and skid.  `radius_m` is the shear (grouser-tip) radius.
+/// With SlipDefinition::kTotalSpeed the translation speed is |(v_x, v_y)|, as
+/// some test rigs report slip.  A wheel at rest has slip 0.
 template <typename T>
 T slip_ratio(const ContactState<T>& s, const T& radius_m, SlipDefinition definition) {
   const T speed = definition == SlipDefinition::kTotalSpeed ? safe_hypot(s.velocity_m_s.x(), s.velocity_m_s.y())

@@ -13,11 +13,12 @@
 #include <cstring>
 #include <type_traits>
 
+#include "wtim/constants.h"
 #include "wtim/effects/registry.h"
+#include "wtim/param_spec.h"
 
 namespace wtim {
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;  // pi / 180
 
 /// Index of each continuous parameter.  The order is an ABI of the estimator's
 /// parameter vector and of lcm parameter ids: append, never reorder.
@@ -53,40 +54,73 @@ enum class Param : int {
 constexpr int kNumCoreParams = static_cast<int>(Param::kCount);
 constexpr int kNumParams = kNumCoreParams + RegisteredEffects::kNumParams;
 
-/// How a parameter appears at the edges (config files, `--free`, JSON).
-struct ParamInfo {
+/// A row of the parameter table (param_spec.h) with its index.
+struct ParamInfo : ParamSpec {
   Param id;
-  const char* path;     ///< dotted config path, e.g. "soil.friction_angle_deg"
-  double config_to_si;  ///< SI value = config value * config_to_si
 };
 
+namespace detail {
+constexpr double kDeg = kDegToRad;
+constexpr Range kShearLength{2.0e-4, 0.2};  // 0.2 mm .. 20 cm
+constexpr Range kUnitCoefficient{-1.0, 1.0};
+constexpr AccuracyTarget kShearLengthAccuracy{0.0, 0.15};
+constexpr PriorWidth kShearLengthPrior{0.01, 1.0};
+constexpr ParamInfo row(Param id, const char* path, const char* unit, double config_to_si, Range bounds,
+                        Range plausible, PriorWidth prior, AccuracyTarget accuracy) {
+  return ParamInfo{{path, unit, config_to_si, 0.0, bounds, plausible, prior, accuracy}, id};
+}
+/// A row whose plausible range is its bounds and whose prior is 1/1000 of them.
+constexpr ParamInfo plain_row(Param id, const char* path, const char* unit, Range bounds) {
+  return row(id, path, unit, 1.0, bounds, bounds, relative_prior_in(bounds), kNoAccuracyTarget);
+}
+}  // namespace detail
+
+// The core parameters.  Bounds are what the model and the fit accept; the
+// plausible ranges span the published soils (J. Y. Wong, Theory of Ground
+// Vehicles, 4th ed., Table 2.3 and 2.6: snow .. heavy clay .. LETE sand) and
+// the regolith simulants of the paper; the accuracy targets (2 sigma) are
+// those of the estimator's accuracy table: phi 1.5 deg, K 15 %, c the larger
+// of 0.3 kPa and 30 % (clay's c is never known to 0.3 kPa).
 // clang-format off
 inline constexpr std::array<ParamInfo, kNumCoreParams> kCoreParamInfo = {{
-  {Param::kCohesion,                        "soil.cohesion",                              1.0},
-  {Param::kFrictionAngle,                   "soil.friction_angle_deg",                    kDegToRad},
-  {Param::kSinkageExponent,                 "soil.sinkage_exponent",                      1.0},
-  {Param::kKc,                              "soil.k_c",                                   1.0},
-  {Param::kKphi,                            "soil.k_phi",                                 1.0},
-  {Param::kKcReece,                         "soil.k_c_reece",                             1.0},
-  {Param::kKphiReece,                       "soil.k_phi_reece",                           1.0},
-  {Param::kUnitWeight,                      "soil.unit_weight",                           1.0},
-  {Param::kShearModulus,                    "soil.shear_modulus",                         1.0},
-  {Param::kResidualShearRatio,              "soil.residual_shear_ratio",                  1.0},
-  {Param::kPeakShearDisplacement,           "soil.peak_shear_displacement",               1.0},
-  {Param::kShearModulusTangential,          "soil.shear_modulus_tangential",              1.0},
-  {Param::kShearModulusLateral,             "soil.shear_modulus_lateral",                 1.0},
-  {Param::kPeakShearDisplacementTangential, "soil.peak_shear_displacement_tangential",    1.0},
-  {Param::kPeakShearDisplacementLateral,    "soil.peak_shear_displacement_lateral",       1.0},
-  {Param::kRadius,                          "wheel.radius",                               1.0},
-  {Param::kWidth,                           "wheel.width",                                1.0},
-  {Param::kGrouserHeight,                   "wheel.grouser_height",                       1.0},
-  {Param::kGrouserAreaRatio,                "wheel.grouser_area_ratio",                   1.0},
-  {Param::kThetaMA0,                        "model.theta_m.0",                            1.0},
-  {Param::kThetaMA1,                        "model.theta_m.1",                            1.0},
-  {Param::kExitB0,                          "model.theta_r.0",                            1.0},
-  {Param::kExitB1,                          "model.theta_r.1",                            1.0},
-  {Param::kRutLambda0,                      "model.rut_ratio.0",                          1.0},
-  {Param::kRutLambda1,                      "model.rut_ratio.1",                          1.0},
+  detail::row(Param::kCohesion, "soil.cohesion", "Pa", 1.0,
+              {0.0, 1.0e5}, {0.0, 7.0e4}, {2000.0, 1.0}, {300.0, 0.3}),
+  detail::row(Param::kFrictionAngle, "soil.friction_angle_deg", "deg", detail::kDeg,
+              {1.0 * detail::kDeg, 60.0 * detail::kDeg}, {5.0 * detail::kDeg, 50.0 * detail::kDeg},
+              {10.0 * detail::kDeg, 0.0}, {1.5 * detail::kDeg, 0.0}),
+  detail::row(Param::kSinkageExponent, "soil.sinkage_exponent", "-", 1.0,
+              {0.2, 2.0}, {0.2, 1.7}, relative_prior_in({0.2, 2.0}), kNoAccuracyTarget),
+  detail::row(Param::kKc, "soil.k_c", "N/m^(n+1)", 1.0,  // Wong lists negative k_c
+              {-1.0e6, 1.0e7}, {-1.0e5, 1.0e6}, relative_prior_in({-1.0e6, 1.0e7}), kNoAccuracyTarget),
+  detail::row(Param::kKphi, "soil.k_phi", "N/m^(n+2)", 1.0,
+              {1.0e3, 1.0e9}, {1.0e4, 1.0e8}, relative_prior_in({1.0e3, 1.0e9}), kNoAccuracyTarget),
+  detail::plain_row(Param::kKcReece, "soil.k_c_reece", "-", {-1.0e3, 1.0e4}),
+  detail::plain_row(Param::kKphiReece, "soil.k_phi_reece", "-", {-1.0e3, 1.0e5}),
+  detail::row(Param::kUnitWeight, "soil.unit_weight", "N/m^3", 1.0,
+              {0.0, 3.0e4}, {1.0e3, 2.5e4}, relative_prior_in({0.0, 3.0e4}), kNoAccuracyTarget),
+  detail::row(Param::kShearModulus, "soil.shear_modulus", "m", 1.0,
+              detail::kShearLength, {5.0e-4, 0.05}, detail::kShearLengthPrior, detail::kShearLengthAccuracy),
+  detail::plain_row(Param::kResidualShearRatio, "soil.residual_shear_ratio", "-", {0.05, 1.0}),
+  detail::row(Param::kPeakShearDisplacement, "soil.peak_shear_displacement", "m", 1.0,
+              detail::kShearLength, {5.0e-4, 0.05}, detail::kShearLengthPrior, detail::kShearLengthAccuracy),
+  detail::row(Param::kShearModulusTangential, "soil.shear_modulus_tangential", "m", 1.0,
+              detail::kShearLength, {5.0e-4, 0.05}, detail::kShearLengthPrior, detail::kShearLengthAccuracy),
+  detail::row(Param::kShearModulusLateral, "soil.shear_modulus_lateral", "m", 1.0,
+              detail::kShearLength, {5.0e-4, 0.05}, detail::kShearLengthPrior, detail::kShearLengthAccuracy),
+  detail::row(Param::kPeakShearDisplacementTangential, "soil.peak_shear_displacement_tangential", "m", 1.0,
+              detail::kShearLength, {5.0e-4, 0.05}, detail::kShearLengthPrior, detail::kShearLengthAccuracy),
+  detail::row(Param::kPeakShearDisplacementLateral, "soil.peak_shear_displacement_lateral", "m", 1.0,
+              detail::kShearLength, {5.0e-4, 0.05}, detail::kShearLengthPrior, detail::kShearLengthAccuracy),
+  detail::plain_row(Param::kRadius, "wheel.radius", "m", {0.01, 2.0}),
+  detail::plain_row(Param::kWidth, "wheel.width", "m", {0.01, 2.0}),
+  detail::plain_row(Param::kGrouserHeight, "wheel.grouser_height", "m", {0.0, 0.1}),
+  detail::plain_row(Param::kGrouserAreaRatio, "wheel.grouser_area_ratio", "-", {0.0, 1.0}),
+  detail::plain_row(Param::kThetaMA0, "model.theta_m.0", "-", detail::kUnitCoefficient),
+  detail::plain_row(Param::kThetaMA1, "model.theta_m.1", "-", detail::kUnitCoefficient),
+  detail::plain_row(Param::kExitB0, "model.theta_r.0", "-", detail::kUnitCoefficient),
+  detail::plain_row(Param::kExitB1, "model.theta_r.1", "-", detail::kUnitCoefficient),
+  detail::plain_row(Param::kRutLambda0, "model.rut_ratio.0", "-", {-2.0, 2.0}),
+  detail::plain_row(Param::kRutLambda1, "model.rut_ratio.1", "-", {-2.0, 2.0}),
 }};
 // clang-format on
 
@@ -98,7 +132,7 @@ constexpr std::array<ParamInfo, kNumParams> make_param_info() {
     using E = decltype(effect);
     for (std::size_t k = 0; k < E::kParams.size(); ++k) {
       const int id = kNumCoreParams + offset + static_cast<int>(k);
-      all[id] = ParamInfo{static_cast<Param>(id), E::kParams[k].path, 1.0};
+      all[id] = ParamInfo{E::kParams[k], static_cast<Param>(id)};
     }
   });
   return all;
@@ -109,18 +143,6 @@ constexpr std::array<ParamInfo, kNumParams> make_param_info() {
 inline constexpr std::array<ParamInfo, kNumParams> kParamInfo = detail::make_param_info();
 
 constexpr const ParamInfo& param_info(Param p) { return kParamInfo[static_cast<int>(p)]; }
-
-/// The declaration of an effect module's parameter, or nullptr for a core one.
-constexpr const EffectParam* effect_param_spec(Param id) {
-  const EffectParam* found = nullptr;
-  RegisteredEffects::for_each([&found, id](auto effect, int /*index*/, int offset) {
-    using E = decltype(effect);
-    for (std::size_t k = 0; k < E::kParams.size(); ++k) {
-      if (static_cast<int>(id) == kNumCoreParams + offset + static_cast<int>(k)) found = &E::kParams[k];
-    }
-  });
-  return found;
-}
 
 /// Index of effect E in RegisteredEffects, and of its first parameter.
 template <typename E>
@@ -158,7 +180,7 @@ enum class ExitAngleLaw { kLinearInSlip, kRutRatio };      ///< eq 32 / eq 12 + 
 enum class SlipDefinition { kLongitudinal, kTotalSpeed };  ///< eq 20 with v_x / with |v|
 
 /// Gauss-Legendre nodes per theta segment and per y segment.  Only the sizes
-/// in kSupportedGrids are compiled; see grid_dispatch.h.
+/// in kSupportedGrids are compiled; see detail::integrate_on_grid (evaluator.h).
 struct GridSize {
   int theta_nodes = 8;
   int y_nodes = 4;

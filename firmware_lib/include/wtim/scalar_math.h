@@ -11,10 +11,10 @@
 #include <cmath>
 #include <type_traits>
 
+#include "wtim/constants.h"
+
 namespace wtim {
 
-/// pi; M_PI is POSIX, not C++17, and strict newlib builds hide it.
-inline constexpr double kPi = 3.14159265358979323846;
 
 namespace detail {
 template <typename T, typename = void>
@@ -43,6 +43,14 @@ T clamp(const T& x, const T& lo, const T& hi) {
   return x;
 }
 
+/// Zero of x's scalar type, as 0 * x: a scalar whose derivative part is sized
+/// at run time (a dynamically sized autodiff type) keeps x's dimension, which
+/// a bare T(0) would not.
+template <typename T>
+T zero_like(const T& x) {
+  return T(0) * x;
+}
+
 /// Sign with sgn(0) = 0, as a plain double (a sign carries no derivative).
 template <typename T>
 double sign_of(const T& x) {
@@ -56,8 +64,8 @@ double sign_of(const T& x) {
 template <typename T>
 T safe_acos(const T& x) {
   using std::acos;
-  if (value_of(x) >= 1.0) return T(0.0) * x;  // keeps the Jet's dimension, derivative 0
-  if (value_of(x) <= -1.0) return T(kPi) + T(0.0) * x;
+  if (value_of(x) >= 1.0) return zero_like(x);  // derivative 0
+  if (value_of(x) <= -1.0) return T(kPi) + zero_like(x);
   return acos(x);
 }
 
@@ -79,7 +87,7 @@ T safe_hypot(const T& a, const T& b) {
 template <typename T, typename E>
 T pow_nonneg(const T& x, const E& n) {
   using std::pow;
-  if (!(value_of(x) > 0.0)) return T(0.0) * x;
+  if (!(value_of(x) > 0.0)) return zero_like(x);
   return pow(x, n);
 }
 

@@ -12,6 +12,10 @@
 
 namespace wtim {
 
+/// Below this fraction of the wheel's speed scale a point does not slide: eq
+/// 25's direction is 0/0 there, and the shear is taken as zero.
+inline constexpr double kNoSlidingSpeedRatio = 1e-12;
+
 /// Per-evaluation constants of the stress laws, computed once per wrench.
 template <typename T>
 struct StressLaw {
@@ -30,6 +34,11 @@ struct StressLaw {
   T peak_displacement_m;       ///< K_w (isotropic Wong)
   T modulus_t_m, modulus_l_m;  ///< K_t, K_l (anisotropic Janosi) or K_wt, K_wl (anisotropic Wong)
   T speed_scale_m_s;           ///< |v| + |omega_y r|: scale for the zero-shear-velocity guard
+  T slip;
+  T friction_angle_rad;        ///< phi, for the stress effects
+  const Params<T>* params;     ///< the effects' parameters
+  const ModelOptions* options;
+  bool pointwise_effects;      ///< an enabled effect acts at each point (effects/apply.h)
 };
 
 /// C_sigma of eq 17 for a circle of radius `radius_m`.
@@ -68,6 +77,11 @@ StressLaw<T> make_stress_law(const Params<T>& p, const ModelOptions& opt, const 
   law.modulus_t_m = wong ? p[Param::kPeakShearDisplacementTangential] : p[Param::kShearModulusTangential];
   law.modulus_l_m = wong ? p[Param::kPeakShearDisplacementLateral] : p[Param::kShearModulusLateral];
   law.speed_scale_m_s = speed_scale_m_s;
+  law.slip = slip;
+  law.friction_angle_rad = p.friction_angle_rad();
+  law.params = &p;
+  law.options = &opt;
+  law.pointwise_effects = any_pointwise_stress_effect(p, opt);
   return law;
 }
 
@@ -77,7 +91,7 @@ template <typename T>
 T circle_normal_stress(const T& c_sigma, const T& n, const Angle<T>& theta, const Angle<T>& theta_f, const T& theta_m,
                        const T& theta_r) {
   using std::cos;
-  if (theta.rad > theta_f.rad || theta.rad < theta_r) return T(0) * theta.rad;
+  if (theta.rad > theta_f.rad || theta.rad < theta_r) return zero_like(theta.rad);
   if (theta.rad >= theta_m) return c_sigma * pow_nonneg(T(theta.cos - theta_f.cos), n);
   const T theta_eq = theta_f.rad - (theta.rad - theta_r) / (theta_m - theta_r) * (theta_f.rad - theta_m);  // eq 18
   return c_sigma * pow_nonneg(T(cos(theta_eq) - theta_f.cos), n);
@@ -135,9 +149,9 @@ struct SurfaceStress {
 template <typename T>
 void shear_direction(const T& a, const T& b, const T& speed_scale, T* ua, T* ub) {
   const T norm = safe_hypot(a, b);
-  if (!(value_of(norm) > 1e-12 * value_of(speed_scale))) {
-    *ua = T(0) * a;
-    *ub = T(0) * b;
+  if (!(value_of(norm) > kNoSlidingSpeedRatio * value_of(speed_scale))) {
+    *ua = zero_like(a);
+    *ub = zero_like(b);
     return;
   }
   *ua = a / norm;
@@ -165,15 +179,33 @@ void shear_stress(const StressLaw<T>& law, const T& sigma, const ShearDisplaceme
   *tau_l = tau * ul;
 }
 
-/// All stresses at P(y, theta) on the cylinder of radius r.
+/// What the stress effects see at P(y, theta).
+template <typename T>
+StressContext<T> stress_context(const StressLaw<T>& law, const SectionGeometry<T>& g, const T& radius_m,
+                                const Angle<T>& theta) {
+  return StressContext<T>{theta.rad, g.theta_f_rad, g.theta_r_rad, g.sinkage_m, radius_m,
+                          law.slip,  law.cohesion_Pa, law.friction_angle_rad};
+}
+
+/// All stresses at P(y, theta) on the cylinder of radius r, after the
+/// normal- and shear-stress effects.
 template <typename T>
 SurfaceStress<T> cylinder_stress(const StressLaw<T>& law, const SectionGeometry<T>& g, const SectionMotion<T>& m,
                                  const T& radius_m, const Angle<T>& theta) {
   SurfaceStress<T> out;
   out.normal_Pa = equivalent_normal_stress(law, g, theta);
+  // The context is built only when an effect reads it: per point, it would
+  // copy eight Jets in every fit.
+  if (law.pointwise_effects) {
+    apply_normal_stress_effects(*law.params, *law.options, stress_context(law, g, radius_m, theta), &out.normal_Pa);
+  }
   const ShearVelocity<T> v = shear_velocity(m, radius_m, theta);
   const ShearDisplacement<T> j = shear_displacement(m, radius_m, theta, g.entry);
   shear_stress(law, out.normal_Pa, j, v, &out.tangential_Pa, &out.lateral_Pa);
+  if (law.pointwise_effects) {
+    apply_shear_stress_effects(*law.params, *law.options, stress_context(law, g, radius_m, theta), out.normal_Pa,
+                               &out.tangential_Pa, &out.lateral_Pa);
+  }
   return out;
 }
 

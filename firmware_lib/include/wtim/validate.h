@@ -78,9 +78,11 @@ Status validate_params(const Params<T>& p, const ModelOptions& opt) {
     using E = decltype(effect);
     if (!opt.effect_enabled(index) || !effect_status.ok()) return;
     for (std::size_t k = 0; k < E::kParams.size(); ++k) {
+      const EffectParam& spec = E::kParams[k];
       const double v = value_of(p.values[kNumCoreParams + offset + static_cast<int>(k)]);
-      if (!(v >= E::kParams[k].lower && v <= E::kParams[k].upper)) {
-        effect_status = make_status(StatusCode::kInvalidParameter, E::kParams[k].path, v, "is outside its bounds");
+      if (!spec.bounds.contains(v)) {
+        effect_status =
+            make_status(StatusCode::kInvalidParameter, spec.path, v / spec.config_to_si, "is outside its bounds");
         return;
       }
     }

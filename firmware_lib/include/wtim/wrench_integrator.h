@@ -15,6 +15,10 @@
 
 namespace wtim {
 
+/// A piece of the integration range shorter than this (in rad or m) holds no
+/// area: split points that coincide up to rounding.
+inline constexpr double kEmptyPieceHalfWidth = 1e-14;
+
 /// Everything the integrator needs that is constant over one evaluation.
 template <typename T>
 struct EvaluationContext {
@@ -34,7 +38,7 @@ Wrench<T> integrate_pieces(const SplitPoints<T, Capacity>& splits, const F& dens
   Wrench<T> sum;
   for (int k = 0; k + 1 < splits.size(); ++k) {
     const T half = (splits[k + 1] - splits[k]) / T(2);
-    if (!(value_of(half) > 1e-14)) continue;  // empty piece
+    if (!(value_of(half) > kEmptyPieceHalfWidth)) continue;
     const T mid = (splits[k + 1] + splits[k]) / T(2);
     for (int i = 0; i < NT; ++i) {
       const Wrench<T> w = density(T(mid + half * rule.nodes[i]));
@@ -71,7 +75,7 @@ template <int NT, int NY, typename T>
 Wrench<T> cylinder_wrench(const EvaluationContext<T>& ctx) {
   const T half_b = ctx.params->width_m() / T(2);
   if (section_independent_of_y(*ctx.state)) {
-    Wrench<T> w = section_wrench<NT>(ctx, T(0) * half_b, ctx.centre);
+    Wrench<T> w = section_wrench<NT>(ctx, zero_like(half_b), ctx.centre);
     w.force_N *= T(2) * half_b;
     w.moment_Nm *= T(2) * half_b;
     return w;

@@ -10,7 +10,7 @@ namespace wtim_mcu {
 using wtim::Param;
 using wtim::Params;
 
-constexpr double kPi = 3.14159265358979323846;
+using wtim::kPi;
 
 /// Table II: air-dried sand, Wong shear, lugged wheels of ref [20, 22].
 constexpr double kTable2ConcaveRadius_m = 0.135;  ///< r_0

@@ -53,9 +53,9 @@ class ConfigReader {
     for (std::size_t i = 0; i < N; ++i) out[i] = v[i];
     return out;
   }
-  /// The keys (not sub-tables' keys) of a table, e.g. the names under [effects].
   /// An array of finite numbers of any length (e.g. one per wheel).
   std::optional<std::vector<double>> optional_number_list(const std::string& key) const;
+  /// The keys directly under a table, e.g. the effect names under [effects].
   std::vector<std::string> table_keys(const std::string& table) const;
 
   /// Throws ConfigError naming the first key that was never read.

@@ -37,7 +37,7 @@
 #include <string>
 #include <vector>
 
-#include "wtim/io/measurement_csv.h"
+#include "wtim/channels.h"
 
 namespace wtim::estimator {
 

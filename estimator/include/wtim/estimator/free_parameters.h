@@ -22,14 +22,11 @@ constexpr int kMaxFreeParams = 6;
 inline constexpr const char* kDefaultFreeList = "c,phi,K";
 
 /// Closed interval of physically meaningful SI values of one parameter.
-struct Bounds {
-  double lower;
-  double upper;
-};
+using Bounds = Range;
 
-/// Physical bounds of a parameter in SI units (phi in rad).  Wide enough for
-/// every soil of data/soils.toml; tight enough that the model stays valid.
-Bounds physical_bounds(Param id);
+/// Physical bounds of a parameter in SI units (phi in rad): the parameter
+/// table's (params.h, or the effect module's kParams).
+inline Bounds physical_bounds(Param id) { return param_info(id).bounds; }
 
 class FreeParameters {
  public:

@@ -16,8 +16,9 @@ struct Prior {
   std::string source;  ///< "weak default", "config [priors]", "soils.toml class <id>"
 };
 
-/// The weak default sigma of a parameter around `value_si`: about the width of
-/// the literature range (c 2 kPa, phi 10 deg, K 1 cm or 100 %, others 100 %).
+/// The weak default sigma of a parameter around `value_si`: the parameter
+/// table's prior width (c 2 kPa or 100 %, phi 10 deg, K 1 cm or 100 %, others
+/// 100 % or 1/1000 of the bounds).
 double weak_prior_std(Param id, double value_si);
 
 /// Weak priors centred on the start values of `params`.

@@ -15,8 +15,12 @@ struct DrivetrainFriction : EffectBase {
       "measured torque = soil torque + T_c sgn(omega) + b_v omega: Coulomb and viscous drivetrain loss";
   static constexpr const char* kSource = "Coulomb plus viscous friction, e.g. Armstrong-Helouvry (1991)";
   static constexpr std::array<EffectParam, 2> kParams = {{
-      {"effects.drivetrain_friction.coulomb_Nm", 0.0, -50.0, 50.0, 1.0},    // T_c [N m]
-      {"effects.drivetrain_friction.viscous_Nm_s", 0.0, -50.0, 50.0, 1.0},  // b_v [N m s]
+      // A loss opposes the motion: a negative T_c or b_v fits a sign or
+      // offset error of the torque sensor, not friction.
+      {"effects.drivetrain_friction.coulomb_Nm", "N m", 1.0, 0.0, {-50.0, 50.0}, {0.0, 50.0}, {1.0, 1.0},
+       kNoAccuracyTarget},  // T_c
+      {"effects.drivetrain_friction.viscous_Nm_s", "N m s", 1.0, 0.0, {-50.0, 50.0}, {0.0, 50.0}, {1.0, 1.0},
+       kNoAccuracyTarget},  // b_v
   }};
 
   template <typename T>

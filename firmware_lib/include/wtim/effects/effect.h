@@ -4,7 +4,9 @@
 //   kName        its name, also its config table [effects.<name>]
 //   kActsOn      where it acts (see ActsOn)
 //   kDescription one line of physics, with kSource, its literature source
-//   kParams      its parameters: dotted config path, default, bounds, prior
+//   kParams      its parameters, rows of the parameter table (param_spec.h):
+//                path, unit, config-to-SI factor, default, bounds, plausible
+//                range, prior width, accuracy target
 // and overrides the hooks it needs.  Hooks are static templates on the scalar,
 // so that the evaluator (double) and the fit (ceres::Jet) run the same lines.
 // Each hook receives `q`, the effect's own slice of the parameter vector.
@@ -16,6 +18,7 @@
 #include <array>
 
 #include "wtim/contact_state.h"
+#include "wtim/param_spec.h"
 
 namespace wtim {
 
@@ -37,13 +40,10 @@ constexpr const char* acts_on_name(ActsOn a) {
   return "unknown";
 }
 
-/// One parameter of an effect, in SI units (its config key carries the unit).
-struct EffectParam {
-  const char* path;      ///< e.g. "effects.slip_sinkage.n1"
-  double default_value;  ///< the value when the config does not give one
-  double lower, upper;   ///< physical bounds, enforced by validation and the fit
-  double prior_sigma;    ///< weak prior width around the default, for the fit
-};
+/// One parameter of an effect: a row of the parameter table (param_spec.h),
+/// e.g. path "effects.slip_sinkage.n1".  SI values; a key in other units
+/// ("_deg") states its config_to_si factor and the config reader converts.
+using EffectParam = ParamSpec;
 
 /// What the wrench hooks may use: the contact at the wheel centre and soil.
 template <typename T>
@@ -68,12 +68,55 @@ struct MeasurementContext {
   T wheel_speed_rad_s;  ///< omega of the wheel relative to its carrier
 };
 
-/// No-op hooks: an effect overrides the ones at its point of action.
+/// What the contact-geometry hooks may use.
+template <typename T>
+struct GeometryContext {
+  T radius_m, width_m;
+  T slip;
+};
+
+/// The surface the wheel presses into, relative to the reference surface that
+/// a sinkage sensor measures from.  The model's own geometry (eq 10-12) works
+/// on the contact surface: contact sinkage = measured sinkage - depth_m.
+template <typename T>
+struct ContactSurface {
+  T depth_m;  ///< how far the contact surface lies below the reference surface (a rut) [m]
+};
+
+/// What the stress hooks may use at one point P(y, theta) of the rim.  The
+/// hooks act on the cylinder (eq 16-27); the side walls (eq 37-42) keep their
+/// passive pressure.
+template <typename T>
+struct StressContext {
+  T theta_rad;                 ///< the point, Fig 6
+  T theta_f_rad, theta_r_rad;  ///< entry and exit of the section
+  T sinkage_m;                 ///< h_f of the section, on the contact surface
+  T radius_m;                  ///< of the circle the point lies on
+  T slip;
+  T cohesion_Pa, friction_angle_rad;
+};
+
+/// No-op hooks: an effect overrides the ones at its point of action
+/// (kActsOn).  A hook adds to or replaces the value it is handed; the
+/// appliers in apply.h call the enabled effects in registry order.
 struct EffectBase {
+  // ActsOn::kContactGeometry: before eq 10-12 are evaluated.
+  template <typename T>
+  static void adjust_contact_surface(const T* /*q*/, const GeometryContext<T>& /*ctx*/, ContactSurface<T>* /*s*/) {}
+  // ActsOn::kNormalStress: the exponent of eq 16 once per evaluation, and
+  // the stress at each point after eq 16/33.
   template <typename T>
   static void adjust_sinkage_exponent(const T* /*q*/, const T& /*slip*/, T* /*n*/) {}
   template <typename T>
+  static void adjust_normal_stress(const T* /*q*/, const StressContext<T>& /*at*/, T* /*normal_Pa*/) {}
+  // ActsOn::kShearStress: the shear stress at each point after eq 21-27.
+  template <typename T>
+  static void adjust_shear_stress(const T* /*q*/, const StressContext<T>& /*at*/, const T& /*normal_Pa*/,
+                                  T* /*tangential_Pa*/, T* /*lateral_Pa*/) {}
+  // ActsOn::kWrench: terms added to the integrated soil wrench.
+  template <typename T>
   static void add_wrench(const T* /*q*/, const WrenchContext<T>& /*ctx*/, Wrench<T>* /*w*/) {}
+  // ActsOn::kMeasurement: what a sensor reads of the wrench.
   template <typename T>
   static void adjust_measurement(const T* /*q*/, const MeasurementContext<T>& /*ctx*/, ChannelPrediction<T>* /*m*/) {}
 };

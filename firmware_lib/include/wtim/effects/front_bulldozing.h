@@ -22,7 +22,8 @@ struct FrontBulldozing : EffectBase {
       "bulldozing resistance of the soil pushed ahead of the wheel, R_b = b (0.67 c h K_pc + 0.5 h^2 gamma K_pg)";
   static constexpr const char* kSource = "M. G. Bekker (1956); J. Y. Wong, Theory of Ground Vehicles, 4th ed., ch. 2";
   static constexpr std::array<EffectParam, 1> kParams = {{
-      {"effects.front_bulldozing.scale", 1.0, 0.0, 20.0, 1.0},  // [-]
+      // Plausible within a factor 5 of Bekker's force.
+      {"effects.front_bulldozing.scale", "-", 1.0, 1.0, {0.0, 20.0}, {0.0, 5.0}, {1.0, 1.0}, kNoAccuracyTarget},
   }};
 
   template <typename T>
@@ -37,7 +38,7 @@ struct FrontBulldozing : EffectBase {
     const T n_gamma = T(2) * (n_q + T(1)) * tan_phi;
     const T k_pc = (n_c - tan_phi) * cos2;
     const T k_pg = (T(2) * n_gamma / tan_phi + T(1)) * cos2;
-    const T h = c.sinkage_m > 0.0 ? c.sinkage_m : T(0) * c.sinkage_m;
+    const T h = c.sinkage_m > 0.0 ? c.sinkage_m : zero_like(c.sinkage_m);
     return c.width_m * (T(0.67) * c.cohesion_Pa * h * k_pc + T(0.5) * h * h * c.unit_weight_N_m3 * k_pg);
   }
 

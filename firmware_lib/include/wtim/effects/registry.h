@@ -1,6 +1,8 @@
 // The registered effect modules.  Their order fixes their parameters' indices
 // (after the core parameters) and their bit in ModelOptions::effects:
-// append, never reorder.  One line per effect.
+// append, never reorder.  An effect is its header, its #include here and its
+// entry in RegisteredEffects; its parameters' rows, LCM ids, config keys and
+// lab entry follow from its kParams (params.h, lcmtypes/param_ids).
 #pragma once
 
 #include <array>
@@ -8,6 +10,8 @@
 
 #include "wtim/effects/drivetrain_friction.h"
 #include "wtim/effects/front_bulldozing.h"
+#include "wtim/effects/rim_friction.h"
+#include "wtim/effects/rut.h"
 #include "wtim/effects/slip_sinkage.h"
 #include "wtim/effects/trench_bulldozing.h"
 
@@ -19,7 +23,7 @@ struct EffectList {
   static constexpr int kNumParams = (0 + ... + static_cast<int>(Effects::kParams.size()));
   static_assert(kCount <= 32, "ModelOptions::effects is a 32-bit mask");
 
-  /// Calls f(std::integral_constant<int, index>{}, Effect{}, first parameter offset) per effect.
+  /// Calls f(Effect{}, index, offset of its first parameter among the effects') per effect, in order.
   template <typename F>
   static constexpr void for_each(F&& f) {
     int index = 0, offset = 0;
@@ -35,6 +39,7 @@ struct EffectList {
   }
 };
 
-using RegisteredEffects = EffectList<SlipSinkage, DrivetrainFriction, FrontBulldozing, TrenchBulldozing>;
+using RegisteredEffects =
+    EffectList<SlipSinkage, DrivetrainFriction, FrontBulldozing, TrenchBulldozing, RimFriction, Rut>;
 
 }  // namespace wtim

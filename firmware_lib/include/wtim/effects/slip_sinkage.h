@@ -13,7 +13,9 @@ struct SlipSinkage : EffectBase {
   static constexpr const char* kSource =
       "L. Ding et al., HIT: slip-dependent sinkage exponent for lunar rover wheels (J. Terramechanics, 2011)";
   static constexpr std::array<EffectParam, 1> kParams = {{
-      {"effects.slip_sinkage.n1", 0.0, -0.9, 2.0, 0.5},  // [-]
+      // Ding et al. report n1 > 0 (slip digs the wheel in); a negative n1 fits
+      // but says the model lacks something else.
+      {"effects.slip_sinkage.n1", "-", 1.0, 0.0, {-0.9, 2.0}, {0.0, 1.5}, {0.5, 1.0}, kNoAccuracyTarget},
   }};
 
   template <typename T>

@@ -34,7 +34,8 @@ struct TrenchBulldozing : EffectBase {
       "C. Pavlov and A. M. Johnson, a terramechanics model for high slip angle and skid (CMU, 2022); "
       "R_b with X_c = 45 deg - phi/2 after J. Y. Wong (2008)";
   static constexpr std::array<EffectParam, 1> kParams = {{
-      {"effects.trench_bulldozing.scale", 1.0, 0.0, 20.0, 1.0},  // [-]
+      // Plausible within a factor 5 of the source's force.
+      {"effects.trench_bulldozing.scale", "-", 1.0, 1.0, {0.0, 20.0}, {0.0, 5.0}, {1.0, 1.0}, kNoAccuracyTarget},
   }};
   /// Nodes over [theta_r, theta_f]: R_b(h_b) is smooth there (h_b is a lens).
   static constexpr int kNodes = 8;
@@ -63,12 +64,12 @@ struct TrenchBulldozing : EffectBase {
     if (!(value_of(chord) > 0.0)) return;
     const T exit_depth = c.radius_m * (cos(theta_r) - cos(theta_f));
     const T half = (theta_f - theta_r) / T(2), mid = (theta_f + theta_r) / T(2);
-    T fy = T(0) * speed, mx = T(0) * speed, mz = T(0) * speed;
+    T fy = zero_like(speed), mx = zero_like(speed), mz = zero_like(speed);
     const GaussLegendreRule<kNodes>& rule = kGaussLegendre<kNodes>;
     for (int i = 0; i < kNodes; ++i) {
       const T th = mid + half * T(rule.nodes[static_cast<std::size_t>(i)]);
       const T depth = c.radius_m * (cos(th) - cos(theta_f)) - exit_depth * (sin(theta_f) - sin(th)) / chord;
-      const T h_b = depth > 0.0 ? depth : T(0) * depth;  // rounding at the ends
+      const T h_b = depth > 0.0 ? depth : zero_like(depth);  // rounding at the ends
       const T df = resistance_per_length_N_m(c, h_b) * c.radius_m * cos(th) * half *
                    T(rule.weights[static_cast<std::size_t>(i)]);
       fy += df;

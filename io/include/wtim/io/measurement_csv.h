@@ -18,17 +18,17 @@
 #include <string>
 #include <vector>
 
+#include "wtim/channels.h"
 #include "wtim/io/row_slip.h"
 
 namespace wtim {
 
-/// Channels the model predicts and a sensor may measure.
-enum class Channel : int { kDrawbar = 0, kLateral, kTorque, kSinkage, kCount };
-inline constexpr int kNumChannels = static_cast<int>(Channel::kCount);
-inline constexpr std::array<const char*, kNumChannels> kChannelColumns = {"drawbar_N", "lateral_N", "torque_Nm",
-                                                                          "sinkage_m"};
-inline constexpr std::array<const char*, kNumChannels> kChannelStdColumns = {"drawbar_std_N", "lateral_std_N",
-                                                                             "torque_std_Nm", "sinkage_std_m"};
+/// The channels' column names, by Channel, from the channel table (channels.h).
+inline constexpr std::array<const char*, kNumChannels> kChannelColumns = {
+    kChannelInfo[0].column, kChannelInfo[1].column, kChannelInfo[2].column, kChannelInfo[3].column};
+inline constexpr std::array<const char*, kNumChannels> kChannelStdColumns = {
+    kChannelInfo[0].std_column, kChannelInfo[1].std_column, kChannelInfo[2].std_column, kChannelInfo[3].std_column};
+static_assert(kNumChannels == 4, "a new channel needs its column here");
 
 struct Measurement {
   int line = 0;  ///< line in the source file (1 = header)

@@ -13,11 +13,12 @@ namespace wtim {
 
 struct MeasurementLimits {
   /// |value| at most, by Channel (drawbar_N, lateral_N, torque_Nm); the
-  /// sinkage's is max_sinkage_radii x the wheel radius.
-  std::array<double, kNumChannels> max_abs{1e5, 1e5, 1e5, 0.0};
-  /// Sinkage up to 2 r is a real measurement: the shared CMU data has 27 rows
-  /// beyond the radius, where the soil flows around the wheel.
-  double max_sinkage_radii = 2.0;
+  /// sinkage's is max_sinkage_radii x the wheel radius.  Defaults: the
+  /// channel table (channels.h).
+  std::array<double, kNumChannels> max_abs{channel_info(Channel::kDrawbar).default_max_abs,
+                                           channel_info(Channel::kLateral).default_max_abs,
+                                           channel_info(Channel::kTorque).default_max_abs, 0.0};
+  double max_sinkage_radii = channel_info(Channel::kSinkage).default_max_abs;
   double max_load_N = 1e6;
   /// A stated sigma at least this, in its channel's units (1 nN, 1 nN m,
   /// 1 nm), finer than any sensor: a sigma of 1e-300 gave a null sigma in the
