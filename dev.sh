@@ -21,6 +21,8 @@ PACKAGES=(
   # build and core libraries
   cmake g++ make pkg-config libeigen3-dev libceres-dev libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libfmt-dev
+  # io: SHA-256 of the files a result came from (provenance)
+  libssl-dev git
   # node: boost.lockfree for the bounded queues between its threads
   libboost-dev
   # plots

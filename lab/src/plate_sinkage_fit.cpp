@@ -95,27 +95,39 @@ PlateSinkageFit fit_plate_sinkage(const std::vector<PlateReading>& rs) {
 
   const bool own_sigma = std::all_of(rs.begin(), rs.end(), [](const PlateReading& r) { return r.pressure_std_Pa; });
   double x[3] = {k_c / kc_scale, k_phi / kphi_scale, n};
+  const auto residual_of = [&](const PlateReading& r) {
+    return PlateResidual{r.plate_width_m, r.sinkage_m,  r.pressure_Pa, own_sigma ? *r.pressure_std_Pa : 1.0,
+                         kc_scale,        kphi_scale};
+  };
+  detail::RobustReadings readings([&] {
+    std::vector<double> out;
+    for (const PlateReading& r : rs) {
+      double res = 0.0;
+      residual_of(r)(x, &res);
+      out.push_back(res);
+    }
+    return out;
+  });
   ceres::Problem problem;
   for (const PlateReading& r : rs) {
-    const double sigma = own_sigma ? *r.pressure_std_Pa : 1.0;
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PlateResidual, 1, 3>(new PlateResidual{
-                                 r.plate_width_m, r.sinkage_m, r.pressure_Pa, sigma, kc_scale, kphi_scale}),
-                             nullptr, x);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PlateResidual, 1, 3>(new PlateResidual{residual_of(r)}),
+                             readings.add(), x);
   }
   problem.SetParameterLowerBound(x, 2, 0.01);
   problem.SetParameterUpperBound(x, 2, 5.0);
   // One width sees only k_c / b + k_phi: hold k_c at 0 so that k_phi carries it.
   if (!f.separable) problem.SetManifold(x, new ceres::SubsetManifold(3, {0}));
   const detail::LeastSquaresSolution s =
-      detail::solve_block(&problem, x, 3, f.separable ? 3 : 2, static_cast<int>(rs.size()),
+      detail::solve_block(&problem, x, 3, f.separable ? 3 : 2, &readings,
                           own_sigma ? SigmaSource::kColumn : SigmaSource::kResiduals, &f.quality);
-  double sq = 0.0;
+  std::vector<double> raw;
   for (const PlateReading& r : rs) {
     double res = 0.0;
     PlateResidual{r.plate_width_m, r.sinkage_m, r.pressure_Pa, 1.0, kc_scale, kphi_scale}(x, &res);
-    sq += res * res;
+    raw.push_back(res);
   }
-  f.quality.rms_Pa = std::sqrt(sq / static_cast<double>(rs.size()));
+  f.quality.rms_Pa = detail::inlier_rms(raw, s.outliers);
+  for (int i : s.outliers) f.quality.outlier_lines.push_back(rs[static_cast<std::size_t>(i)].line);
 
   const auto sd = [&](int i) { return std::sqrt(std::max(0.0, s.covariance(i, i))); };
   f.n = detail::estimate_of(Param::kSinkageExponent, x[2], sd(2), s.covariance_ok);

@@ -38,9 +38,9 @@ struct ShearResidual : ShearReadingFit {
 };
 
 template <bool kWong>
-void add_residual(const ShearReadingFit& f, ceres::Problem* problem, double* x) {
+void add_residual(const ShearReadingFit& f, ceres::Problem* problem, ceres::LossFunction* loss, double* x) {
   using R = ShearResidual<kWong>;
-  problem->AddResidualBlock(new ceres::AutoDiffCostFunction<R, 1, R::kParams>(new R{f}), nullptr, x);
+  problem->AddResidualBlock(new ceres::AutoDiffCostFunction<R, 1, R::kParams>(new R{f}), loss, x);
 }
 
 /// measured - fitted [Pa] of one reading.
@@ -54,6 +54,37 @@ double raw_residual(const ShearReadingFit& f, bool wong, const double* x) {
     ShearResidual<false>{unit}(x, &r);
   }
   return r;
+}
+
+/// The curve's peak, its largest reading that is not a spike.  A spike
+/// stands above both neighbours (in displacement order) by more than
+/// kOutlierScales robust scales of the curve's successive differences: one
+/// absurd reading (1e6 Pa) would otherwise be the peak, move the Mohr-Coulomb
+/// envelope and start the fit far from the data.  A clean curve has none, and
+/// keeps its maximum.
+void robust_peak(const std::vector<ShearReading>& rs, const std::vector<int>& curve_of, int k, ShearCurve* c) {
+  std::vector<const ShearReading*> mine;
+  for (std::size_t i = 0; i < rs.size(); ++i) {
+    if (curve_of[i] == k) mine.push_back(&rs[i]);
+  }
+  if (mine.size() < 3) return;  // no neighbours to judge by: the maximum, as grouped
+  std::stable_sort(mine.begin(), mine.end(), [](const ShearReading* a, const ShearReading* b) {
+    return a->shear_displacement_m < b->shear_displacement_m;
+  });
+  std::vector<double> steps;
+  for (std::size_t i = 0; i + 1 < mine.size(); ++i) steps.push_back(mine[i + 1]->shear_stress_Pa - mine[i]->shear_stress_Pa);
+  const double limit = detail::kOutlierScales * detail::robust_scale(steps);
+  const ShearReading* peak = nullptr;
+  for (std::size_t i = 0; i < mine.size(); ++i) {
+    const double tau = mine[i]->shear_stress_Pa;
+    const double left = i > 0 ? mine[i - 1]->shear_stress_Pa : mine[i + 1]->shear_stress_Pa;
+    const double right = i + 1 < mine.size() ? mine[i + 1]->shear_stress_Pa : mine[i - 1]->shear_stress_Pa;
+    const bool spike = tau - std::max(left, right) > limit;
+    if (!spike && (peak == nullptr || tau > peak->shear_stress_Pa)) peak = mine[i];
+  }
+  if (peak == nullptr) return;
+  c->peak_shear_stress_Pa = peak->shear_stress_Pa;
+  c->peak_displacement_m = peak->shear_displacement_m;
 }
 
 std::vector<ShearCurve> group_curves(const std::vector<ShearReading>& rs, std::vector<int>* curve_of) {
@@ -96,6 +127,7 @@ std::vector<ShearCurve> group_curves(const std::vector<ShearReading>& rs, std::v
       }
     }
   }
+  for (std::size_t k = 0; k < curves.size(); ++k) robust_peak(rs, *curve_of, static_cast<int>(k), &curves[k]);
   return curves;
 }
 
@@ -181,11 +213,19 @@ ShearTestFit fit_shear_test(const std::vector<ShearReading>& rs, ShearLaw law) {
                            c_scale,
                            k0};
   };
+  detail::RobustReadings readings([&] {
+    std::vector<double> out;
+    for (const ShearReading& r : rs) {
+      const ShearReadingFit one = reading(r);
+      out.push_back(raw_residual(one, wong, x.data()) / one.sigma);
+    }
+    return out;
+  });
   for (const ShearReading& r : rs) {
     if (wong) {
-      add_residual<true>(reading(r), &problem, x.data());
+      add_residual<true>(reading(r), &problem, readings.add(), x.data());
     } else {
-      add_residual<false>(reading(r), &problem, x.data());
+      add_residual<false>(reading(r), &problem, readings.add(), x.data());
     }
   }
   problem.SetParameterLowerBound(x.data(), 0, 0.0);  // c >= 0
@@ -197,11 +237,12 @@ ShearTestFit fit_shear_test(const std::vector<ShearReading>& rs, ShearLaw law) {
   }
   problem.SetParameterLowerBound(x.data(), n - 1, 1e-3);
   const detail::LeastSquaresSolution s =
-      detail::solve_block(&problem, x.data(), n, n, static_cast<int>(rs.size()),
+      detail::solve_block(&problem, x.data(), n, n, &readings,
                           own_sigma ? SigmaSource::kColumn : SigmaSource::kResiduals, &f.quality);
-  double sq = 0.0;
-  for (const ShearReading& r : rs) sq += square(raw_residual(reading(r), wong, x.data()));
-  f.quality.rms_Pa = std::sqrt(sq / static_cast<double>(rs.size()));
+  std::vector<double> raw;
+  for (const ShearReading& r : rs) raw.push_back(raw_residual(reading(r), wong, x.data()));
+  f.quality.rms_Pa = detail::inlier_rms(raw, s.outliers);
+  for (int i : s.outliers) f.quality.outlier_lines.push_back(rs[static_cast<std::size_t>(i)].line);
 
   const auto sd = [&](int i) { return std::sqrt(std::max(0.0, s.covariance(i, i))); };
   f.params.push_back(detail::estimate_of(Param::kCohesion, x[0] * c_scale, sd(0) * c_scale, s.covariance_ok));

@@ -1,5 +1,6 @@
 #include "soil_test_least_squares.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace wtim::lab {
@@ -8,8 +9,42 @@ const char* sigma_source_name(SigmaSource s) { return s == SigmaSource::kColumn 
 
 namespace detail {
 
-LeastSquaresSolution solve_block(ceres::Problem* problem, double* x, int n, int n_free, int readings, SigmaSource sigma,
-                                 FitQuality* quality) {
+ceres::LossFunction* RobustReadings::add() {
+  losses_.push_back(new ceres::LossFunctionWrapper(nullptr, ceres::TAKE_OWNERSHIP));
+  return losses_.back();
+}
+
+void RobustReadings::use_huber(double scale) {
+  for (ceres::LossFunctionWrapper* loss : losses_) {
+    loss->Reset(scale > 0.0 ? new ceres::HuberLoss(scale) : nullptr, ceres::TAKE_OWNERSHIP);
+  }
+}
+
+void RobustReadings::use_cauchy(double scale) {
+  for (ceres::LossFunctionWrapper* loss : losses_) {
+    loss->Reset(scale > 0.0 ? new ceres::CauchyLoss(scale) : nullptr, ceres::TAKE_OWNERSHIP);
+  }
+}
+
+void RobustReadings::drop(const std::vector<bool>& outlier) {
+  for (std::size_t i = 0; i < losses_.size(); ++i) {
+    losses_[i]->Reset(outlier[i] ? new ceres::ScaledLoss(nullptr, 0.0, ceres::TAKE_OWNERSHIP) : nullptr,
+                      ceres::TAKE_OWNERSHIP);
+  }
+}
+
+double robust_scale(const std::vector<double>& residuals) {
+  std::vector<double> a;
+  for (double r : residuals) a.push_back(std::abs(r));
+  if (a.empty()) return 0.0;
+  const auto mid = a.begin() + static_cast<std::ptrdiff_t>(a.size() / 2);
+  std::nth_element(a.begin(), mid, a.end());
+  return 1.4826 * *mid;
+}
+
+namespace {
+
+ceres::Solver::Summary solve(ceres::Problem* problem) {
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
   options.max_num_iterations = 200;
@@ -18,16 +53,52 @@ LeastSquaresSolution solve_block(ceres::Problem* problem, double* x, int n, int 
   options.gradient_tolerance = 1e-14;
   ceres::Solver::Summary summary;
   ceres::Solve(options, problem, &summary);
+  return summary;
+}
 
-  quality->readings = readings;
-  quality->dof = readings - n_free;
+/// Marks the outliers of the final fit and fills the counts and chi2 over the inliers.
+std::vector<bool> mark_outliers(const std::vector<double>& r, int n_free, FitQuality* quality,
+                                std::vector<int>* outliers) {
+  const double scale = robust_scale(r);
+  std::vector<bool> outlier(r.size(), false);
+  double chi2 = 0.0;
+  int inliers = 0;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    outlier[i] = scale > 0.0 && std::abs(r[i]) > kOutlierScales * scale;
+    if (outlier[i]) {
+      outliers->push_back(static_cast<int>(i));
+    } else {
+      chi2 += r[i] * r[i];
+      ++inliers;
+    }
+  }
+  quality->dof = inliers - n_free;
+  quality->chi2_per_dof = quality->dof > 0 ? chi2 / quality->dof : 0.0;
+  return outlier;
+}
+
+}  // namespace
+
+LeastSquaresSolution solve_block(ceres::Problem* problem, double* x, int n, int n_free, RobustReadings* readings,
+                                 SigmaSource sigma, FitQuality* quality) {
+  ceres::Solver::Summary summary;
+  for (int pass = 0; pass < kRobustPasses; ++pass) {
+    const double scale = robust_scale(readings->residuals());
+    if (pass == 0) {
+      readings->use_huber(kHuberTuning * scale);
+    } else {
+      readings->use_cauchy(kCauchyTuning * scale);
+    }
+    summary = solve(problem);
+    if (!summary.IsSolutionUsable()) break;
+  }
+  quality->readings = readings->size();
   quality->sigma = sigma;
   quality->converged = summary.termination_type == ceres::CONVERGENCE;
   quality->solver_message = summary.message;
-  const double chi2 = 2.0 * summary.final_cost;  // Ceres' cost is half the sum of squares
-  quality->chi2_per_dof = quality->dof > 0 ? chi2 / quality->dof : 0.0;
-
   LeastSquaresSolution s;
+  readings->drop(mark_outliers(readings->residuals(), n_free, quality, &s.outliers));
+
   ceres::Covariance::Options cov_options;
   cov_options.algorithm_type = ceres::DENSE_SVD;  // detects a rank-deficient block instead of inverting it
   ceres::Covariance covariance(cov_options);
@@ -42,12 +113,23 @@ LeastSquaresSolution solve_block(ceres::Problem* problem, double* x, int n, int 
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> c(n, n);
     covariance.GetCovarianceBlock(x, x, c.data());
     s.covariance = c;
-    // Without the readings' own sigma, the residual scatter is the noise.
+    // Without the readings' own sigma, the inliers' scatter is the noise.
     if (sigma == SigmaSource::kResiduals) s.covariance *= quality->chi2_per_dof;
     s.covariance_ok = s.covariance.allFinite();
   }
   if (sigma == SigmaSource::kResiduals) quality->chi2_per_dof = 1.0;
   return s;
+}
+
+double inlier_rms(const std::vector<double>& residuals, const std::vector<int>& outliers) {
+  double sq = 0.0;
+  int n = 0;
+  for (std::size_t i = 0; i < residuals.size(); ++i) {
+    if (std::find(outliers.begin(), outliers.end(), static_cast<int>(i)) != outliers.end()) continue;
+    sq += residuals[i] * residuals[i];
+    ++n;
+  }
+  return n > 0 ? std::sqrt(sq / n) : 0.0;
 }
 
 ParamEstimate estimate_of(Param id, double si_value, double si_std, bool covariance_ok) {

@@ -28,6 +28,7 @@ json estimate_json(const ParamEstimate& e, const char* test) {
 
 json quality_json(const FitQuality& q) {
   return {{"readings", q.readings},
+          {"outlier_lines", q.outlier_lines},
           {"dof", q.dof},
           {"rms_Pa", q.rms_Pa},
           {"chi2_per_dof", q.chi2_per_dof},
@@ -110,6 +111,25 @@ json soil_tests_json(const SoilTestReport& r) {
   out["shear"] = r.shear ? shear_json(*r.shear) : json(nullptr);
   out["samples"] = {{"plate", samples_json(r.plate_data)}, {"shear", samples_json(r.shear_data)}};
   out["errors"] = r.errors;
+  return out;
+}
+
+std::vector<std::string> implausible_results(const SoilTestReport& r) {
+  std::vector<std::string> out;
+  const auto solver = [&out](const char* test, const FitQuality& q) {
+    if (!q.converged) out.push_back(std::string(test) + ": the solve did not converge: " + q.solver_message);
+  };
+  if (r.plate) solver("plate", r.plate->quality);
+  if (r.shear) solver("shear", r.shear->quality);
+  for (const ParamEstimate& e : determined_params(r)) {
+    if (!e.value) continue;
+    const ParamInfo& info = param_info(e.id);
+    const double lo = info.bounds.lower / info.config_to_si, hi = info.bounds.upper / info.config_to_si;
+    if (!(*e.value >= lo && *e.value <= hi)) {
+      out.push_back(fmt::format("{} = {:.6g} is outside its physical bounds [{:g}, {:g}] {}", info.path, *e.value, lo,
+                                hi, info.unit));
+    }
+  }
   return out;
 }
 

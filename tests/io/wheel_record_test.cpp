@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
+
+#include "wtim/io/provenance.h"
 #include "wtim/io/wheel_record.h"
 
 namespace wtim {
@@ -54,6 +58,23 @@ TEST(ParseNumber, AcceptsOnlyWholeFiniteNumbers) {
   for (const char* bad : {"", "1.5x", "x", "nan", "inf", "-inf", "1e999", " ", "0x40", "0X1p3", "++1", "+-1", " 1"}) {
     EXPECT_FALSE(parse_finite_number(bad).has_value()) << "'" << bad << "'";
   }
+}
+
+// FIPS 180-2, appendix B.1: SHA-256("abc"); and a file that is not there.
+TEST(Provenance, Sha256OfAFileIsTheStandardDigest) {
+  const std::string path = ::testing::TempDir() + "/wtim_sha256_abc.txt";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << "abc";
+  }
+  EXPECT_EQ(sha256_of_file(path).value_or(""), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_FALSE(sha256_of_file(path + ".missing").has_value());
+  const nlohmann::json p = provenance_json({"", {path, path + ".missing"}, 7ULL});
+  EXPECT_TRUE(p["config"].is_null());
+  EXPECT_EQ(p["data"][0]["sha256"], *sha256_of_file(path));
+  EXPECT_TRUE(p["data"][1]["sha256"].is_null()) << "a file not read again has no digest, not a made-up one";
+  EXPECT_EQ(p["seed"], 7);
+  std::remove(path.c_str());
 }
 
 }  // namespace

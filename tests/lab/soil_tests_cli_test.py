@@ -88,6 +88,36 @@ def main(wtim, source, work):
     if one["plate"]["separable"]:
         failures.append("one width: reported as separable")
 
+    # One absurd reading (1e6 Pa among readings of 5-45 kPa) is set aside by the
+    # robust fit, named by its line; the soil stays the truth's.
+    absurd = os.path.join(work, "absurd.csv")
+    with open(plates) as src, open(absurd, "w") as dst:
+        lines = [l for l in src if not l.startswith("bad,")]
+        lines.insert(5, "b0.05,0.05,0.025,1000000\n")
+        dst.writelines(lines)
+    r = run([wtim, "soil-tests", "--plate", absurd])
+    robust = json.loads(r.stdout) if r.stdout else {}
+    if r.returncode != 0 or robust["plate"]["fit"]["outlier_lines"] != [6]:
+        failures.append(f"one absurd reading: exit {r.returncode}, {robust.get('plate')}, {r.stderr}")
+    else:
+        p = robust["params"]["soil.k_phi"]
+        if abs(p["value"] - TRUTH["soil.k_phi"]) > SIGMAS * p["std"]:
+            failures.append(f"one absurd reading moved k_phi to {p['value']} +- {p['std']}")
+
+    # Pressure that falls as the plate sinks: n ends at the solver's bound,
+    # outside the physical bounds.  That is no result: exit 2, no config written.
+    falling = os.path.join(work, "falling.csv")
+    with open(falling, "w") as f:
+        f.write("plate_width_m,sinkage_m,pressure_Pa\n")
+        for i in range(1, 11):
+            for b in (0.05, 0.1):
+                f.write(f"{b},{0.005 * i},{40000.0 / i + rng.gauss(0, 50):.2f}\n")
+    not_written = os.path.join(work, "falling.toml")
+    r = run([wtim, "soil-tests", "--plate", falling, "--toml", not_written])
+    if r.returncode != 2 or os.path.exists(not_written) or "physical bounds" not in r.stderr:
+        failures.append(f"an implausible fit: exit {r.returncode}, toml written {os.path.exists(not_written)}, "
+                        f"{r.stderr}")
+
     r = run([wtim, "soil-tests", "--shear", plates])  # a plate file is not a shear file
     if r.returncode == 0 or "unknown column 'plate_width_m'" not in r.stderr:
         failures.append(f"a wrong file is not named: exit {r.returncode}, {r.stderr}")

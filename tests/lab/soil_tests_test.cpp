@@ -118,6 +118,48 @@ TEST(PlateSinkage, OneWidthReportsKcAndKphiAsNotSeparable) {
   EXPECT_FALSE(j["params"]["soil.k_phi"]["identifiable"].get<bool>());
 }
 
+TEST(PlateSinkage, OneAbsurdReadingIsSetAsideNotFitted) {
+  const Soil s;
+  std::vector<PlateReading> rs = plates(s, {0.05, 0.10}, 300.0, 4);
+  for (std::size_t i = 0; i < rs.size(); ++i) rs[i].line = static_cast<int>(i) + 2;
+  PlateReading absurd = rs[4];
+  absurd.pressure_Pa = 1e6;  // among 5-45 kPa
+  absurd.line = 99;
+  rs.push_back(absurd);
+  const PlateSinkageFit f = fit_plate_sinkage(rs);
+  EXPECT_TRUE(f.quality.converged) << f.quality.solver_message;
+  EXPECT_EQ(f.quality.outlier_lines, std::vector<int>{99});
+  expect_recovered(f.k_c, s.k_c);
+  expect_recovered(f.k_phi, s.k_phi);
+  expect_recovered(f.n, s.n);
+  EXPECT_EQ(f.quality.dof, static_cast<int>(rs.size()) - 1 - 3) << "the outlier leaves the dof";
+}
+
+TEST(ShearTest, OneAbsurdReadingIsSetAsideNotFitted) {
+  const Soil s;
+  std::vector<ShearReading> rs = shear_curves(s, false, 150.0, 5);
+  for (std::size_t i = 0; i < rs.size(); ++i) rs[i].line = static_cast<int>(i) + 2;
+  rs[40].shear_stress_Pa = 1e6;
+  const ShearTestFit f = fit_shear_test(rs, ShearLaw::kJanosi);
+  EXPECT_EQ(f.quality.outlier_lines, std::vector<int>{42});
+  expect_recovered(f.params[0], s.c);
+  expect_recovered(f.params[1], s.phi_deg);
+  expect_recovered(f.params[2], s.K);
+}
+
+TEST(SoilTestReport, AValueOutsideItsPhysicalBoundsIsNoResult) {
+  SoilTestReport r;
+  r.plate = fit_plate_sinkage(plates(Soil{}, {0.05, 0.10}, 300.0, 6));
+  EXPECT_TRUE(implausible_results(r).empty());
+  r.plate->n.value = 3.5;  // the table bounds n to [0.2, 2]
+  const std::vector<std::string> why = implausible_results(r);
+  ASSERT_EQ(why.size(), 1u);
+  EXPECT_NE(why[0].find("soil.sinkage_exponent = 3.5 is outside its physical bounds [0.2, 2]"), std::string::npos)
+      << why[0];
+  r.plate->quality.converged = false;
+  EXPECT_EQ(implausible_results(r).size(), 2u);
+}
+
 TEST(ShearTest, JanosiCurvesRecoverCPhiAndK) {
   const Soil s;
   const ShearTestFit f = fit_shear_test(shear_curves(s, false, 150.0, 5), ShearLaw::kJanosi);

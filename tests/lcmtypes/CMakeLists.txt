@@ -6,7 +6,8 @@ wtim_add_gtest(NAME lcmtypes_test
   SOURCES lcmtypes_test.cpp lcm_log_reader_test.cpp
   LIBS wtim::lcmtypes wtim::drivers wtim::firmware wtim::io
   LABELS unit)
-target_compile_definitions(lcmtypes_test PRIVATE WTIM_LCM_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../lcmtypes")
+target_compile_definitions(lcmtypes_test PRIVATE WTIM_LCM_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../lcmtypes"
+                                            WTIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Java and C++ agree (what lcm-spy relies on).  Only where the jar is built.
 if(WTIM_LCMTYPES_JAR)

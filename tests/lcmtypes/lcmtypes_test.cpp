@@ -169,6 +169,27 @@ TEST(LcmTypes, GeneratedParameterIdsFollowTheTable) {
   }
 }
 
+// docs/interfaces.md lists the ids for readers without a build: the list
+// must be the generated one, row for row.
+TEST(LcmTypes, TheInterfacesDocumentListsTheGeneratedIds) {
+  std::ifstream in(std::string(WTIM_SOURCE_DIR) + "/docs/interfaces.md");
+  ASSERT_TRUE(in) << "docs/interfaces.md";
+  const std::regex row(R"(\| (\d+) \| `(PARAM_\w+)` \| `([^`]+)` \|)");
+  std::set<int> listed;
+  std::string line;
+  while (std::getline(in, line)) {
+    for (std::sregex_iterator it(line.begin(), line.end(), row), end; it != end; ++it) {
+      const int id = std::stoi((*it)[1].str());
+      ASSERT_GE(id, 0);
+      ASSERT_LT(id, wtim::param_id::kCount) << line;
+      EXPECT_EQ((*it)[2].str(), wtim::param_id::kAll[id].name) << line;
+      EXPECT_EQ((*it)[3].str(), wtim::param_id::kAll[id].path) << line;
+      listed.insert(id);
+    }
+  }
+  EXPECT_EQ(static_cast<int>(listed.size()), wtim::param_id::kCount) << "every id is listed once";
+}
+
 // Moving the PARAM_* constants out of soil_estimate_t.lcm must not change its
 // fingerprint: LCM hashes fields, not constants, so logs recorded before
 // still decode.  The value is the fingerprint of the message as it was with

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "wtim/io/measurement_csv.h"
+#include "wtim/io/provenance.h"
 
 namespace wtim {
 namespace {
@@ -318,6 +319,21 @@ TEST(WtimFlags, NumbersAreFiniteAndDecimal) {
   EXPECT_NE(inf.exit_code, 0) << inf.out;
   EXPECT_EQ(inf.out.find("inf"), std::string::npos) << "inf cells written: " << inf.out;
   EXPECT_NE(inf.err.find("--drawbar-sigma"), std::string::npos) << inf.err;
+}
+
+TEST(WtimProvenance, VersionAndEveryJsonOutputSayWhereTheyCameFrom) {
+  const CliRun v = wtim("--version");
+  EXPECT_EQ(v.exit_code, 0) << v.err;
+  EXPECT_NE(v.out.find("(commit "), std::string::npos) << v.out;
+  const CliRun r = wtim("eval --config " + kWheelA + " --load 64.68 --slip 0.3");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json p = nlohmann::json::parse(r.out)["provenance"];
+  EXPECT_EQ(p["config"]["path"], kWheelA);
+  EXPECT_EQ(p["config"]["sha256"], *sha256_of_file(kWheelA));
+  EXPECT_EQ(p["config"]["sha256"].get<std::string>().size(), 64u);
+  EXPECT_TRUE(p["data"].is_array() && p["data"].empty());
+  EXPECT_TRUE(p["seed"].is_null());
+  EXPECT_EQ(v.out.find(p["commit"].get<std::string>()) != std::string::npos, true) << "one commit in both";
 }
 
 TEST(WtimBench, PrintsTheTimingKeys) {

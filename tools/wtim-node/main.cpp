@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "wtim/io/provenance.h"
 #include "wtim/config/config_reader.h"
 #include "wtim/estimator/solver_logging.h"
 #include "wtim/node/drivetrain_calibration.h"
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
       "CANopen CiA 402), the robot's ground speed and optional loads, drawbar pull and sinkage from LCM, fits "
       "the soil online, and publishes WTIM_WHEEL_STATE, WTIM_SOIL_ESTIMATE, WTIM_TRACTION_FF and WTIM_HEALTH "
       "on LCM.  SIGINT/SIGTERM stop it cleanly."};
+  app.set_version_flag("--version", wtim::version_string());
   std::string config_path;
   wtim::node::RunOptions options;
   bool sim = false, quiet = false;

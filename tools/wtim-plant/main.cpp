@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 
+#include "wtim/io/provenance.h"
 #include "bus_sink.h"
 #include "run_loop.h"
 #include "summary.h"
@@ -86,6 +87,7 @@ int main(int argc, char** argv) {
       "Sends encoder estimates, Iq and heartbeats on --interface in real time, answers RTR requests,\n"
       "follows Set_Input_Vel when --lifted, publishes ground speed (and drawbar pull, sinkage) on LCM,\n"
       "writes the truth to --truth-csv, and prints a JSON counter summary at exit (SIGINT/SIGTERM clean)."};
+  app.set_version_flag("--version", wtim::version_string());
   Options o;
   app.add_option("--config", o.config, "wtim config with a [plant] table (data/plant/*.toml)")
       ->required()

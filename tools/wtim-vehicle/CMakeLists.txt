@@ -9,7 +9,7 @@ if(NOT WTIM_VEHICLE_PYTHON)
   set(WTIM_VEHICLE_PYTHON python3)
 endif()
 add_executable(wtim-vehicle main.cpp)
-target_link_libraries(wtim-vehicle PRIVATE wtim::vehicle CLI11::CLI11 wtim_warnings)
+target_link_libraries(wtim-vehicle PRIVATE wtim::vehicle wtim::io CLI11::CLI11 wtim_warnings)
 target_compile_definitions(wtim-vehicle PRIVATE
   WTIM_VEHICLE_DATA_DIR="${PROJECT_SOURCE_DIR}/data/vehicle"
   WTIM_VEHICLE_PYTHON="${WTIM_VEHICLE_PYTHON}"

@@ -23,6 +23,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "wtim/io/provenance.h"
 #include "wtim/constants.h"
 #include "wtim/vehicle/drawbar_pull.h"
 #include "wtim/vehicle/simulation.h"
@@ -50,6 +51,7 @@ const std::vector<std::string> kScenarios{"ugv8", "rover4-slope"};
 
 int main(int argc, char** argv) {
   CLI::App app{"WTIM at every wheel of a MuJoCo vehicle (paper Section 4.3)"};
+  app.set_version_flag("--version", wtim::version_string());
   std::string scenario = "ugv8", out_dir, config;
   double duration_s = 20.0, log_interval_s = 0.01;
   bool no_plots = false;

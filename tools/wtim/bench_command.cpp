@@ -9,6 +9,7 @@
 
 #include "commands.h"
 #include "config_priors.h"
+#include "wtim/io/provenance.h"
 #include "embedded_default.h"
 #include "wtim/adaptive_reference.h"
 #include "wtim/config/model_config.h"
@@ -104,6 +105,7 @@ nlohmann::json run_bench(const BenchFlags& f) {
                {"sinkage_m", h}};
   j["iterations"] = f.iterations;
   j["reference_runs"] = {{"evaluations", kReferenceEvaluations}, {"solves", kReferenceSolves}};
+  j["provenance"] = provenance_json({f.config, {}, std::nullopt});
   return j;
 }
 }  // namespace

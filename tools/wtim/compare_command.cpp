@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 
+#include "wtim/io/provenance.h"
 #include "commands.h"
 #include "config_priors.h"
 #include "wtim/config/model_config.h"
@@ -39,6 +40,7 @@ int run_compare(const CompareFlags& f) {
   if (f.json) {
     nlohmann::json out = lab::analysis_json(a);
     out["rejected_rows"] = table.rejected.size();
+    out["provenance"] = provenance_json({f.config, {f.data}, std::nullopt});
     std::cout << out.dump(2) << "\n";
   } else {
     lab::print_error_table(std::cout, a);

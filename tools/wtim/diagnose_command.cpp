@@ -11,6 +11,7 @@
 #include <memory>
 #include <sstream>
 
+#include "wtim/io/provenance.h"
 #include "commands.h"
 #include "config_priors.h"
 #include "wtim/config/model_config.h"
@@ -99,6 +100,7 @@ int run_diagnose(const DiagnoseFlags& f) {
     std::cerr << "wtim diagnose: " << e.what() << "\n";
     code = 2;
   }
+  out["provenance"] = provenance_json({f.config, {f.data}, static_cast<unsigned long long>(f.seed)});
   std::cout << out.dump(2) << "\n";
   if (!f.out.empty() && code == 0) {
     std::filesystem::create_directories(f.out);

@@ -2,6 +2,7 @@
 #include <iostream>
 #include <memory>
 
+#include "wtim/io/provenance.h"
 #include "cli_values.h"
 #include "commands.h"
 #include "config_priors.h"
@@ -31,7 +32,9 @@ int run_eval(const EvalFlags& f, bool by_load) {
   } else {
     st = evaluate_at_sinkage(cfg.params, cfg.options, f.sinkage_m, f.slip, f.slip_angle_deg * kDegToRad, &out);
   }
-  std::cout << wheel_record_json(out, st).dump(2) << "\n";
+  nlohmann::json record = wheel_record_json(out, st);
+  record["provenance"] = provenance_json({f.config, {}, std::nullopt});
+  std::cout << record.dump(2) << "\n";
   return st.ok() ? 0 : 2;
 }
 }  // namespace

@@ -5,6 +5,7 @@
 #include <memory>
 #include <sstream>
 
+#include "wtim/io/provenance.h"
 #include "cli_values.h"
 #include "commands.h"
 #include "config_priors.h"
@@ -115,6 +116,7 @@ int run_fit(const FitFlags& f) {
     std::cerr << "wtim fit: " << e.what() << "\n";
     code = 2;
   }
+  out["provenance"] = provenance_json({f.config, {f.data}, std::nullopt});
   if (!output) {
     std::cout << out.dump(2) << "\n";
   } else if (!(*output << out.dump(2) << "\n" << std::flush)) {

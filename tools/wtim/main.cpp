@@ -4,10 +4,12 @@
 #include "commands.h"
 #include "wtim/config/config_reader.h"
 #include "wtim/estimator/solver_logging.h"
+#include "wtim/io/provenance.h"
 
 int main(int argc, char** argv) {
   wtim::estimator::init_solver_logging(argv[0]);
   CLI::App app{"wtim: the wheel-terrain interaction model (WTIM) on the command line"};
+  app.set_version_flag("--version", wtim::version_string());
   app.require_subcommand(1);
   int exit_code = 0;
   wtim::cli::add_eval_command(app, &exit_code);

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 
+#include "wtim/io/provenance.h"
 #include "commands.h"
 #include "wtim/estimator/free_parameters.h"
 #include "wtim/lab/soil_test_report.h"
@@ -45,8 +46,19 @@ int run_soil_tests(const SoilTestsFlags& f) {
   fit_one(
       "shear", r.shear_data, [law](const auto& rows) { return lab::fit_shear_test(rows, law); }, &r.shear, &r.errors);
 
+  for (const std::string& why : lab::implausible_results(r)) {
+    r.errors.push_back(why);
+    std::cerr << "wtim soil-tests: " << why << "\n";
+  }
   nlohmann::json out = lab::soil_tests_json(r);
-  if (!f.toml.empty()) {
+  std::vector<std::string> data;
+  for (const std::string& path : {f.plate, f.shear}) {
+    if (!path.empty()) data.push_back(path);
+  }
+  out["provenance"] = provenance_json({f.base_config, data, std::nullopt});
+  if (!f.toml.empty() && !r.errors.empty()) {
+    std::cerr << "wtim soil-tests: --toml '" << f.toml << "' not written: the fit is not a result (see errors)\n";
+  } else if (!f.toml.empty()) {
     const std::string text =
         f.base_config.empty() ? lab::soil_toml_snippet(r) : lab::soil_config_from_base(r, f.base_config);
     std::ofstream file(f.toml);

@@ -26,8 +26,9 @@ const char* sigma_source_name(SigmaSource s);
 /// The goodness of a least-squares fit.
 struct FitQuality {
   int readings = 0;
-  int dof = 0;                ///< readings - fitted parameters
-  double rms_Pa = 0.0;        ///< RMS of measured - fitted
+  std::vector<int> outlier_lines;  ///< the readings the robust fit set aside, by their line
+  int dof = 0;                ///< inlier readings - fitted parameters
+  double rms_Pa = 0.0;        ///< RMS of measured - fitted, over the inliers
   double chi2_per_dof = 0.0;  ///< with the column's sigma; 1 by construction for kResiduals
   SigmaSource sigma = SigmaSource::kResiduals;
   bool converged = false;

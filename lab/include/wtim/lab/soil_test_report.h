@@ -31,6 +31,11 @@ std::vector<ParamEstimate> determined_params(const SoilTestReport& r);
 
 nlohmann::json soil_tests_json(const SoilTestReport& r);
 
+/// Why the report is not a result, if it is not: a solve that did not
+/// converge, or a fitted value outside the parameter table's physical bounds
+/// (k_phi = -1e12 from one absurd reading).  Empty: a result.
+std::vector<std::string> implausible_results(const SoilTestReport& r);
+
 /// `[soil]` with the determined values (std in comments) and `[priors]`.
 std::string soil_toml_snippet(const SoilTestReport& r);
 
