@@ -13,10 +13,14 @@ endif()
 # name follows from the file name.
 file(GLOB WTIM_LCM_FILES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.lcm")
 list(SORT WTIM_LCM_FILES)
+# Earlier versions of changed messages, renamed (health_v1_t): they keep old
+# logs decodable.  Generated like the others; never published.
+file(GLOB WTIM_LCM_LEGACY_FILES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/legacy/*.lcm")
+list(SORT WTIM_LCM_LEGACY_FILES)
 set(WTIM_LCM_FILES "${WTIM_LCM_FILES}" CACHE INTERNAL "The .lcm files of package wtim")
 set(_cpp_dir "${CMAKE_CURRENT_BINARY_DIR}/cpp")
 set(_headers "")
-foreach(lcm_file ${WTIM_LCM_FILES})
+foreach(lcm_file ${WTIM_LCM_FILES} ${WTIM_LCM_LEGACY_FILES})
   get_filename_component(type_name ${lcm_file} NAME_WE)
   list(APPEND _headers "${_cpp_dir}/wtim/${type_name}.hpp")
 endforeach()
@@ -24,8 +28,8 @@ endforeach()
 add_custom_command(
   OUTPUT ${_headers}
   COMMAND ${CMAKE_COMMAND} -E make_directory "${_cpp_dir}"
-  COMMAND ${LCM_GEN_EXECUTABLE} --cpp --cpp-hpath "${_cpp_dir}" ${WTIM_LCM_FILES}
-  DEPENDS ${WTIM_LCM_FILES}
+  COMMAND ${LCM_GEN_EXECUTABLE} --cpp --cpp-hpath "${_cpp_dir}" ${WTIM_LCM_FILES} ${WTIM_LCM_LEGACY_FILES}
+  DEPENDS ${WTIM_LCM_FILES} ${WTIM_LCM_LEGACY_FILES}
   COMMENT "lcm-gen --cpp: wtim message types"
   VERBATIM)
 # The parameter ids of soil_estimate_t, generated from the one parameter
@@ -62,6 +66,7 @@ set_property(GLOBAL APPEND PROPERTY WTIM_EXPORTED_TARGETS wtim_lcmtypes)
 set_property(GLOBAL APPEND PROPERTY WTIM_PACKAGE_DEPENDENCIES LCM)
 install(FILES ${_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/wtim)
 install(FILES ${WTIM_LCM_FILES} "${_param_ids_json}" DESTINATION ${CMAKE_INSTALL_DATADIR}/wtim/lcmtypes)
+install(FILES ${WTIM_LCM_LEGACY_FILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/wtim/lcmtypes/legacy)
 
 # Java classes for lcm-spy.  Built by default when possible; CI has a JDK.
 set(WTIM_LCMTYPES_JAR "" CACHE INTERNAL "lcm-spy jar, empty when not built")
@@ -78,11 +83,11 @@ add_custom_command(
   OUTPUT "${WTIM_LCMTYPES_JAR}"
   COMMAND ${CMAKE_COMMAND} -E rm -rf "${_java_dir}" "${_class_dir}"
   COMMAND ${CMAKE_COMMAND} -E make_directory "${_java_dir}" "${_class_dir}"
-  COMMAND ${LCM_GEN_EXECUTABLE} --java --jpath "${_java_dir}" ${WTIM_LCM_FILES}
+  COMMAND ${LCM_GEN_EXECUTABLE} --java --jpath "${_java_dir}" ${WTIM_LCM_FILES} ${WTIM_LCM_LEGACY_FILES}
   COMMAND ${CMAKE_COMMAND} -D "JAVA_DIR=${_java_dir}" -D "CLASS_DIR=${_class_dir}" -D "LCM_JAR=${LCM_JAR}"
           -D "JAVAC=${Java_JAVAC_EXECUTABLE}" -P "${CMAKE_CURRENT_SOURCE_DIR}/compile_java.cmake"
   COMMAND ${Java_JAR_EXECUTABLE} cf "${WTIM_LCMTYPES_JAR}" -C "${_class_dir}" .
-  DEPENDS ${WTIM_LCM_FILES} "${CMAKE_CURRENT_SOURCE_DIR}/compile_java.cmake"
+  DEPENDS ${WTIM_LCM_FILES} ${WTIM_LCM_LEGACY_FILES} "${CMAKE_CURRENT_SOURCE_DIR}/compile_java.cmake"
   COMMENT "lcm-gen --java and javac: wtim_lcmtypes.jar for lcm-spy"
   VERBATIM)
 add_custom_target(wtim_lcmtypes_jar ALL DEPENDS "${WTIM_LCMTYPES_JAR}")

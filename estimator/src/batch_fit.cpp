@@ -1,7 +1,9 @@
 #include "wtim/estimator/batch_fit.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <memory>
 
 #include "wtim/estimator/multi_start.h"
 #include "wtim/estimator/residual_stats.h"
@@ -104,7 +106,29 @@ std::string missing_data_reason(const std::vector<FitSample>& samples, int free_
   return "";
 }
 
+/// The settings' progress, throttled to one line per progress_period_s, as
+/// an observer of a solve's iterations; empty without progress.
+IterationObserver iteration_progress(const BatchFitSettings& settings, int pass) {
+  if (!settings.progress) return {};
+  auto last = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+  return [&settings, last, pass](int iteration, double cost) {
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - *last).count() < settings.progress_period_s) return;
+    *last = now;
+    settings.progress("solve " + std::to_string(pass + 1) + ", iteration " + std::to_string(iteration) + ", cost " +
+                      std::to_string(cost));
+  };
+}
+
+void say(const BatchFitSettings& settings, const std::string& what) {
+  if (settings.progress) settings.progress(what);
+}
+
 FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
+  if (static_cast<long long>(input.samples.size()) > settings.max_rows) {
+    throw FitError(std::to_string(input.samples.size()) + " rows exceed [fit] max_rows = " +
+                   std::to_string(settings.max_rows) + ": raise it, or thin the data");
+  }
   const std::string missing = missing_data_reason(input.samples, input.free.size());
   if (!missing.empty()) throw FitError(missing);
   std::vector<int> index;
@@ -115,6 +139,7 @@ FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
   std::array<double, kMaxFreeParams> theta{};
   for (int i = 0; i < input.free.size(); ++i) theta[static_cast<std::size_t>(i)] = input.model.params[input.free.id(i)];
   std::vector<double> sinkage(samples.size(), 0.0);
+  say(settings, std::to_string(samples.size()) + " samples: equilibrium sinkages at the start");
   initialise_sinkages(model, theta.data(), samples.data(), static_cast<int>(samples.size()), sinkage.data());
   FitResult r;
   reject_unevaluable(model, theta.data(), &samples, &sinkage, &index, &r.rejected_samples);
@@ -126,6 +151,7 @@ FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
   }
   const int n = static_cast<int>(samples.size());
   if (settings.multi_start) {
+    say(settings, "multi-start on a subsample");
     const std::array<double, kMaxFreeParams> best =
         best_start(model, input.prior, samples.data(), n, theta, {settings.multi_start_samples, settings.multi_start_iterations});
     if (best != theta) {
@@ -140,7 +166,10 @@ FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
       static_cast<int>(input.samples.size()) - n - static_cast<int>(r.rejected_samples.size());
   int successful_steps = 0;
   for (int pass = 0;; ++pass) {
-    r.solve = solve_window(model, input.prior, settings.budget, samples.data(), n, theta.data(), sinkage.data());
+    say(settings, "solve " + std::to_string(pass + 1) + " over " + std::to_string(n) + " samples");
+    const IterationObserver progress = iteration_progress(settings, pass);
+    r.solve = solve_window(model, input.prior, settings.budget, samples.data(), n, theta.data(), sinkage.data(),
+                           nullptr, &progress);
     r.total_iterations += r.solve.iterations;
     successful_steps += r.solve.successful_steps;
     ++r.solves;

@@ -86,6 +86,7 @@ BatchFitSettings read_fit_settings(const ConfigReader& r) {
   s.residual.equilibrium_rel_sigma = positive(r, "fit.equilibrium_rel_sigma", s.residual.equilibrium_rel_sigma);
   s.identifiable_ratio = positive(r, "fit.identifiable_ratio", s.identifiable_ratio);
   s.multi_start = r.boolean_or("fit.multi_start", s.multi_start);
+  s.max_rows = positive_int(r, "fit.max_rows", s.max_rows);
   return s;
 }
 

@@ -55,6 +55,19 @@ int accepted_steps(const ceres::Solver::Summary& summary) {
                                         [](const ceres::IterationSummary& it) { return it.step_is_successful; }));
 }
 
+/// An IterationObserver as a Ceres callback.
+class IterationReporter : public ceres::IterationCallback {
+ public:
+  explicit IterationReporter(const IterationObserver& f) : f_(f) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    f_(s.iteration, s.cost);
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const IterationObserver& f_;
+};
+
 void bound_theta(const FitModel& m, ceres::Problem* problem, double* theta) {
   for (int i = 0; i < m.free.size(); ++i) {
     const Bounds b = physical_bounds(m.free.id(i));
@@ -82,7 +95,8 @@ int initialise_sinkages(const FitModel& m, const double* theta, const FitSample*
 }
 
 SolveOutcome solve_window(const FitModel& m, const Prior& prior, const SolverBudget& budget, const FitSample* samples,
-                          int n, double* theta, double* sinkage_m, JacobianMemo* const* memo) {
+                          int n, double* theta, double* sinkage_m, JacobianMemo* const* memo,
+                          const IterationObserver* on_iteration) {
   const int k = m.free.size();
   const double r = m.params.radius_m();
   ceres::Problem problem;
@@ -102,6 +116,11 @@ SolveOutcome solve_window(const FitModel& m, const Prior& prior, const SolverBud
 
   ceres::Solver::Options options = solver_options(budget);
   options.linear_solver_ordering.reset(ordering);
+  std::unique_ptr<IterationReporter> reporter;
+  if (on_iteration != nullptr && *on_iteration) {
+    reporter = std::make_unique<IterationReporter>(*on_iteration);
+    options.callbacks.push_back(reporter.get());
+  }
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
 

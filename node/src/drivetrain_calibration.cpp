@@ -116,7 +116,10 @@ int run_calibration(const NodeConfig& config, const CalibrationOptions& calibrat
     transport = &socket->transport();
   }
   CanReader reader(config, transport);
-  reader.start();
+  if (!reader.start()) {
+    err << "wtim-node: cannot start the CAN reader thread\n";
+    return 1;
+  }
   if (sim) sim->start();
   Points points;
   for (double speed : calibration.wheel_speeds_rad_s) {

@@ -142,6 +142,10 @@ health_t make_health(const HealthContext& c, std::int64_t sequence) {
   m.samples_used = clamp_count(n.samples_used);
   m.estimator_solves = clamp_count(n.estimator_solves);
   m.changes_detected = clamp_count(n.changes_detected);
+  m.replay_malformed_lines = clamp_count(n.replay_malformed_lines);
+  m.replay_frames_time_backwards = clamp_count(n.replay_frames_time_backwards);
+  m.replay_time_jumps = clamp_count(n.replay_time_jumps);
+  m.replay_lcm_corrupt_events = clamp_count(n.replay_lcm_corrupt_events);
   for (std::size_t w = 0; w < c.num_wheels; ++w) {
     m.wheel_drive_resets[w] = clamp_count(can.drive_resets[w]);
     m.wheel_frame_gaps[w] = clamp_count(can.wheel_frame_gaps[w]);

@@ -91,6 +91,7 @@ int run_node(const NodeConfig& config, const RunOptions& options, std::ostream& 
 
   const double t0 = now_s(), cpu0 = cpu_seconds();
   double cpu_mark = cpu0, wall_mark = t0;
+  bool lcm_failed = false;
   drivers::WheelMeasurement m;
   plant::RobotInputs sim_inputs;
   for (;;) {
@@ -100,6 +101,7 @@ int run_node(const NodeConfig& config, const RunOptions& options, std::ostream& 
     if (!bus.handle(kLcmWait_ms)) {
       if (options.stop != nullptr && options.stop->load()) break;  // the signal interrupted select()
       err << "wtim-node: LCM receive failed; stopping\n";
+      lcm_failed = true;
       break;
     }
     if (can.sim) {
@@ -135,7 +137,7 @@ int run_node(const NodeConfig& config, const RunOptions& options, std::ostream& 
   summary.messages_published = bus.published();
   summary.publish_failures = bus.publish_failures();
   summary.queue_overflows = reader.counters().queue_overflows;
-  return 0;
+  return lcm_failed ? 1 : 0;  // what was pending is published, but the run failed
 }
 
 void print_summary(const RunSummary& s, std::ostream& out) {
@@ -146,6 +148,13 @@ void print_summary(const RunSummary& s, std::ostream& out) {
       << s.publish_failures << " failed); " << s.queue_overflows << " queue overflows\n"
       << std::setprecision(2) << "latency, newest CAN frame in an estimate -> its publication: p50 "
       << 1e3 * s.latency_percentile_s(0.5) << " ms, p99 " << 1e3 * s.latency_percentile_s(0.99) << " ms\n";
+  if (!s.replay) return;
+  const ReplayLosses& l = s.replay_losses;
+  out << "replay: " << l.frames << " CAN frames read, " << l.malformed_lines << " malformed lines, "
+      << l.frames_time_backwards << " frames with time running backwards";
+  if (l.first_backwards_line > 0) out << " (first at line " << l.first_backwards_line << ")";
+  out << ", " << l.time_jumps << " time jumps beyond --replay-max-gap; " << l.lcm_events << " LCM events, "
+      << l.lcm_corrupt << " corrupt (" << l.lcm_bytes_skipped << " bytes skipped)\n";
 }
 
 }  // namespace wtim::node

@@ -23,6 +23,8 @@
 #include "wtim/drivers/wheel_measurement.hpp"
 #include "wtim/ground_speed_t.hpp"
 #include "wtim/health_t.hpp"
+#include "wtim/health_v1_t.hpp"
+#include "wtim/io/lcm_log.h"
 #include "wtim/param_ids.hpp"
 #include "wtim/params.h"
 #include "wtim/sinkage_t.hpp"
@@ -197,6 +199,31 @@ TEST(LcmTypes, TheInterfacesDocumentListsTheGeneratedIds) {
 // purpose, with a legacy definition kept (docs/interfaces.md).
 TEST(LcmTypes, SoilEstimateFingerprintIsThatOfTheLoggedMessage) {
   EXPECT_EQ(static_cast<std::uint64_t>(wtim::soil_estimate_t::getHash()), 0xc17ba0c30527499aULL);
+}
+
+// health_t gained the replay counters (version 2).  A log recorded with
+// version 1 (tests/lcmtypes/data/health_t_v1.lcmlog, written by main at
+// 93230da) decodes as the legacy health_v1_t, and is refused by health_t:
+// the fingerprint did change, and the legacy type is what keeps the log.
+TEST(LcmTypes, AHealthLogRecordedBeforeVersion2DecodesAsTheLegacyType) {
+  wtim::LcmLogReader log;
+  std::string error;
+  ASSERT_TRUE(log.open(std::string(WTIM_SOURCE_DIR) + "/tests/lcmtypes/data/health_t_v1.lcmlog", &error)) << error;
+  wtim::LcmLogEvent e;
+  int n = 0;
+  while (log.next(&e)) {
+    ASSERT_EQ(e.channel, "WTIM_HEALTH");
+    wtim::health_v1_t old{};
+    ASSERT_EQ(old.decode(e.data.data(), 0, static_cast<int>(e.data.size())), static_cast<int>(e.data.size()));
+    EXPECT_EQ(old.sequence, n + 1);
+    EXPECT_EQ(old.can_frames_received, 1000 + n);
+    EXPECT_EQ(old.num_wheels, 4);
+    wtim::health_t now{};
+    EXPECT_LT(now.decode(e.data.data(), 0, static_cast<int>(e.data.size())), 0) << "a version 1 event is not a health_t";
+    ++n;
+  }
+  EXPECT_EQ(n, 3);
+  EXPECT_NE(wtim::health_t::getHash(), wtim::health_v1_t::getHash());
 }
 
 TEST(LcmTypes, HealthCarriesRejectCountersByReason) {

@@ -201,6 +201,16 @@ TEST(WtimFit, AnUnwritableOutputFailsBeforeTheFitNamingThePath) {
   EXPECT_NE(r.err.find("/nonexistent/x.json"), std::string::npos) << r.err;
 }
 
+TEST(WtimDiagnose, AnUnwritableOutFolderFailsBeforeAnyFit) {
+  // A folder below a regular file cannot be created, even by root.
+  const std::string out = std::string(WTIM_SOURCE_DIR) + "/README.md/report";
+  const CliRun r = wtim("diagnose --config " + kWheelA + " --data " + synthetic_csv("diag_out") + " --out " + out);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(out), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << "no fit ran, no JSON: " << r.out.substr(0, 200);
+}
+
 TEST(WtimFit, StartValuesAndFreeListsAreValidated) {
   const std::string data = synthetic_csv("start");
   const CliRun start = wtim("fit --config " + kWheelA + " --data " + data + " --start soil.sinkage_exponent=0");

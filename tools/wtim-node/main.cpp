@@ -113,11 +113,20 @@ int main(int argc, char** argv) {
   options.print_estimates = !quiet;
   options.stop = &g_stop;
   install_signal_handlers();
-  if (calibrate) return wtim::node::run_calibration(config, calibration, options, std::cout, std::cerr);
   wtim::node::RunSummary summary;
-  const int code = replay.can_log.empty()
-                       ? wtim::node::run_node(config, options, std::cout, std::cerr, &summary)
-                       : wtim::node::run_replay(config, replay, options, std::cout, std::cerr, &summary);
-  if (code == 0 || code == 3) wtim::node::print_summary(summary, std::cout);
+  int code = 1;
+  try {  // an unexpected error is a runtime failure that names itself, never an abort
+    if (calibrate) return wtim::node::run_calibration(config, calibration, options, std::cout, std::cerr);
+    code = replay.can_log.empty()
+               ? wtim::node::run_node(config, options, std::cout, std::cerr, &summary)
+               : wtim::node::run_replay(config, replay, options, std::cout, std::cerr, &summary);
+  } catch (const std::exception& e) {
+    std::cerr << "wtim-node: " << e.what() << "\n";
+    return 1;
+  }
+  // Every run that got going says what it did, a failed replay too.
+  if (code == 0 || code == wtim::node::kReplayMostlyUnusable || code == wtim::node::kReplaySkippedInput) {
+    wtim::node::print_summary(summary, std::cout);
+  }
   return code;
 }

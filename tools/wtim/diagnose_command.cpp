@@ -55,7 +55,20 @@ void write_residuals_csv(const std::string& path, const lab::DiagnoseResult& r) 
   }
 }
 
+/// --out DIR is created and written to before the run, not found unwritable
+/// after a minute of fits (issue 14, item 7).
+void check_out_dir(const std::string& dir) {
+  if (dir.empty()) return;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw CLI::ValidationError("--out", "cannot create '" + dir + "': " + ec.message());
+  const std::string probe = dir + "/.wtim_diagnose_probe";
+  if (!std::ofstream(probe)) throw CLI::ValidationError("--out", "cannot write into '" + dir + "'");
+  std::filesystem::remove(probe, ec);
+}
+
 int run_diagnose(const DiagnoseFlags& f) {
+  check_out_dir(f.out);
   const ConfigReader reader = ConfigReader::from_file(f.config);
   const ModelConfig model = read_model_config(reader);
   const estimator::NoiseConfig noise = estimator::read_noise_config(reader);
@@ -103,8 +116,10 @@ int run_diagnose(const DiagnoseFlags& f) {
   out["provenance"] = provenance_json({f.config, {f.data}, static_cast<unsigned long long>(f.seed)});
   std::cout << out.dump(2) << "\n";
   if (!f.out.empty() && code == 0) {
-    std::filesystem::create_directories(f.out);
-    std::ofstream(f.out + "/report.json") << out.dump(2) << "\n";
+    if (!(std::ofstream(f.out + "/report.json") << out.dump(2) << "\n")) {
+      std::cerr << "wtim diagnose: --out: writing '" << f.out << "/report.json' failed\n";
+      return 1;
+    }
     write_residuals_csv(f.out + "/residuals.csv", result);
     std::string error;
     if (!lab::write_html_report(f.out, f.python, &error))

@@ -1,5 +1,6 @@
 // wtim fit: batch soil-parameter fit of a measurement CSV (issue 3), as JSON.
 //   wtim fit --config FILE --data CSV [--free c,phi,K] [--start c=1000,phi=30,K=0.01]
+#include <chrono>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -25,6 +26,7 @@ using namespace wtim::estimator;
 
 struct FitFlags {
   std::string config, data, free = kDefaultFreeList, start, output;
+  bool quiet = false;
 };
 
 /// "--start c=1000,phi=30": start values in config units.
@@ -64,7 +66,14 @@ int run_fit(const FitFlags& f) {
   FitInput input;
   input.model = read_model_config(reader);
   input.noise = read_noise_config(reader);
-  const BatchFitSettings settings = read_fit_settings(reader);
+  BatchFitSettings settings = read_fit_settings(reader);
+  if (!f.quiet) {  // a long fit says what it is doing, on stderr
+    const auto t0 = std::chrono::steady_clock::now();
+    settings.progress = [t0](const std::string& what) {
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::cerr << "wtim fit [" << static_cast<int>(s) << " s]: " << what << "\n";
+    };
+  }
   FitReportInputs report;
   report.config_path = f.config;
   report.data_path = f.data;
@@ -137,6 +146,7 @@ void add_fit_command(CLI::App& app, int* exit_code) {
   cmd->add_option("--free", f->free, "parameters to fit: c, phi, K or dotted config paths")->capture_default_str();
   cmd->add_option("--start", f->start, "start values NAME=VALUE,... in config units (default: the config)");
   cmd->add_option("--output", f->output, "write the JSON here instead of stdout");
+  cmd->add_flag("--quiet", f->quiet, "no progress on stderr");
   cmd->callback([f, exit_code] { *exit_code = run_fit(*f); });
 }
 

@@ -18,6 +18,7 @@
 
 #include "shell_support.h"
 #include "wtim/config/config_reader.h"
+#include "wtim/node/replay.h"
 #include "wtim/plant/plant_config.h"
 
 namespace wtim::node {
@@ -80,9 +81,10 @@ TEST(NodeReplay, ARecordedRunReplaysDeterministicallyToThePlantSoil) {
   const ShellResult d = shell(kBin + "wtim-node --config " + kData + "node/sim.toml --lcm-url memq:// --quiet --replay " +
                                   damaged.string(),
                               dir);
-  EXPECT_EQ(d.exit_code, 3) << d.out;
+  EXPECT_EQ(d.exit_code, kReplaySkippedInput) << d.out;
   EXPECT_NE(d.out.find("damaged.log:"), std::string::npos) << d.out;
   EXPECT_NE(d.out.find("skipped"), std::string::npos) << d.out;
+  EXPECT_NE(d.out.find(", 1 malformed lines,"), std::string::npos) << "the summary counts it: " << d.out;
 
   // A corrupt LCM log (issue 14, item 2): the first event's data length
   // 0x7fffffff made liblcm's reader write through NULL.  Now it is named by
@@ -97,7 +99,8 @@ TEST(NodeReplay, ARecordedRunReplaysDeterministicallyToThePlantSoil) {
   const ShellResult c = shell(kBin + "wtim-node --config " + kData + "node/sim.toml --lcm-url memq:// --replay " +
                                   bus.string() + " --replay-lcm " + corrupt.string(),
                               dir);
-  EXPECT_EQ(c.exit_code, 3) << c.out;
+  EXPECT_EQ(c.exit_code, kReplaySkippedInput) << c.out;
+  EXPECT_NE(c.out.find(" corrupt ("), std::string::npos) << "the summary counts it: " << c.out;
   EXPECT_NE(c.out.find("corrupt.lcmlog: byte 0: corrupt (a data length of 2147483647"), std::string::npos) << c.out;
   EXPECT_FALSE(std::isnan(last_estimate(c.out, "phi"))) << "no estimate after the corrupt event: " << c.out;
 }

@@ -2,6 +2,8 @@
 // resolved per channel, the weak priors, and the posterior analysis.
 #pragma once
 
+#include <functional>
+
 #include <array>
 #include <stdexcept>
 #include <string>
@@ -38,6 +40,13 @@ struct BatchFitSettings {
   bool multi_start = true;
   int multi_start_samples = 60;  ///< subsample size of the short solves
   int multi_start_iterations = 30;
+  /// More samples than this are refused before any work ([fit] max_rows):
+  /// 10^6 rows once ran past 120 s at 2.1 GB with no word.
+  int max_rows = 100000;
+  /// Called with a line of progress, at most every progress_period_s during
+  /// a solve and once per phase, when set (`wtim fit` prints it on stderr).
+  std::function<void(const std::string&)> progress;
+  double progress_period_s = 2.0;
 };
 
 struct FitInput {

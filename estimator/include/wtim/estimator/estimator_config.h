@@ -5,8 +5,8 @@
 //   [priors]   class = "<soils.toml id>", library = "<path>",
 //              and per parameter <dotted path> = { mean = ..., std = ... }
 //              in config units (e.g. soil.friction_angle_deg = { std = 5 })
-//   [fit]      max_iterations, huber_threshold, equilibrium_rel_sigma,
-//              identifiable_ratio
+//   [fit]      max_iterations, max_solver_time_s, huber_threshold,
+//              equilibrium_rel_sigma, identifiable_ratio, multi_start, max_rows
 //   [online]   see OnlineSettings
 //
 // The tool calls reject_unknown() after every reader has run.

@@ -4,6 +4,8 @@
 // bounds and weak priors.  Shared by the batch fit and the online estimator.
 #pragma once
 
+#include <functional>
+
 #include <string>
 
 #include <Eigen/Core>
@@ -41,8 +43,12 @@ int initialise_sinkages(const FitModel& m, const double* theta, const FitSample*
 /// on entry and the solution on exit.  Samples must have resolved sigmas.
 /// With `memo` (n pointers, see jacobian_memo.h), each sample's last
 /// Jacobian is reused where the point is unchanged and remembered for the next.
+/// `on_iteration`, when given and set, is called after each iteration with
+/// its number and cost (the batch fit's progress; the online update passes none).
+using IterationObserver = std::function<void(int iteration, double cost)>;
 SolveOutcome solve_window(const FitModel& m, const Prior& prior, const SolverBudget& budget, const FitSample* samples,
-                          int n, double* theta, double* sinkage_m, JacobianMemo* const* memo = nullptr);
+                          int n, double* theta, double* sinkage_m, JacobianMemo* const* memo = nullptr,
+                          const IterationObserver* on_iteration = nullptr);
 
 /// The Gauss-Newton model of the data cost in theta at a point, the sinkages
 /// marginalised: information J^T J and gradient J^T r, both Schur

@@ -53,6 +53,11 @@ struct NodeCounters {
   std::uint64_t samples_used = 0;        ///< pushed into the estimator
   std::uint64_t estimator_solves = 0;
   std::uint64_t changes_detected = 0;
+  // --replay only: what the logs held that could not be used, so far.
+  std::uint64_t replay_malformed_lines = 0;
+  std::uint64_t replay_frames_time_backwards = 0;
+  std::uint64_t replay_time_jumps = 0;
+  std::uint64_t replay_lcm_corrupt_events = 0;
 };
 
 struct HealthContext {

@@ -24,6 +24,19 @@ struct RunOptions {
   const std::atomic<bool>* stop = nullptr;  ///< set by SIGINT/SIGTERM
 };
 
+/// What a replay could not use, each kind counted and its first place named
+/// (issue 14, item 8): nothing a log holds is dropped without a word.
+struct ReplayLosses {
+  std::uint64_t frames = 0;                ///< CAN frames read from the candump log
+  std::uint64_t malformed_lines = 0;       ///< candump lines that are not frames
+  std::uint64_t frames_time_backwards = 0;  ///< frames whose log time runs behind the latest
+  std::size_t first_backwards_line = 0;    ///< 0: none
+  std::uint64_t time_jumps = 0;            ///< jumps of log time beyond --replay-max-gap
+  std::uint64_t lcm_events = 0;            ///< valid events of the LCM log
+  std::uint64_t lcm_corrupt = 0;           ///< corrupt LCM events skipped
+  std::uint64_t lcm_bytes_skipped = 0;
+};
+
 /// What a run did, for the exit summary and tests.
 struct RunSummary {
   double wall_s = 0.0;
@@ -39,6 +52,8 @@ struct RunSummary {
   /// every estimate: the block still open, the queue, and the solve.
   std::vector<double> estimate_latency_s;
   double latency_percentile_s(double p) const;
+  bool replay = false;  ///< the run was a replay: `replay_losses` is filled
+  ReplayLosses replay_losses;
 };
 
 /// Runs the node.  Returns the process exit code (0 ok, 1 runtime failure);
@@ -46,7 +61,8 @@ struct RunSummary {
 int run_node(const NodeConfig& config, const RunOptions& options, std::ostream& out, std::ostream& err,
              RunSummary* summary = nullptr);
 
-/// The exit summary: counters, latency p50/p99, CPU use.
+/// The exit summary: counters, latency p50/p99, CPU use, and for a replay
+/// what the logs held that could not be used.
 void print_summary(const RunSummary& s, std::ostream& out);
 
 }  // namespace wtim::node

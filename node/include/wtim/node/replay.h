@@ -27,11 +27,16 @@ struct ReplayOptions {
 
 /// Exit code of a replay whose frames were mostly unusable.
 constexpr int kReplayMostlyUnusable = 4;
+/// Exit code of a replay that finished but skipped malformed lines or corrupt
+/// LCM events (3 is a config error; docs/interfaces.md has the table).
+constexpr int kReplaySkippedInput = 5;
 
 /// Replays and publishes like run_node.  Returns 0, 1 on a runtime failure
-/// (unreadable file), 3 when a log has malformed lines or corrupt LCM events
-/// (they are reported with their line numbers or byte offsets and skipped,
-/// never silently), 4 when fewer than min_usable of the frames were usable.
+/// (unreadable file), kReplaySkippedInput when a log has malformed lines or
+/// corrupt LCM events (they are reported with their line numbers or byte
+/// offsets and skipped, never silently), kReplayMostlyUnusable when fewer
+/// than min_usable of the frames were usable.  `summary->replay_losses`
+/// counts each kind.
 int run_replay(const NodeConfig& config, const ReplayOptions& replay, const RunOptions& options, std::ostream& out,
                std::ostream& err, RunSummary* summary = nullptr);
 
