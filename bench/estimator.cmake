@@ -12,3 +12,9 @@ target_link_libraries(bench_change_detection PRIVATE wtim::estimator)
 target_include_directories(bench_change_detection PRIVATE ${PROJECT_SOURCE_DIR}/tests/support
                                                           ${PROJECT_SOURCE_DIR}/tests/estimator)
 target_compile_definitions(bench_change_detection PRIVATE WTIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The batch fit's heap per row (issue 14): run by hand, figures in docs/estimator.md.
+wtim_add_benchmark(bench_fit_memory fit_memory_bench.cpp)
+target_link_libraries(bench_fit_memory PRIVATE wtim::estimator)
+target_include_directories(bench_fit_memory PRIVATE ${PROJECT_SOURCE_DIR}/tests/support
+                                                    ${PROJECT_SOURCE_DIR}/tests/estimator)
+target_compile_definitions(bench_fit_memory PRIVATE WTIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -16,6 +16,10 @@ namespace {
 /// The samples with a measured channel, and their indices in `samples`.
 std::vector<FitSample> with_channels(const std::vector<FitSample>& samples, std::vector<int>* index) {
   std::vector<FitSample> out;
+  const auto kept = static_cast<std::size_t>(
+      std::count_if(samples.begin(), samples.end(), [](const FitSample& s) { return s.present != 0; }));
+  out.reserve(kept);  // no doubling slack: at 10^5 rows it was a fifth of the fit's memory
+  index->reserve(kept);
   for (std::size_t i = 0; i < samples.size(); ++i) {
     if (samples[i].present == 0) continue;
     out.push_back(samples[i]);
@@ -133,6 +137,8 @@ FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
   if (!missing.empty()) throw FitError(missing);
   std::vector<int> index;
   std::vector<FitSample> samples = with_channels(input.samples, &index);
+  const int samples_given = static_cast<int>(input.samples.size());
+  std::vector<FitSample>().swap(input.samples);  // `samples` is what the fit uses
   const auto source = resolve_noise(input.noise, provisional_sigmas(samples), &samples);
 
   const FitModel model{input.model.params, input.model.options, input.free, settings.residual};
@@ -162,8 +168,7 @@ FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
   }
   r.free = input.free;
   r.prior = input.prior;
-  r.samples_without_channels =
-      static_cast<int>(input.samples.size()) - n - static_cast<int>(r.rejected_samples.size());
+  r.samples_without_channels = samples_given - n - static_cast<int>(r.rejected_samples.size());
   int successful_steps = 0;
   for (int pass = 0;; ++pass) {
     say(settings, "solve " + std::to_string(pass + 1) + " over " + std::to_string(n) + " samples");

@@ -89,20 +89,23 @@ int run_fit(const FitFlags& f) {
   reader.reject_unknown();
   const std::unique_ptr<std::ofstream> output = open_output(f.output);
 
-  const MeasurementTable table = read_measurements_within_limits(f.data, input.model, limits);
+  MeasurementTable table = read_measurements_within_limits(f.data, input.model, limits);
   report.rows_read = static_cast<int>(table.rows.size());
   report.rejected = table.rejected;
   report.notes.insert(report.notes.end(), table.notes.begin(), table.notes.end());
+  input.samples.reserve(table.rows.size());
+  report.sample_lines.reserve(table.rows.size());
   for (const Measurement& m : table.rows) {
     input.samples.push_back(to_fit_sample(m));
     report.sample_lines.push_back(m.line);
   }
+  std::vector<Measurement>().swap(table.rows);  // the samples hold what the fit needs
   for (const RejectedRow& row : table.rejected) std::cerr << "wtim fit: rejected " << row.reason << "\n";
 
   nlohmann::json out;
   int code = 0;
   try {
-    const FitResult result = fit_batch(input, settings);
+    const FitResult result = fit_batch(std::move(input), settings);
     Classification cls;
     if (library) {
       Eigen::VectorXd x(result.free.size());

@@ -70,6 +70,10 @@ std::array<T, kNumChannels> predicted_channels(const Params<T>& p, const ModelOp
   return {m.drawbar_N, m.lateral_N, m.torque_Nm, m.sinkage_m};
 }
 
+/// The cost refers to the fixed parameters, options and sample it is given
+/// (they must outlive it: the solve's FitModel and sample array do), so that
+/// 10^5 samples do not hold 10^5 copies of the 32 parameters (issue 14,
+/// item 10: the fit's memory per row).
 template <int N>
 class SampleCost {
  public:
@@ -96,14 +100,15 @@ class SampleCost {
   }
 
  private:
-  Params<double> fixed_;
-  ModelOptions options_;
+  const Params<double>& fixed_;
+  const ModelOptions& options_;
   std::array<Param, N> ids_;
-  FitSample sample_;
+  const FitSample& sample_;
   ResidualSettings settings_;
 };
 
-/// The autodiff cost of one sample for `free.size()` parameters (1..kMaxFreeParams).
+/// The autodiff cost of one sample for `free.size()` parameters
+/// (1..kMaxFreeParams).  `fixed`, `options` and `sample` must outlive it.
 ceres::CostFunction* make_sample_cost(const Params<double>& fixed, const ModelOptions& options,
                                       const FreeParameters& free, const FitSample& sample,
                                       const ResidualSettings& settings);
