@@ -23,5 +23,8 @@ int raw_frame(const std::uint8_t* data, std::size_t size);
 int model_config(const std::uint8_t* data, std::size_t size);
 int measurement_csv(const std::uint8_t* data, std::size_t size);
 int lcm_log(const std::uint8_t* data, std::size_t size);
+// Whole solves (fit_targets.cpp): slower per input, fewer runs.
+int whole_fit(const std::uint8_t* data, std::size_t size);
+int soil_tests(const std::uint8_t* data, std::size_t size);
 
 }  // namespace wtim::fuzz

@@ -5,18 +5,31 @@
 # BUILD_DIR/fuzz-corpus/<target>/; a crash leaves its input in
 # BUILD_DIR/fuzz-artifacts/<target>/ and fails the run.
 #
-#   tests/fuzz/run_fuzzers.sh BUILD_DIR [SECONDS_EACH]      (default 45)
+#   tests/fuzz/run_fuzzers.sh BUILD_DIR [SECONDS_EACH [CORPUS_ROOT [RUNS_EACH]]]
+#     SECONDS_EACH  default 45
+#     CORPUS_ROOT   corpus (the parsers, default) or corpus_solves (the whole
+#                   solves: build them with --target wtim_fuzzers_solves)
+#     RUNS_EACH     stop a target after this many executions (default: time only)
+# The campaign of the README: 10^6 executions or 1 h per target, whichever
+# comes first, the whole-fit target capped at 32 rows (fit_targets.cpp):
+#   tests/fuzz/run_fuzzers.sh build-fuzz 3600 corpus 1000000
+#   tests/fuzz/run_fuzzers.sh build-fuzz 3600 corpus_solves 1000000
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-build=$(cd "${1:?usage: run_fuzzers.sh BUILD_DIR [SECONDS_EACH]}" && pwd)
+build=$(cd "${1:?usage: run_fuzzers.sh BUILD_DIR [SECONDS_EACH [CORPUS_ROOT [RUNS_EACH]]]}" && pwd)
 seconds=${2:-45}
+root=${3:-corpus}
+runs=${4:-}
+[[ -d "$here/$root" ]] || { echo "run_fuzzers: no corpus root $here/$root" >&2; exit 64; }
+run_limit=()
+[[ -n "$runs" ]] && run_limit=(-runs="$runs")
 [[ "$seconds" =~ ^[0-9]+$ && "$seconds" -gt 0 ]] || { echo "run_fuzzers: SECONDS_EACH '$seconds' is not a positive whole number" >&2; exit 64; }
 readonly PER_INPUT_TIMEOUT_S=10  # one slow input is a finding too
 readonly RSS_LIMIT_MB=2048
 
 failed=()
 total_execs=0
-for kept in "$here"/corpus/*/; do
+for kept in "$here/$root"/*/; do
   target=$(basename "$kept")
   exe="$build/bin/fuzz_$target"
   if [[ ! -x "$exe" ]]; then
@@ -33,7 +46,7 @@ for kept in "$here"/corpus/*/; do
   echo "== fuzz_$target for ${seconds} s"
   status=0
   "$exe" -max_total_time="$seconds" -timeout="$PER_INPUT_TIMEOUT_S" -rss_limit_mb="$RSS_LIMIT_MB" \
-    -artifact_prefix="$artifacts/" -print_final_stats=1 "${dict[@]}" "$work" "$kept" >"$log" 2>&1 || status=$?
+    -artifact_prefix="$artifacts/" -print_final_stats=1 "${run_limit[@]}" "${dict[@]}" "$work" "$kept" >"$log" 2>&1 || status=$?
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
   total_execs=$((total_execs + ${execs:-0}))
   if ((status != 0)); then
@@ -45,5 +58,5 @@ for kept in "$here"/corpus/*/; do
     echo "   ${execs:-?} executions, $(ls "$work" | wc -l) inputs in $work"
   fi
 done
-echo "run_fuzzers: $(ls -d "$here"/corpus/*/ | wc -l) targets, ${seconds} s each, ${total_execs} executions, ${#failed[@]} failed ${failed[*]:-}"
+echo "run_fuzzers: $(ls -d "$here/$root"/*/ | wc -l) targets, ${seconds} s each, ${total_execs} executions, ${#failed[@]} failed ${failed[*]:-}"
 ((${#failed[@]} == 0))

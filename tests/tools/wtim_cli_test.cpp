@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <regex>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -209,6 +211,36 @@ TEST(WtimDiagnose, AnUnwritableOutFolderFailsBeforeAnyFit) {
   EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(out), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty()) << "no fit ran, no JSON: " << r.out.substr(0, 200);
+}
+
+/// True when no number in `j` (recursively) is NaN or infinite, and no
+/// string reads "nan" or "inf" as a word (issue 14, item 9).
+bool all_finite(const nlohmann::json& j, std::string* where) {
+  if (j.is_number_float() && !std::isfinite(j.get<double>())) return (*where = j.dump(), false);
+  if (j.is_string()) {
+    static const std::regex word(R"(\b(nan|inf|-nan|-inf)\b)", std::regex::icase);
+    if (std::regex_search(j.get<std::string>(), word)) return (*where = j.get<std::string>(), false);
+  }
+  if (j.is_structured()) {
+    for (const auto& item : j) {
+      if (!all_finite(item, where)) return false;
+    }
+  }
+  return true;
+}
+
+// Exact data (no noise at all) once made diagnose's verdict read "nan".
+TEST(WtimDiagnose, ExactDataGiveFiniteNumbersAndAVerdictInWords) {
+  const std::string path = std::string(WTIM_BINARY_DIR) + "/wtim_cli_test.exact.csv";
+  std::ofstream(path) << wtim("sweep --config " + kWheelA + " --load 50,70 --slip 0:0.6:0.1 --as-measurements").out;
+  const CliRun r = wtim("diagnose --config " + kWheelA + " --data " + path + " --folds 2 --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  std::string where;
+  EXPECT_TRUE(all_finite(j, &where)) << where;
+  const CliRun c = wtim("compare --config " + kWheelA + " --data " + path + " --json");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_TRUE(all_finite(nlohmann::json::parse(c.out), &where)) << where;
 }
 
 TEST(WtimFit, StartValuesAndFreeListsAreValidated) {
