@@ -1,16 +1,16 @@
-// The decode paths must not allocate once warmed up.  Every global operator
-// new is replaced, and malloc/calloc/realloc are wrapped at link time
-// (--wrap, which covers the static wtim_drivers objects), so that any heap
-// use inside a guarded scope is counted.  Kept out of sanitizer builds
-// (label `alloc`): sanitizers replace the allocator themselves.
+// The decode paths must not allocate once warmed up.  The project's one
+// allocation hook (tests/support/allocation_hook.h) replaces malloc, calloc,
+// realloc and operator new in the executable, so that any heap use inside a
+// guarded scope is counted, the static wtim_drivers objects' too; with
+// WTIM_ALLOC_ABORT=1 it aborts at the first one.  Kept out of sanitizer
+// builds (label `alloc`): sanitizers replace the allocator themselves.
 #include <gtest/gtest.h>
 #include <linux/can/error.h>
 
-#include <atomic>
 #include <cstdlib>
-#include <new>
 #include <string_view>
 
+#include "allocation_hook.h"
 #include "wtim/drivers/bus_event.hpp"
 #include "wtim/drivers/candump_log.hpp"
 #include "wtim/drivers/cia402_tpdo.hpp"
@@ -18,65 +18,10 @@
 #include "wtim/drivers/odrive_can_simple.hpp"
 #include "wtim/drivers/wheel_measurement.hpp"
 
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-
-void note_allocation() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-extern "C" {
-void* __real_malloc(std::size_t size);
-void* __real_calloc(std::size_t n, std::size_t size);
-void* __real_realloc(void* p, std::size_t size);
-void* __wrap_malloc(std::size_t size) {
-  note_allocation();
-  return __real_malloc(size);
-}
-void* __wrap_calloc(std::size_t n, std::size_t size) {
-  note_allocation();
-  return __real_calloc(n, size);
-}
-void* __wrap_realloc(void* p, std::size_t size) {
-  note_allocation();
-  return __real_realloc(p, size);
-}
-}
-
-void* operator new(std::size_t size) {
-  note_allocation();
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  note_allocation();
-  return std::malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept { return operator new(size, tag); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-
 namespace wtim::drivers {
 namespace {
 
-/// Counts allocations between construction and count().
-class AllocationGuard {
- public:
-  AllocationGuard() {
-    g_allocations = 0;
-    g_counting = true;
-  }
-  ~AllocationGuard() { g_counting = false; }
-  long count() {
-    g_counting = false;
-    return g_allocations.load();
-  }
-};
+using AllocationGuard = test::CountAllocations;  // the one hook (tests/support)
 
 // Where the self-test's pointers escape to, so that the optimizer cannot
 // elide the new/delete and malloc/free pairs (it may, since C++14).
@@ -93,6 +38,18 @@ TEST(DriversAlloc, GuardSeesAnAllocation) {
   delete p;
   std::free(q);
   EXPECT_GE(n, 2);
+}
+
+// The abort-on-first mode stops inside the allocation, where a debugger
+// shows the culprit's stack.
+TEST(DriversAllocDeathTest, AbortModeStopsAtTheFirstAllocation) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_DEATH(
+      {
+        const AllocationGuard guard(test::OnAllocation::kAbort);
+        g_sink = std::malloc(16);
+      },
+      "allocation inside a guarded scope");
 }
 
 TEST(DriversAlloc, TransportAndDecodersDoNotAllocate) {
