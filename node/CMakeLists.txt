@@ -1,7 +1,7 @@
 # The onboard node (issue 4): CAN -> decoder -> wheel sample -> estimator ->
 # LCM.  Wiring only: the physics is firmware_lib's, the estimation
-# estimator's, the protocols drivers'.  Needs LCM (lcmtypes) and, for --sim,
-# the plant library.
+# estimator's, the protocols drivers'.  Needs LCM (lcmtypes).  It links no
+# simulator: --sim is wtim::sim (sim/), a node::CanSource.
 if(NOT TARGET wtim_lcmtypes)
   message(STATUS "node: LCM not found; wtim::node and wtim-node skipped")
   return()
@@ -19,13 +19,13 @@ set(WTIM_NODE_SOURCES
   src/estimation_loop.cpp
   src/lcm_bus.cpp
   src/can_reader.cpp
-  src/sim_plant.cpp
+  src/can_source.cpp
   src/node.cpp
   src/replay.cpp
   src/drivetrain_calibration.cpp)
 wtim_add_library(node
   SOURCES ${WTIM_NODE_SOURCES}
-  PUBLIC wtim::firmware wtim::config wtim::estimator wtim::drivers wtim::lcmtypes wtim::plant Boost::headers
+  PUBLIC wtim::firmware wtim::config wtim::estimator wtim::drivers wtim::lcmtypes Boost::headers
          Threads::Threads
   PACKAGES Boost Threads)
 target_compile_definitions(wtim_node PRIVATE

@@ -10,10 +10,9 @@
 
 #include <Eigen/Dense>
 
-#include "wtim/drivers/can_socket.hpp"
 #include "wtim/drivers/odrive_can_simple.hpp"
 #include "wtim/node/can_reader.h"
-#include "wtim/node/sim_plant.h"
+#include "wtim/node/can_source.h"
 
 namespace wtim::node {
 
@@ -87,40 +86,20 @@ FrictionFit fit_friction(const std::vector<FrictionPoint>& points) {
   return fit;
 }
 
-int run_calibration(const NodeConfig& config, const CalibrationOptions& calibration, const RunOptions& options,
+int run_calibration(const NodeConfig& config, const CalibrationOptions& calibration, CanSource& can,
                     std::ostream& out, std::ostream& err, FrictionFit* pooled_out) {
   if (config.can.protocol != Protocol::kOdrive) {
     err << "wtim-node: --calibrate-drivetrain drives the wheels with ODrive Set_Input_Vel; [can] protocol is not "
            "odrive\n";
     return 1;
   }
-  std::unique_ptr<SimPlant> sim;
-  std::optional<drivers::CanSocket> socket;
-  drivers::FdTransport* transport = nullptr;
-  std::string error;
-  if (options.source == CanSource::kSim) {
-    sim = std::make_unique<SimPlant>();
-    if (!sim->init(config, &error)) {
-      err << "wtim-node: --sim: " << error << "\n";
-      return 1;
-    }
-    sim->set_lifted(true);
-    transport = &sim->node_transport();
-  } else {
-    drivers::CanOpenError e;
-    socket = drivers::CanSocket::open(socket_options(config.can), e);
-    if (!socket) {
-      err << "wtim-node: " << e.message() << "\n";
-      return 1;
-    }
-    transport = &socket->transport();
-  }
-  CanReader reader(config, transport);
+  can.lift_wheels();  // a simulator lifts its own; on a robot the user has
+  CanReader reader(config, &can.transport());
   if (!reader.start()) {
     err << "wtim-node: cannot start the CAN reader thread\n";
     return 1;
   }
-  if (sim) sim->start();
+  can.start();
   Points points;
   for (double speed : calibration.wheel_speeds_rad_s) {
     command_speed(config, &reader, speed);
@@ -129,7 +108,7 @@ int run_calibration(const NodeConfig& config, const CalibrationOptions& calibrat
   }
   command_speed(config, &reader, 0.0);
   measure(&reader, calibration.settle_s, false, config.wheels.num_wheels, &points);
-  if (sim) sim->stop();
+  can.stop();
   reader.stop();
 
   std::vector<FrictionPoint> all;

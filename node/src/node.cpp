@@ -11,11 +11,10 @@
 #include <optional>
 #include <ostream>
 
-#include "wtim/drivers/can_socket.hpp"
 #include "wtim/node/can_reader.h"
+#include "wtim/node/can_source.h"
 #include "wtim/node/estimation_loop.h"
 #include "wtim/node/lcm_bus.h"
-#include "wtim/node/sim_plant.h"
 #include "monitored_sink.h"
 
 namespace wtim::node {
@@ -33,34 +32,6 @@ double cpu_seconds() {
 
 double now_s() { return static_cast<double>(realtime_ns()) * 1e-9; }
 
-/// The CAN side: a real interface or the simulated plant's socketpair.
-struct CanSide {
-  std::optional<drivers::CanSocket> socket;
-  std::unique_ptr<SimPlant> sim;
-  drivers::FdTransport* transport = nullptr;
-};
-
-bool open_can(const NodeConfig& config, const RunOptions& options, CanSide* can, std::ostream& err) {
-  if (options.source == CanSource::kSim) {
-    can->sim = std::make_unique<SimPlant>();
-    std::string error;
-    if (!can->sim->init(config, &error)) {
-      err << "wtim-node: --sim: " << error << "\n";
-      return false;
-    }
-    can->transport = &can->sim->node_transport();
-    return true;
-  }
-  drivers::CanOpenError e;
-  can->socket = drivers::CanSocket::open(socket_options(config.can), e);
-  if (!can->socket) {
-    err << "wtim-node: " << e.message() << "\n";
-    return false;
-  }
-  can->transport = &can->socket->transport();
-  return true;
-}
-
 }  // namespace
 
 double RunSummary::latency_percentile_s(double p) const {
@@ -71,29 +42,26 @@ double RunSummary::latency_percentile_s(double p) const {
   return v[k];
 }
 
-int run_node(const NodeConfig& config, const RunOptions& options, std::ostream& out, std::ostream& err,
-             RunSummary* summary_out) {
+int run_node(const NodeConfig& config, const RunOptions& options, CanSource& can, std::ostream& out,
+             std::ostream& err, RunSummary* summary_out) {
   RunSummary local;
   RunSummary& summary = summary_out != nullptr ? *summary_out : local;
   NodeOutputs outputs;
   if (!outputs.open(config, options, out, err, &summary)) return 1;
   LcmBus& bus = outputs.bus;
   EstimationLoop& loop = outputs.loop;
-  CanSide can;
-  if (!open_can(config, options, &can, err)) return 1;
   bus.subscribe_inputs(&loop);
-  CanReader reader(config, can.transport);
+  CanReader reader(config, &can.transport());
   if (!reader.start()) {
     err << "wtim-node: cannot start the CAN reader thread\n";
     return 1;
   }
-  if (can.sim) can.sim->start();
+  can.start();
 
   const double t0 = now_s(), cpu0 = cpu_seconds();
   double cpu_mark = cpu0, wall_mark = t0;
   bool lcm_failed = false;
   drivers::WheelMeasurement m;
-  plant::RobotInputs sim_inputs;
   for (;;) {
     const double t = now_s();
     if (options.stop != nullptr && options.stop->load()) break;
@@ -104,9 +72,7 @@ int run_node(const NodeConfig& config, const RunOptions& options, std::ostream& 
       lcm_failed = true;
       break;
     }
-    if (can.sim) {
-      while (can.sim->pop_inputs(sim_inputs)) feed(sim_inputs, can.sim->plant_config(), &loop.inputs());
-    }
+    can.poll_inputs(&loop.inputs());
     while (reader.pop(m)) loop.on_measurement(m);
     const ReaderCounters rc = reader.counters();
     NodeCounters& nc = loop.counters();
@@ -122,7 +88,7 @@ int run_node(const NodeConfig& config, const RunOptions& options, std::ostream& 
     loop.tick(now_s(), reader.stats());
   }
   // Shutdown: stop the sources, take what is queued, publish what is pending.
-  if (can.sim) can.sim->stop();
+  can.stop();
   reader.stop();
   while (reader.pop(m)) loop.on_measurement(m);
   const CanStats stats = reader.stats();

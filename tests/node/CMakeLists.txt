@@ -2,7 +2,7 @@ if(NOT TARGET wtim::node)
   return()
 endif()
 add_library(wtim_node_test_support STATIC node_test_support.cpp)
-target_link_libraries(wtim_node_test_support PUBLIC wtim::node PRIVATE wtim_warnings)
+target_link_libraries(wtim_node_test_support PUBLIC wtim::node wtim::sim PRIVATE wtim_warnings)
 target_compile_definitions(wtim_node_test_support PUBLIC WTIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 wtim_add_gtest(NAME node_test

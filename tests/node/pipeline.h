@@ -15,7 +15,7 @@
 #include "node_test_support.h"
 #include "wtim/node/can_front_end.h"
 #include "wtim/node/estimation_loop.h"
-#include "wtim/node/sim_plant.h"
+#include "wtim/sim/sim_can_source.h"
 #include "wtim/plant/wheel_plant.h"
 
 namespace wtim::node::test {
@@ -72,7 +72,7 @@ struct Pipeline {
         if (lose && lose(f)) continue;
         if (front_end->handle(f, m)) loop.on_measurement(m);
       }
-      if (step_ % input_every == 0) feed(plant.inputs(), plant_config, &loop.inputs());
+      if (step_ % input_every == 0) sim::feed(plant.inputs(), plant_config, &loop.inputs());
       loop.tick(t, front_end->stats());
     }
   }

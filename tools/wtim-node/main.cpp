@@ -4,14 +4,17 @@
 //   wtim-node --config robot.toml --replay bus.log --replay-lcm inputs.lcmlog
 //   wtim-node --sim --calibrate-drivetrain   (wheels lifted!)
 // See --help and node/README.md.
+#include <memory>
 #include <csignal>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 
 #include "wtim/io/provenance.h"
+#include "wtim/sim/sim_can_source.h"
 #include "wtim/config/config_reader.h"
 #include "wtim/estimator/solver_logging.h"
+#include "wtim/node/can_source.h"
 #include "wtim/node/drivetrain_calibration.h"
 #include "wtim/node/node.h"
 #include "wtim/node/node_config.h"
@@ -109,17 +112,22 @@ int main(int argc, char** argv) {
     std::cerr << "wtim-node: " << e.what() << "\n";
     return 3;
   }
-  options.source = sim ? wtim::node::CanSource::kSim : wtim::node::CanSource::kInterface;
   options.print_estimates = !quiet;
   options.stop = &g_stop;
   install_signal_handlers();
   wtim::node::RunSummary summary;
   int code = 1;
   try {  // an unexpected error is a runtime failure that names itself, never an abort
-    if (calibrate) return wtim::node::run_calibration(config, calibration, options, std::cout, std::cerr);
-    code = replay.can_log.empty()
-               ? wtim::node::run_node(config, options, std::cout, std::cerr, &summary)
-               : wtim::node::run_replay(config, replay, options, std::cout, std::cerr, &summary);
+    if (!replay.can_log.empty()) {
+      code = wtim::node::run_replay(config, replay, options, std::cout, std::cerr, &summary);
+    } else {
+      // The bus: the config's interface, or with --sim the simulator (wtim::sim).
+      const std::unique_ptr<wtim::node::CanSource> can =
+          sim ? wtim::sim::open_sim(config, std::cerr) : wtim::node::open_socket_can(config, std::cerr);
+      if (!can) return 1;
+      if (calibrate) return wtim::node::run_calibration(config, calibration, *can, std::cout, std::cerr);
+      code = wtim::node::run_node(config, options, *can, std::cout, std::cerr, &summary);
+    }
   } catch (const std::exception& e) {
     std::cerr << "wtim-node: " << e.what() << "\n";
     return 1;

@@ -41,11 +41,11 @@ struct FrictionFit {
 /// two distinct magnitudes; otherwise ok = false.
 FrictionFit fit_friction(const std::vector<FrictionPoint>& points);
 
-/// Runs the sweep on the config's CAN interface (or the simulated plant,
-/// lifted, with options.source == kSim), prints the fit of all wheels as a
-/// TOML table to `out`, and each wheel's fit as comments.  Returns 0 on a
-/// fit, 1 when the sweep or the fit failed.
-int run_calibration(const NodeConfig& config, const CalibrationOptions& calibration, const RunOptions& options,
+/// Runs the sweep on `can` (the config's interface, or a simulator, which
+/// lifts its own wheels), prints the fit of all wheels as a TOML table to
+/// `out`, and each wheel's fit as comments.  Returns 0 on a fit, 1 when the
+/// sweep or the fit failed.
+int run_calibration(const NodeConfig& config, const CalibrationOptions& calibration, CanSource& can,
                     std::ostream& out, std::ostream& err, FrictionFit* pooled = nullptr);
 
 }  // namespace wtim::node

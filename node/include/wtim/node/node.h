@@ -1,6 +1,7 @@
-// wtim-node's run loop: wires a CAN source (a SocketCAN interface, or the
-// simulated plant over a socketpair), the CAN reader thread, the estimation
-// loop and LCM together, until the duration ends or a signal arrives.
+// wtim-node's run loop: wires a CAN source (a SocketCAN interface, or a
+// simulator of wtim::sim: can_source.h), the CAN reader thread, the
+// estimation loop and LCM together, until the duration ends or a signal
+// arrives.
 #pragma once
 
 #include <atomic>
@@ -13,10 +14,9 @@
 
 namespace wtim::node {
 
-enum class CanSource { kInterface, kSim };
+class CanSource;
 
 struct RunOptions {
-  CanSource source = CanSource::kInterface;
   double duration_s = 0.0;          ///< 0: until stopped
   std::string lcm_url;              ///< overrides [node] lcm_url when not empty
   bool print_estimates = true;      ///< one line per published soil estimate
@@ -58,8 +58,8 @@ struct RunSummary {
 
 /// Runs the node.  Returns the process exit code (0 ok, 1 runtime failure);
 /// messages for the user go to `err`, estimates to `out`.
-int run_node(const NodeConfig& config, const RunOptions& options, std::ostream& out, std::ostream& err,
-             RunSummary* summary = nullptr);
+int run_node(const NodeConfig& config, const RunOptions& options, CanSource& can, std::ostream& out,
+             std::ostream& err, RunSummary* summary = nullptr);
 
 /// The exit summary: counters, latency p50/p99, CPU use, and for a replay
 /// what the logs held that could not be used.

@@ -1,12 +1,17 @@
-#include "wtim/node/sim_plant.h"
+#include "wtim/sim/sim_can_source.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cstring>
 
+#include <ostream>
+
 #include "wtim/node/can_reader.h"
 
-namespace wtim::node {
+namespace wtim::sim {
+
+using node::realtime_ns;
+using node::s_to_utime;
 
 namespace {
 
@@ -24,7 +29,7 @@ class TransportSink : public plant::FrameSink {
 
 }  // namespace
 
-bool SimPlant::init(const NodeConfig& node, std::string* error) {
+bool SimCanSource::init(const NodeConfig& node, std::string* error) {
   if (node.sim_plant_path.empty()) {
     *error = node.source + ": --sim needs key 'sim.plant', the path of a [plant] config";
     return false;
@@ -48,18 +53,32 @@ bool SimPlant::init(const NodeConfig& node, std::string* error) {
   return true;
 }
 
-bool SimPlant::start() {
+void SimCanSource::start() {
   running_ = true;
   thread_ = std::thread([this] { run(); });
-  return true;
 }
 
-void SimPlant::stop() {
+void SimCanSource::poll_inputs(RobotInputs* inputs) {
+  plant::RobotInputs in;
+  while (inputs_.pop(in)) feed(in, plant_config_, inputs);
+}
+
+std::unique_ptr<node::CanSource> open_sim(const NodeConfig& config, std::ostream& err) {
+  auto sim = std::make_unique<SimCanSource>();
+  std::string error;
+  if (!sim->init(config, &error)) {
+    err << "wtim-node: --sim: " << error << "\n";
+    return nullptr;
+  }
+  return sim;
+}
+
+void SimCanSource::stop() {
   if (!running_.exchange(false)) return;
   if (thread_.joinable()) thread_.join();
 }
 
-void SimPlant::run() {
+void SimCanSource::run() {
   TransportSink sink(plant_end_.get());
   double next_input_s = 0.0;
   auto wake = std::chrono::steady_clock::now();
@@ -120,4 +139,4 @@ void feed(const plant::RobotInputs& in, const plant::PlantConfig& config, RobotI
   }
 }
 
-}  // namespace wtim::node
+}  // namespace wtim::sim

@@ -3,10 +3,12 @@
 // carries real `struct can_frame` bytes, so the node's whole CAN path runs
 // unchanged.  The plant's non-CAN inputs (ground speed, drawbar pull,
 // sinkage) reach the estimation thread through a bounded queue, as they
-// would over LCM.
+// would over LCM.  A node::CanSource: the node itself links no plant.
+// Its config is the node config's [sim] table: plant = "<a [plant] config>".
 #pragma once
 
 #include <atomic>
+#include <iosfwd>
 #include <memory>
 #include <string>
 #include <thread>
@@ -14,26 +16,36 @@
 #include <boost/lockfree/spsc_queue.hpp>
 
 #include "wtim/drivers/fd_transport.hpp"
+#include "wtim/node/can_source.h"
 #include "wtim/node/node_config.h"
 #include "wtim/node/robot_inputs.h"
 #include "wtim/plant/wheel_plant.h"
 
-namespace wtim::node {
+namespace wtim::sim {
 
-class SimPlant {
+using node::NodeConfig;
+using node::RobotInputs;
+
+class SimCanSource : public node::CanSource {
  public:
   static constexpr double kInputRate_hz = 50.0;  ///< ground speed etc., as a robot's odometry would
   static constexpr std::size_t kInputCapacity = 256;
 
   /// Loads node.sim_plant_path and connects the socketpair.
   bool init(const NodeConfig& node, std::string* error);
+  ~SimCanSource() override { stop(); }
   /// The node's end of the in-process bus.
-  drivers::FdTransport& node_transport() { return *node_end_; }
-  bool start();
-  void stop();
-  /// Lifted mode (drivetrain calibration): set before start().
-  void set_lifted(bool lifted) { plant_.set_lifted(lifted); }
-  /// Consumer side (the estimation thread): the newest plant inputs.
+  drivers::FdTransport& transport() override { return *node_end_; }
+  void start() override;
+  void stop() override;
+  /// Lifted mode (drivetrain calibration): before start().
+  bool lift_wheels() override {
+    plant_.set_lifted(true);
+    return true;
+  }
+  /// The estimation thread's side: every plant input since the last call.
+  void poll_inputs(RobotInputs* inputs) override;
+  /// The newest plant input, for tests.
   bool pop_inputs(plant::RobotInputs& out) { return inputs_.pop(out); }
   std::uint64_t input_overflows() const { return input_overflows_.load(); }
   const plant::PlantConfig& plant_config() const { return plant_config_; }
@@ -57,4 +69,8 @@ ground_speed_t to_ground_speed(const plant::RobotInputs& in, const plant::PlantC
 /// where the plant has those sensors) into `inputs`.
 void feed(const plant::RobotInputs& in, const plant::PlantConfig& config, RobotInputs* inputs);
 
-}  // namespace wtim::node
+/// `--sim`: the source of `config`'s [sim] plant, or nullptr with the
+/// reason on `err`.
+std::unique_ptr<node::CanSource> open_sim(const NodeConfig& config, std::ostream& err);
+
+}  // namespace wtim::sim
