@@ -25,7 +25,7 @@ set(WTIM_NODE_SOURCES
   src/drivetrain_calibration.cpp)
 wtim_add_library(node
   SOURCES ${WTIM_NODE_SOURCES}
-  PUBLIC wtim::firmware wtim::config wtim::estimator wtim::drivers wtim::lcmtypes Boost::headers
+  PUBLIC wtim::firmware wtim::config wtim::estimator wtim::drivers wtim::lcmtypes wtim::lcm_inputs Boost::headers
          Threads::Threads
   PACKAGES Boost Threads)
 target_compile_definitions(wtim_node PRIVATE

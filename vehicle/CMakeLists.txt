@@ -27,12 +27,13 @@ target_link_libraries(wtim_vehicle PUBLIC wtim::firmware wtim::config PUBLIC wti
 # Scenario 3 (issue 7): the rover as the plant of the onboard node.  Its
 # drives' frames (plant's drivetrain inverse and cyclic schedule, drivers'
 # ODrive encoders and candump writer) and its other sensors' LCM messages
-# (the node's channel names and types).  Needs LCM, hence the node.
-if(TARGET wtim::node AND TARGET wtim::plant)
+# (wtim::lcm_inputs: the channel names and the one message builder).  Needs
+# LCM; links no node.
+if(TARGET wtim::lcm_inputs AND TARGET wtim::plant)
   add_library(wtim_vehicle_hil src/hil_drives.cpp src/hil_inputs.cpp src/hil_logs.cpp)
   add_library(wtim::vehicle_hil ALIAS wtim_vehicle_hil)
-  target_link_libraries(wtim_vehicle_hil PUBLIC wtim::vehicle wtim::plant wtim::drivers wtim::lcmtypes
-                        PRIVATE wtim::node $<BUILD_INTERFACE:wtim_warnings>)
+  target_link_libraries(wtim_vehicle_hil PUBLIC wtim::vehicle wtim::plant wtim::drivers wtim::lcm_inputs
+                        PRIVATE $<BUILD_INTERFACE:wtim_warnings>)
 else()
   message(STATUS "wtim: no onboard node (LCM): the vehicle's HIL scenario rover4-hil is skipped")
 endif()

@@ -3,7 +3,7 @@
 #include <climits>
 #include <cstdint>
 
-#include "wtim/node/channels.h"
+#include "wtim/lcm_inputs/channels.h"
 
 namespace wtim::node {
 

@@ -1,5 +1,7 @@
 #include "wtim/sim/sim_can_source.h"
 
+#include "wtim/sim/plant_messages.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cstring>
@@ -11,7 +13,6 @@
 namespace wtim::sim {
 
 using node::realtime_ns;
-using node::s_to_utime;
 
 namespace {
 
@@ -96,47 +97,11 @@ void SimCanSource::run() {
   }
 }
 
-ground_speed_t to_ground_speed(const plant::RobotInputs& in, const plant::PlantConfig& config, std::int64_t utime) {
-  ground_speed_t m{};
-  m.utime = utime;
-  m.source = ground_speed_t::SOURCE_PER_WHEEL;
-  m.v_x_m_s = in.v_x_m_s;
-  m.v_y_m_s = in.v_y_m_s;
-  m.sigma_m_s = in.speed_sigma_m_s;
-  m.num_wheels = 0;
-  for (std::size_t i = 0; i < in.num_wheels; ++i) {
-    const std::size_t w = config.wheels[i].wheel_index;  // the arrays are by the robot's wheel numbering
-    m.wheel_v_x_m_s[w] = in.wheels[i].v_x_m_s;
-    m.wheel_v_y_m_s[w] = in.wheels[i].v_y_m_s;
-    m.wheel_valid[w] = in.wheels[i].speed_valid;
-    m.num_wheels = static_cast<std::int8_t>(std::max<std::size_t>(static_cast<std::size_t>(m.num_wheels), w + 1));
-  }
-  return m;
-}
-
 void feed(const plant::RobotInputs& in, const plant::PlantConfig& config, RobotInputs* inputs) {
-  const std::int64_t utime = s_to_utime(in.time_s);
-  inputs->on_ground_speed(to_ground_speed(in, config, utime));
-  for (std::size_t i = 0; i < in.num_wheels; ++i) {
-    const plant::WheelInputs& w = in.wheels[i];
-    if (w.drawbar_valid) {
-      drawbar_t d{};
-      d.utime = utime;
-      d.wheel_index = static_cast<std::int8_t>(config.wheels[i].wheel_index);
-      d.drawbar_pull_N = w.drawbar_N;
-      d.lateral_force_N = w.lateral_N;
-      d.sigma_N = in.drawbar_sigma_N;
-      inputs->on_drawbar(d);
-    }
-    if (w.sinkage_valid) {
-      sinkage_t s{};
-      s.utime = utime;
-      s.wheel_index = static_cast<std::int8_t>(config.wheels[i].wheel_index);
-      s.sinkage_m = w.sinkage_m;
-      s.sigma_m = in.sinkage_sigma_m;
-      inputs->on_sinkage(s);
-    }
-  }
+  const PlantMessages m = plant_messages(in, config);
+  inputs->on_ground_speed(m.ground_speed);
+  for (const drawbar_t& d : m.drawbar) inputs->on_drawbar(d);
+  for (const sinkage_t& s : m.sinkage) inputs->on_sinkage(s);
 }
 
 }  // namespace wtim::sim

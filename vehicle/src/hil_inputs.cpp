@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "wtim/node/channels.h"
-#include "wtim/node/robot_inputs.h"
+#include "wtim/lcm_inputs/channels.h"
+#include "wtim/lcm_inputs/input_messages.h"
 
 namespace wtim::vehicle {
 
@@ -42,43 +42,35 @@ InputEmulator::InputEmulator(const HilSpec& hil, std::size_t num_wheels)
 
 ground_speed_t InputEmulator::ground_speed(const Simulation& sim, std::int64_t utime) {
   const ChassisState c = sim.chassis();
-  ground_speed_t m{};
-  m.utime = utime;
-  m.source = ground_speed_t::SOURCE_PER_WHEEL;
-  m.v_x_m_s = c.velocity_m_s.dot(c.R_0c.col(0)) + noise(hil_.ground_speed_noise_m_s);
-  m.v_y_m_s = c.velocity_m_s.dot(c.R_0c.col(1)) + noise(hil_.ground_speed_noise_m_s);
-  m.yaw_rate_rad_s = c.omega_rad_s.dot(c.R_0c.col(2));
-  m.sigma_m_s = hil_.ground_speed_noise_m_s > 0.0 ? hil_.ground_speed_noise_m_s : -1.0;
-  m.num_wheels = static_cast<std::int8_t>(num_wheels_);
-  for (std::size_t i = 0; i < num_wheels_; ++i) {
+  // The noise draws keep their order (body x, body y, then each wheel's x
+  // and y): the HIL logs of a seed stay the same.
+  const double v_x = c.velocity_m_s.dot(c.R_0c.col(0)) + noise(hil_.ground_speed_noise_m_s);
+  const double v_y = c.velocity_m_s.dot(c.R_0c.col(1)) + noise(hil_.ground_speed_noise_m_s);
+  std::vector<lcm_inputs::WheelVelocity> wheels;
+  for (std::size_t i = 0; i < num_wheels_; ++i) {  // the simulation's wheel i is the node's wheel i
     const HeadingVelocity v = heading_velocity(sim, static_cast<int>(i));
-    m.wheel_v_x_m_s[i] = v.v_x_m_s + noise(hil_.ground_speed_noise_m_s);
-    m.wheel_v_y_m_s[i] = v.v_y_m_s + noise(hil_.ground_speed_noise_m_s);
-    m.wheel_valid[i] = true;
+    const double wheel_v_x = v.v_x_m_s + noise(hil_.ground_speed_noise_m_s);
+    const double wheel_v_y = v.v_y_m_s + noise(hil_.ground_speed_noise_m_s);
+    wheels.push_back({i, wheel_v_x, wheel_v_y, true});
   }
-  return m;
+  return lcm_inputs::ground_speed_message(utime, v_x, v_y, c.omega_rad_s.dot(c.R_0c.col(2)),
+                                          hil_.ground_speed_noise_m_s, wheels);
 }
 
 wheel_load_t InputEmulator::wheel_load(const Simulation& sim, std::int64_t utime) {
-  wheel_load_t m{};
-  m.utime = utime;
-  m.num_wheels = static_cast<std::int8_t>(num_wheels_);
+  std::vector<lcm_inputs::WheelLoad> wheels;
   for (std::size_t i = 0; i < num_wheels_; ++i) {
     // A load cell cannot read below zero: the noise is clipped there.
-    m.normal_load_N[i] = std::max(normal_load_N(sim, static_cast<int>(i)) + noise(hil_.load_noise_N), 0.0);
-    m.sigma_N[i] = hil_.load_noise_N > 0.0 ? hil_.load_noise_N : -1.0;
-    m.valid[i] = true;
+    wheels.push_back({i, std::max(normal_load_N(sim, static_cast<int>(i)) + noise(hil_.load_noise_N), 0.0),
+                      hil_.load_noise_N, true});
   }
-  return m;
+  return lcm_inputs::wheel_load_message(utime, wheels);
 }
 
 sinkage_t InputEmulator::sinkage(const Simulation& sim, int wheel, std::int64_t utime) {
-  sinkage_t m{};
-  m.utime = utime;
-  m.wheel_index = static_cast<std::int8_t>(wheel);
-  m.sinkage_m = sim.wheel(wheel).model.sinkage_m + noise(hil_.sinkage_noise_m);
-  m.sigma_m = hil_.sinkage_noise_m > 0.0 ? hil_.sinkage_noise_m : -1.0;
-  return m;
+  return lcm_inputs::sinkage_message(utime, static_cast<std::size_t>(wheel),
+                                     sim.wheel(wheel).model.sinkage_m + noise(hil_.sinkage_noise_m),
+                                     hil_.sinkage_noise_m);
 }
 
 template <typename Message>
@@ -110,12 +102,12 @@ void InputEmulator::step(const Simulation& sim, double bus_time_s, lcm::LogFile*
   // Counting ticks rather than adding periods keeps a long run free of drift.
   while (start_s_ + static_cast<double>(ticks_) * period_s <= bus_time_s) {
     ++ticks_;
-    const std::int64_t utime = node::s_to_utime(bus_time_s);
-    write(log, node::channel::kGroundSpeed, ground_speed(sim, utime), utime);
-    if (hil_.load_sensor) write(log, node::channel::kWheelLoad, wheel_load(sim, utime), utime);
+    const std::int64_t utime = lcm_inputs::s_to_utime(bus_time_s);
+    write(log, channel::kGroundSpeed, ground_speed(sim, utime), utime);
+    if (hil_.load_sensor) write(log, channel::kWheelLoad, wheel_load(sim, utime), utime);
     if (!hil_.sinkage_sensor) continue;
     for (std::size_t i = 0; i < num_wheels_; ++i) {
-      write(log, node::channel::kSinkage, sinkage(sim, static_cast<int>(i), utime), utime);
+      write(log, channel::kSinkage, sinkage(sim, static_cast<int>(i), utime), utime);
     }
   }
 }

@@ -22,7 +22,7 @@
 #include "shell_support.h"
 
 #include "wtim/health_t.hpp"
-#include "wtim/node/channels.h"
+#include "wtim/lcm_inputs/channels.h"
 #include "wtim/node/node_config.h"
 #include "wtim/plant/plant_config.h"
 #include "wtim/soil_estimate_t.hpp"

@@ -9,7 +9,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
-#include "wtim/node/channels.h"
+#include "wtim/lcm_inputs/channels.h"
 #include "wtim/node/estimation_loop.h"
 
 namespace wtim::node {

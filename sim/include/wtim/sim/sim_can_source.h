@@ -63,8 +63,6 @@ class SimCanSource : public node::CanSource {
   std::thread thread_;
 };
 
-/// The plant's inputs as the node's LCM input messages, stamped `utime`.
-ground_speed_t to_ground_speed(const plant::RobotInputs& in, const plant::PlantConfig& config, std::int64_t utime);
 /// Feeds every input of `in` (ground speed, per-wheel drawbar and sinkage
 /// where the plant has those sensors) into `inputs`.
 void feed(const plant::RobotInputs& in, const plant::PlantConfig& config, RobotInputs* inputs);

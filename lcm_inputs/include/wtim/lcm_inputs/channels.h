@@ -1,7 +1,8 @@
-// The LCM channel names of the node's inputs and outputs (issue 4).
+// The LCM channel names of the node's inputs and outputs, one table for the
+// node, the plant tool, the vehicle's HIL logs and the tests.
 #pragma once
 
-namespace wtim::node::channel {
+namespace wtim::channel {
 
 // outputs
 inline constexpr const char* kWheelState = "WTIM_WHEEL_STATE";
@@ -16,4 +17,4 @@ inline constexpr const char* kDrawbar = "WTIM_DRAWBAR";
 inline constexpr const char* kSinkage = "WTIM_SINKAGE";
 inline constexpr const char* kCommand = "WTIM_COMMAND";
 
-}  // namespace wtim::node::channel
+}  // namespace wtim::channel
