@@ -5,20 +5,20 @@
 #include <stdexcept>
 
 #include "soil_test_least_squares.h"
+#include "wtim/stress.h"
 
 namespace wtim::lab {
 
 namespace {
 
-/// Residual of one reading: (p - (k_c / b + k_phi) z^n) / sigma, with the
-/// moduli scaled to order one so that the Jacobian's columns are comparable.
+/// Residual of one reading: (p - (k_c / b + k_phi) z^n) / sigma, Bekker's law
+/// as the model has it (firmware_lib stress.h), with the moduli scaled to
+/// order one so that the Jacobian's columns are comparable.
 struct PlateResidual {
   double b, z, p, sigma, kc_scale, kphi_scale;
   template <typename T>
   bool operator()(const T* x, T* r) const {
-    using std::exp;
-    const T k = x[0] * kc_scale / b + x[1] * kphi_scale;
-    r[0] = (T(p) - k * exp(x[2] * std::log(z))) / sigma;
+    r[0] = (T(p) - bekker_plate_pressure_Pa(T(x[0] * kc_scale), T(x[1] * kphi_scale), x[2], T(b), T(z))) / sigma;
     return true;
   }
 };

@@ -53,20 +53,6 @@ SoilClass make_soil_class(std::string name, const Params<double>& params, const 
 
 namespace {
 
-/// The 180 deg turn about z2 of eq 6, applied to a Sigma_2 state and chain.
-void half_turn(ContactState<double>* s, FrameChain<double>* chain) {
-  s->velocity_m_s.x() = -s->velocity_m_s.x();
-  s->velocity_m_s.y() = -s->velocity_m_s.y();
-  s->angular_velocity_rad_s.x() = -s->angular_velocity_rad_s.x();
-  s->angular_velocity_rad_s.y() = -s->angular_velocity_rad_s.y();
-  s->tilt_rad = -s->tilt_rad;  // N^y2 changes sign (eq 8)
-  Eigen::Matrix3d turn = Eigen::Matrix3d::Identity();
-  turn(0, 0) = -1.0;
-  turn(1, 1) = -1.0;
-  chain->R_12 = chain->R_12 * turn;
-  chain->reversed = !chain->reversed;
-}
-
 void set_event(WheelResult* out, WheelEvent e) { out->events |= 1u << static_cast<int>(e); }
 
 }  // namespace
@@ -92,10 +78,12 @@ void wheel_wrench(const Road& road, const WheelForceSettings& settings, const Wh
   FrameChain<double> chain;
   ContactState<double> s = to_contact_frame(carrier, &chain);
 
-  // Geometry (eq 10): the deepest section is at an edge of the width.
+  // Geometry (eq 10, firmware_lib's ground line): the deepest section is at an
+  // edge of the width.
   const double cos_a = std::cos(s.tilt_rad);
   const double edge = half_b * std::abs(std::tan(s.tilt_rad));
-  const double deepest_m = r - s.centre_distance_m / cos_a + edge;
+  const GroundLine<double> ground = ground_line(r, s);
+  const double deepest_m = std::max(ground.sinkage_at(half_b), ground.sinkage_at(-half_b));
   if (!(deepest_m > 0.0)) {
     set_event(out, WheelEvent::kAirborne);
     out->state = s;
@@ -114,7 +102,7 @@ void wheel_wrench(const Road& road, const WheelForceSettings& settings, const Wh
   const double rim_m_s = s.angular_velocity_rad_s.y() * r;
   if (rim_m_s < 0.0 && s.velocity_m_s.x() > 0.0) {
     if (-rim_m_s >= s.velocity_m_s.x()) {
-      half_turn(&s, &chain);
+      turn_contact_frame(&s, &chain);  // eq 6, firmware_lib frames.h
       s.velocity_m_s.x() = 0.0;
       set_event(out, WheelEvent::kCounterSpinSpin);
     } else {
@@ -153,7 +141,7 @@ void wheel_wrench(const Road& road, const WheelForceSettings& settings, const Wh
   // normal push to zero, never pull the wheel into the soil.
   const Eigen::Vector3d& N = out->contact.normal_0;
   const double v_n = k.v_centre_m_s.dot(N);
-  const double centre_sinkage_m = std::max(r - s.centre_distance_m / cos_a, 0.0);
+  const double centre_sinkage_m = std::max(ground_line(r, s).centre_sinkage_m, 0.0);
   const double share = std::clamp(centre_sinkage_m / soil.static_sinkage_m, 0.0, 1.0);
   double damper = -soil.normal_damping_N_s_m * share * v_n;
   const double soil_normal = out->force_0_N.dot(N);

@@ -52,6 +52,30 @@ T pitch_to_ground(const Vec3<T>& N_1) {
   return atan2(N_1.x(), N_1.z());
 }
 
+/// Eq 6's 180 deg turn about z2: x and y reverse.
+template <typename T>
+Mat3<T> half_turn_about_z() {
+  Mat3<T> turn = Mat3<T>::Identity();
+  turn(0, 0) = T(-1);
+  turn(1, 1) = T(-1);
+  return turn;
+}
+
+/// Eq 6's turn applied to a state already in Sigma_2 (and its chain): the
+/// velocities along x2 and y2 reverse, and so does the tilt, N^y2 (eq 8).
+/// A multibody solver takes it when a wheel's spin, not its travel, sets the
+/// direction of motion.
+template <typename T>
+void turn_contact_frame(ContactState<T>* s, FrameChain<T>* chain) {
+  s->velocity_m_s.x() = -s->velocity_m_s.x();
+  s->velocity_m_s.y() = -s->velocity_m_s.y();
+  s->angular_velocity_rad_s.x() = -s->angular_velocity_rad_s.x();
+  s->angular_velocity_rad_s.y() = -s->angular_velocity_rad_s.y();
+  s->tilt_rad = -s->tilt_rad;
+  chain->R_12 = chain->R_12 * half_turn_about_z<T>();
+  chain->reversed = !chain->reversed;
+}
+
 /// Eq 3-8: the contact state in Sigma_2.  Fills `chain` for mapping back.
 template <typename T>
 ContactState<T> to_contact_frame(const CarrierState<T>& in, FrameChain<T>* chain) {
@@ -66,10 +90,7 @@ ContactState<T> to_contact_frame(const CarrierState<T>& in, FrameChain<T>* chain
   omega_1.y() += in.spin_rad_s;  // eq 7: the spin is about the axle y1 = y2
 
   if ((chain->R_12.transpose() * v_1).x() < 0.0) {  // eq 6: only forward motion is modelled
-    Mat3<T> turn = Mat3<T>::Identity();
-    turn(0, 0) = T(-1);
-    turn(1, 1) = T(-1);
-    chain->R_12 = chain->R_12 * turn;
+    chain->R_12 = chain->R_12 * half_turn_about_z<T>();
     chain->reversed = true;
   }
   const Mat3<T> R_20 = chain->R_02().transpose();

@@ -41,6 +41,13 @@ struct StressLaw {
   bool pointwise_effects;      ///< an enabled effect acts at each point (effects/apply.h)
 };
 
+/// Bekker's pressure-sinkage law under a plate of width b (the law eq 17
+/// applies on the rim): p = (k_c / b + k_phi) z^n.  The soil tests fit it.
+template <typename T>
+T bekker_plate_pressure_Pa(const T& k_c, const T& k_phi, const T& n, const T& width_m, const T& sinkage_m) {
+  return (k_c / width_m + k_phi) * pow_nonneg(sinkage_m, n);
+}
+
 /// C_sigma of eq 17 for a circle of radius `radius_m`.
 template <typename T>
 T pressure_coefficient(const Params<T>& p, PressureLaw law, const T& n, const T& radius_m) {
