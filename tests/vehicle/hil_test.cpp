@@ -149,7 +149,7 @@ TEST(HilInputs, GroundSpeedGivesTheNodeTheSimulatedSlip) {
       // The model's spin is the absolute one: hinge spin + chassis pitch
       // rate.  The encoder reads the hinge only (as on a real rover), so the
       // node's slip misses r q / v (q: pitch rate); the comparison adds it.
-      const double pitch_rate = sim.chassis().omega_rad_s.dot(sim.chassis().R_0c.col(1));
+      const double pitch_rate = sim.chassis().omega_0_rad_s.dot(sim.chassis().R_0c.col(1));
       const double slip =
           slip_from_speeds(spin_at_start[static_cast<std::size_t>(w)] + pitch_rate, g.wheel_v_x_m_s[w], r);
       EXPECT_NEAR(slip, sim.wheel(w).model.slip, kSlipTol) << "wheel " << w << " at " << sim.time_s() << " s";

@@ -78,7 +78,7 @@ TEST(VehicleModel, RestsOnItsStaticSinkageCarryingItsWeight) {
   // At rest the soil (normal stress only) carries the weight; the vertical
   // acceleration has died out (the damper is critical).
   EXPECT_NEAR(fz, weight, 0.01 * weight);
-  EXPECT_LT(std::abs(sim.chassis().velocity_m_s.z()), 1e-3);
+  EXPECT_LT(std::abs(sim.chassis().v_0_m_s.z()), 1e-3);
   EXPECT_GT(sinkage, 0.5 * sim.soils()[0].static_sinkage_m);
   EXPECT_LT(sinkage, 2.0 * sim.soils()[0].static_sinkage_m);
   EXPECT_EQ(sim.engine_contacts(), 0);  // MuJoCo's own contact does not carry the wheels

@@ -34,8 +34,8 @@ class WheelForce : public ::testing::Test {
   /// A driving wheel at sinkage h and slip s, heading along x, level carrier.
   WheelKinematics driving(double h, double s, double V = kNominalSpeed_m_s) const {
     WheelKinematics k;
-    k.p_centre_m = Eigen::Vector3d(1.0, 2.0, r_ - h);
-    k.v_centre_m_s = Eigen::Vector3d((1 - s) * V, 0, 0);
+    k.p_centre_0_m = Eigen::Vector3d(1.0, 2.0, r_ - h);
+    k.v_centre_0_m_s = Eigen::Vector3d((1 - s) * V, 0, 0);
     k.spin_rad_s = V / r_;
     return k;
   }
@@ -70,7 +70,7 @@ TEST_F(WheelForce, WrenchTurnsWithTheVehicleHeading) {
   const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   WheelKinematics k = k0;
   k.R_01 = R;
-  k.v_centre_m_s = R * k0.v_centre_m_s;
+  k.v_centre_0_m_s = R * k0.v_centre_0_m_s;
   const WheelResult w = run(k);
   expect_vec_near(w.force_0_N, R * w0.force_0_N, kRelTol);
   expect_vec_near(w.moment_0_Nm, R * w0.moment_0_Nm, kRelTol);
@@ -78,7 +78,7 @@ TEST_F(WheelForce, WrenchTurnsWithTheVehicleHeading) {
 
 TEST_F(WheelForce, DrivingBackwardMirrorsDrivingForward) {
   WheelKinematics back = driving(0.01, 0.3);
-  back.v_centre_m_s = -back.v_centre_m_s;
+  back.v_centre_0_m_s = -back.v_centre_0_m_s;
   back.spin_rad_s = -back.spin_rad_s;
   const WheelResult f = run(driving(0.01, 0.3)), b = run(back);
   EXPECT_TRUE(b.state.velocity_m_s.x() > 0.0);  // eq 6 half turn taken
@@ -94,7 +94,7 @@ TEST_F(WheelForce, CounterSpinIsFiniteAndContinuousAtTheDomainEdges) {
   for (double vx = -1.5; vx <= 1.5; vx += 0.01) {
     WheelKinematics k = driving(h, 0.0);
     k.spin_rad_s = 4.0;
-    k.v_centre_m_s = Eigen::Vector3d(vx, 0.05, 0.0);
+    k.v_centre_0_m_s = Eigen::Vector3d(vx, 0.05, 0.0);
     const WheelResult w = run(k);
     ASSERT_TRUE(w.status.ok()) << "v_x " << vx << ": " << w.status.field << " " << w.status.reason;
     ASSERT_TRUE(w.force_0_N.allFinite() && w.moment_0_Nm.allFinite());
@@ -106,14 +106,14 @@ TEST_F(WheelForce, CounterSpinIsFiniteAndContinuousAtTheDomainEdges) {
   // Continuity across v_x = 0 (slip 1 from both sides).
   WheelKinematics a = driving(h, 0.0), b = driving(h, 0.0);
   a.spin_rad_s = b.spin_rad_s = 4.0;
-  a.v_centre_m_s.x() = 1e-7;
-  b.v_centre_m_s.x() = -1e-7;
+  a.v_centre_0_m_s.x() = 1e-7;
+  b.v_centre_0_m_s.x() = -1e-7;
   const WheelResult wa = run(a), wb = run(b);
   EXPECT_TRUE(wb.has(WheelEvent::kCounterSpinSpin));
   expect_vec_near(wb.force_0_N, wa.force_0_N, 1e-5);
   // Continuity across omega = 0 while sliding backward (slip -1 from both sides).
   WheelKinematics c = driving(h, 0.0), e = driving(h, 0.0);
-  c.v_centre_m_s.x() = e.v_centre_m_s.x() = -0.5;
+  c.v_centre_0_m_s.x() = e.v_centre_0_m_s.x() = -0.5;
   c.spin_rad_s = 1e-7;
   e.spin_rad_s = -1e-7;
   const WheelResult wc = run(c), we = run(e);
@@ -141,24 +141,24 @@ TEST_F(WheelForce, DamperResistsNormalMotionButNeverPulls) {
   const double h = soils_[0].static_sinkage_m;
   WheelKinematics k = driving(h, 0.2);
   const double fz0 = run(k).force_0_N.z();
-  k.v_centre_m_s.z() = -0.02;  // sinking (v_z also enters the model's shear rates, eq 14)
+  k.v_centre_0_m_s.z() = -0.02;  // sinking (v_z also enters the model's shear rates, eq 14)
   const WheelResult down = run(k);
   EXPECT_NEAR(down.damper_N, soils_[0].normal_damping_N_s_m * 0.02, 1e-9 * fz0);
   EXPECT_NEAR(down.force_0_N.z() - down.model.wrench.force_N.z(), down.damper_N, 1e-9 * fz0);
   EXPECT_GT(down.force_0_N.z(), fz0);
-  k.v_centre_m_s.z() = 5.0;  // rising fast: the damper would pull
+  k.v_centre_0_m_s.z() = 5.0;  // rising fast: the damper would pull
   const WheelResult up = run(k);
   EXPECT_TRUE(up.has(WheelEvent::kDamperLimited));
   EXPECT_NEAR(up.force_0_N.z(), 0.0, 1e-9);
   // At first touch the damper is off: no sticky force.
   WheelKinematics touch = driving(1e-9, 0.2);
-  touch.v_centre_m_s.z() = 1.0;
+  touch.v_centre_0_m_s.z() = 1.0;
   EXPECT_GE(run(touch).force_0_N.z(), 0.0);
 }
 
 TEST_F(WheelForce, StandstillHasNoInPlaneForce) {
   WheelKinematics k = driving(soils_[0].static_sinkage_m, 0.0);
-  k.v_centre_m_s.setZero();
+  k.v_centre_0_m_s.setZero();
   k.spin_rad_s = 0.0;
   const WheelResult w = run(k);
   EXPECT_TRUE(w.has(WheelEvent::kStandstillBlend));
@@ -171,7 +171,7 @@ TEST_F(WheelForce, StandstillHasNoInPlaneForce) {
 TEST_F(WheelForce, SoilMapSelectsTheClassUnderTheWheel) {
   WheelKinematics k = driving(0.01, 0.3);
   const WheelResult on_clay = run(k);
-  k.p_centre_m.x() = 15.0;
+  k.p_centre_0_m.x() = 15.0;
   const WheelResult on_weak = run(k);
   EXPECT_EQ(on_clay.soil_class, 0);
   EXPECT_EQ(on_weak.soil_class, 1);

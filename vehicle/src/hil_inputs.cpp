@@ -44,8 +44,8 @@ ground_speed_t InputEmulator::ground_speed(const Simulation& sim, std::int64_t u
   const ChassisState c = sim.chassis();
   // The noise draws keep their order (body x, body y, then each wheel's x
   // and y): the HIL logs of a seed stay the same.
-  const double v_x = c.velocity_m_s.dot(c.R_0c.col(0)) + noise(hil_.ground_speed_noise_m_s);
-  const double v_y = c.velocity_m_s.dot(c.R_0c.col(1)) + noise(hil_.ground_speed_noise_m_s);
+  const double v_x = c.v_0_m_s.dot(c.R_0c.col(0)) + noise(hil_.ground_speed_noise_m_s);
+  const double v_y = c.v_0_m_s.dot(c.R_0c.col(1)) + noise(hil_.ground_speed_noise_m_s);
   std::vector<lcm_inputs::WheelVelocity> wheels;
   for (std::size_t i = 0; i < num_wheels_; ++i) {  // the simulation's wheel i is the node's wheel i
     const HeadingVelocity v = heading_velocity(sim, static_cast<int>(i));
@@ -53,7 +53,7 @@ ground_speed_t InputEmulator::ground_speed(const Simulation& sim, std::int64_t u
     const double wheel_v_y = v.v_y_m_s + noise(hil_.ground_speed_noise_m_s);
     wheels.push_back({i, wheel_v_x, wheel_v_y, true});
   }
-  return lcm_inputs::ground_speed_message(utime, v_x, v_y, c.omega_rad_s.dot(c.R_0c.col(2)),
+  return lcm_inputs::ground_speed_message(utime, v_x, v_y, c.omega_0_rad_s.dot(c.R_0c.col(2)),
                                           hil_.ground_speed_noise_m_s, wheels);
 }
 

@@ -245,18 +245,18 @@ void Simulation::apply_wheel_wrenches() {
   k.R_01 = Eigen::Map<const RowMat3>(d_->xmat + 9 * chassis_body_);  // carrier = chassis, axle along y
   mjtNum vel[6];
   mj_objectVelocity(m_, d_, mjOBJ_XBODY, chassis_body_, vel, 0);
-  k.Omega_carrier_rad_s = Eigen::Vector3d(vel[0], vel[1], vel[2]);
+  k.Omega_carrier_0_rad_s = Eigen::Vector3d(vel[0], vel[1], vel[2]);
   for (std::size_t i = 0; i < wheel_body_.size(); ++i) {
     const int body = wheel_body_[i];
     mj_objectVelocity(m_, d_, mjOBJ_XBODY, body, vel, 0);  // at the wheel centre (body origin)
-    k.p_centre_m = Eigen::Map<const Eigen::Vector3d>(d_->xpos + 3 * body);
-    k.v_centre_m_s = Eigen::Vector3d(vel[3], vel[4], vel[5]);
+    k.p_centre_0_m = Eigen::Map<const Eigen::Vector3d>(d_->xpos + 3 * body);
+    k.v_centre_0_m_s = Eigen::Vector3d(vel[3], vel[4], vel[5]);
     k.spin_rad_s = d_->qvel[wheel_dof_[i]];
     WheelResult& res = results_[i];
     wheel_wrench(road, settings_, k, &res);
     // xfrc_applied acts at the body COM: move the moment from the centre.
     const Eigen::Vector3d com = Eigen::Map<const Eigen::Vector3d>(d_->xipos + 3 * body);
-    const Eigen::Vector3d moment_com = res.moment_0_Nm + (k.p_centre_m - com).cross(res.force_0_N);
+    const Eigen::Vector3d moment_com = res.moment_0_Nm + (k.p_centre_0_m - com).cross(res.force_0_N);
     mjtNum* f = d_->xfrc_applied + 6 * body;
     for (int j = 0; j < 3; ++j) {
       f[j] = res.force_0_N[j];
@@ -275,8 +275,8 @@ ChassisState Simulation::chassis() const {
   s.R_0c = Eigen::Map<const RowMat3>(d_->ximat + 9 * chassis_body_);
   mjtNum vel[6];
   mj_objectVelocity(m_, d_, mjOBJ_BODY, chassis_body_, vel, 0);
-  s.omega_rad_s = Eigen::Vector3d(vel[0], vel[1], vel[2]);
-  s.velocity_m_s = Eigen::Vector3d(vel[3], vel[4], vel[5]);
+  s.omega_0_rad_s = Eigen::Vector3d(vel[0], vel[1], vel[2]);
+  s.v_0_m_s = Eigen::Vector3d(vel[3], vel[4], vel[5]);
   s.yaw_rad = std::atan2(s.R_0c(1, 0), s.R_0c(0, 0));
   s.pitch_rad = std::asin(std::clamp(-s.R_0c(2, 0), -1.0, 1.0));
   s.roll_rad = std::atan2(s.R_0c(2, 1), s.R_0c(2, 2));

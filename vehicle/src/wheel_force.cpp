@@ -60,7 +60,7 @@ void set_event(WheelResult* out, WheelEvent e) { out->events |= 1u << static_cas
 void wheel_wrench(const Road& road, const WheelForceSettings& settings, const WheelKinematics& k,
                   WheelResult* out) {
   *out = WheelResult{};
-  out->contact = ground_contact(*road.terrain, k.p_centre_m);
+  out->contact = ground_contact(*road.terrain, k.p_centre_0_m);
   const int cls = std::min<int>(road.soil_map->class_at(out->contact.point_0_m.x(), out->contact.point_0_m.y()),
                                 road.num_soils - 1);
   out->soil_class = static_cast<std::uint8_t>(cls);
@@ -70,8 +70,8 @@ void wheel_wrench(const Road& road, const WheelForceSettings& settings, const Wh
 
   CarrierState<double> carrier;
   carrier.R_01 = k.R_01;
-  carrier.v_0_m_s = k.v_centre_m_s;
-  carrier.Omega_0_rad_s = k.Omega_carrier_rad_s;
+  carrier.v_0_m_s = k.v_centre_0_m_s;
+  carrier.Omega_0_rad_s = k.Omega_carrier_0_rad_s;
   carrier.spin_rad_s = k.spin_rad_s;
   carrier.N_0 = out->contact.normal_0;
   carrier.centre_distance_m = out->contact.centre_distance_m;
@@ -140,7 +140,7 @@ void wheel_wrench(const Road& road, const WheelForceSettings& settings, const Wh
   // first touch) up to c at the static sinkage; it may only reduce the soil's
   // normal push to zero, never pull the wheel into the soil.
   const Eigen::Vector3d& N = out->contact.normal_0;
-  const double v_n = k.v_centre_m_s.dot(N);
+  const double v_n = k.v_centre_0_m_s.dot(N);
   const double centre_sinkage_m = std::max(ground_line(r, s).centre_sinkage_m, 0.0);
   const double share = std::clamp(centre_sinkage_m / soil.static_sinkage_m, 0.0, 1.0);
   double damper = -soil.normal_damping_N_s_m * share * v_n;

@@ -34,11 +34,11 @@ Heightfield make_terrain(const TerrainProfile& profile);
 struct ChassisState {
   Eigen::Vector3d position_m;       ///< chassis COM, Sigma_0
   Eigen::Matrix3d R_0c;             ///< chassis frame in Sigma_0
-  Eigen::Vector3d velocity_m_s;     ///< COM velocity, Sigma_0
-  Eigen::Vector3d omega_rad_s;      ///< angular velocity, Sigma_0
+  Eigen::Vector3d v_0_m_s;          ///< COM velocity, Sigma_0 (not the contact's Sigma_2)
+  Eigen::Vector3d omega_0_rad_s;    ///< angular velocity, Sigma_0
   double yaw_rad, pitch_rad, roll_rad;  ///< Z-Y-X of R_0c
-  double forward_speed_m_s() const { return velocity_m_s.dot(R_0c.col(0)); }
-  double yaw_rate_rad_s() const { return omega_rad_s.z(); }
+  double forward_speed_m_s() const { return v_0_m_s.dot(R_0c.col(0)); }
+  double yaw_rate_rad_s() const { return omega_0_rad_s.z(); }
 };
 
 class Simulation {

@@ -64,9 +64,9 @@ const char* wheel_event_name(WheelEvent e);
 /// What the engine knows about one wheel, all in Sigma_0.
 struct WheelKinematics {
   Eigen::Matrix3d R_01 = Eigen::Matrix3d::Identity();  ///< carrier (axle = y1)
-  Eigen::Vector3d p_centre_m = Eigen::Vector3d::Zero();
-  Eigen::Vector3d v_centre_m_s = Eigen::Vector3d::Zero();
-  Eigen::Vector3d Omega_carrier_rad_s = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_centre_0_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_centre_0_m_s = Eigen::Vector3d::Zero();
+  Eigen::Vector3d Omega_carrier_0_rad_s = Eigen::Vector3d::Zero();
   double spin_rad_s = 0.0;  ///< wheel relative to carrier, about y1
 };
 
