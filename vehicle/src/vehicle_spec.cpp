@@ -164,6 +164,137 @@ double DriveProfile::split_at(double t_s) const {
 }
 double TerrainProfile::slope_deg_at(double x_m) const { return interpolate(slope_x_m, slope_deg, x_m); }
 
+namespace {
+
+/// A path in a spec, relative to the spec's folder.
+std::string resolve_against(const std::filesystem::path& dir, const std::string& p) {
+  const std::filesystem::path f(p);
+  return (f.is_absolute() ? f : dir / f).lexically_normal().string();
+}
+
+/// [vehicle]: the chassis, the wheels (two per axle) and the motors.
+void read_vehicle(const toml::table& root, const std::string& path, const std::filesystem::path& dir, VehicleSpec* spec) {
+  VehicleSpec& s = *spec;
+  const auto resolve = [&dir](const std::string& p) { return resolve_against(dir, p); };
+  const Table v(sub_table(root, "vehicle", path), "vehicle.", path);
+  s.name = v.string("name");
+  s.soil_file = resolve(v.string("soil"));
+  s.chassis_mass_kg = v.number("chassis_mass");
+  const std::vector<double> size = v.numbers("chassis_size", 3);
+  s.chassis_size_m = Eigen::Vector3d(size[0], size[1], size[2]);
+  s.wheel_mass_kg = v.number("wheel_mass");
+  s.wheel_armature_kg_m2 = v.number_or("wheel_armature", 0.0);
+  const std::vector<double> axles = v.numbers("axle_x", 1);
+  const double track = v.number("track");
+  const double wheel_z = v.number("wheel_z");
+  for (std::size_t i = 0; i < axles.size(); ++i) {
+    for (int side : {+1, -1}) {
+      WheelMount w;
+      w.name = std::string(side > 0 ? "l" : "r") + std::to_string(i + 1);
+      w.position_m = Eigen::Vector3d(axles[i], side * track / 2, wheel_z);
+      w.side = side;
+      w.split_share = axles.size() > 1 ? 1.0 - 2.0 * static_cast<double>(i) / static_cast<double>(axles.size() - 1)
+                                       : 0.0;
+      s.wheels.push_back(w);
+    }
+  }
+  s.motor_gain_N_m_s = v.number("motor_gain");
+  s.motor_torque_limit_Nm = v.number("motor_torque_limit");
+  if (!(s.chassis_mass_kg > 0 && s.wheel_mass_kg > 0 && track > 0 && s.motor_gain_N_m_s > 0 &&
+        s.motor_torque_limit_Nm > 0 && size[0] > 0 && size[1] > 0 && size[2] > 0)) {
+    v.fail("", "masses, sizes, track, motor_gain and motor_torque_limit must be > 0");
+  }
+  v.reject_unknown();
+}
+
+/// [drive]: the wheel-speed commands over time.
+void read_drive(const toml::table& root, const std::string& path, VehicleSpec* spec) {
+  VehicleSpec& s = *spec;
+  const Table d(sub_table(root, "drive", path), "drive.", path);
+  s.drive.time_s = d.numbers("time_s", 1);
+  s.drive.left_rad_s = d.numbers("left_rad_s", 1);
+  s.drive.right_rad_s = d.numbers("right_rad_s", 1);
+  s.drive.split_rad_s = d.numbers_or("split_rad_s", {});
+  if (!s.drive.split_rad_s.empty() && s.drive.split_rad_s.size() != s.drive.time_s.size()) {
+    d.fail("split_rad_s", "must have as many entries as time_s");
+  }
+  if (s.drive.left_rad_s.size() != s.drive.time_s.size() || s.drive.right_rad_s.size() != s.drive.time_s.size()) {
+    d.fail("left_rad_s", "and right_rad_s must have as many entries as time_s");
+  }
+  check_increasing(s.drive.time_s, "drive.time_s", path);
+  d.reject_unknown();
+}
+
+/// [terrain]: the heightfield's extent, its slope profile and soil patches.
+void read_terrain(const toml::table& root, const std::string& path, const std::filesystem::path& dir, VehicleSpec* spec) {
+  VehicleSpec& s = *spec;
+  const auto resolve = [&dir](const std::string& p) { return resolve_against(dir, p); };
+  const toml::table& tt = sub_table(root, "terrain", path);
+  const Table t(tt, "terrain.", path);
+  const std::vector<double> xr = t.numbers("x_range", 2), yr = t.numbers("y_range", 2);
+  s.terrain.x_min_m = xr[0];
+  s.terrain.x_max_m = xr[1];
+  s.terrain.y_min_m = yr[0];
+  s.terrain.y_max_m = yr[1];
+  s.terrain.spacing_m = t.number("spacing");
+  s.terrain.slope_x_m = t.numbers_or("slope_x", {0.0});
+  s.terrain.slope_deg = t.numbers_or("slope_deg", {0.0});
+  if (s.terrain.slope_x_m.size() != s.terrain.slope_deg.size()) t.fail("slope_deg", "must match slope_x");
+  check_increasing(s.terrain.slope_x_m, "terrain.slope_x", path);
+  for (double a : s.terrain.slope_deg) {
+    if (!(std::abs(a) < 60.0)) t.fail("slope_deg", "must be in (-60, 60)");
+  }
+  if (!(xr[1] > xr[0] && yr[1] > yr[0] && s.terrain.spacing_m > 0)) t.fail("x_range", "and y_range must be increasing");
+  if (const toml::array* patches = tt["patch"].as_array()) {
+    for (const toml::node& n : *patches) {
+      const toml::table* pt = n.as_table();
+      if (pt == nullptr) t.fail("patch", "must be an array of tables");
+      const Table p(*pt, "terrain.patch.", path);
+      const std::vector<double> px = p.numbers("x_range", 2), py = p.numbers("y_range", 2);
+      s.soil_patches.push_back(SoilPatch{resolve(p.string("soil")), px[0], px[1], py[0], py[1]});
+      p.reject_unknown();
+    }
+  }
+  t.get("patch");
+  t.reject_unknown();
+}
+
+/// [start]: the initial pose.
+void read_start(const toml::table& root, const std::string& path, VehicleSpec* spec) {
+  VehicleSpec& s = *spec;
+  const Table st(sub_table(root, "start", path), "start.", path);
+  s.start_x_m = st.number("x");
+  s.start_y_m = st.number("y");
+  s.start_yaw_deg = st.number("yaw_deg");
+  st.reject_unknown();
+}
+
+/// [sim]: the time step and the contact damping.
+void read_sim(const toml::table& root, const std::string& path, VehicleSpec* spec) {
+  VehicleSpec& s = *spec;
+  const Table sim(sub_table(root, "sim", path), "sim.", path);
+  s.timestep_s = sim.number("timestep");
+  s.damping_ratio = sim.number("damping_ratio");
+  s.standstill_speed_m_s = sim.number_or("standstill_speed", s.standstill_speed_m_s);
+  if (!(s.timestep_s > 0 && s.damping_ratio >= 0 && s.standstill_speed_m_s > 0)) {
+    sim.fail("timestep", "and standstill_speed must be > 0, damping_ratio >= 0");
+  }
+  sim.reject_unknown();
+}
+
+/// Only the spec's tables are allowed at the top level.
+void reject_unknown_tables(const toml::table& root, const std::string& path) {
+  for (const auto& [k, v] : root) {
+    const std::string key(k.str());
+    if (key != "vehicle" && key != "drive" && key != "terrain" && key != "start" && key != "sim" && key != "hil") {
+      throw std::runtime_error(path + ": unknown table [" + key + "]");
+    }
+    (void)v;
+  }
+}
+
+}  // namespace
+
 VehicleSpec load_vehicle_spec(const std::string& path) {
   toml::table root;
   try {
@@ -172,112 +303,14 @@ VehicleSpec load_vehicle_spec(const std::string& path) {
     throw std::runtime_error(path + ": " + std::string(e.description()));
   }
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  const auto resolve = [&dir](const std::string& p) {
-    const std::filesystem::path f(p);
-    return (f.is_absolute() ? f : dir / f).lexically_normal().string();
-  };
   VehicleSpec s;
-  {
-    const Table v(sub_table(root, "vehicle", path), "vehicle.", path);
-    s.name = v.string("name");
-    s.soil_file = resolve(v.string("soil"));
-    s.chassis_mass_kg = v.number("chassis_mass");
-    const std::vector<double> size = v.numbers("chassis_size", 3);
-    s.chassis_size_m = Eigen::Vector3d(size[0], size[1], size[2]);
-    s.wheel_mass_kg = v.number("wheel_mass");
-    s.wheel_armature_kg_m2 = v.number_or("wheel_armature", 0.0);
-    const std::vector<double> axles = v.numbers("axle_x", 1);
-    const double track = v.number("track");
-    const double wheel_z = v.number("wheel_z");
-    for (std::size_t i = 0; i < axles.size(); ++i) {
-      for (int side : {+1, -1}) {
-        WheelMount w;
-        w.name = std::string(side > 0 ? "l" : "r") + std::to_string(i + 1);
-        w.position_m = Eigen::Vector3d(axles[i], side * track / 2, wheel_z);
-        w.side = side;
-        w.split_share = axles.size() > 1 ? 1.0 - 2.0 * static_cast<double>(i) / static_cast<double>(axles.size() - 1)
-                                         : 0.0;
-        s.wheels.push_back(w);
-      }
-    }
-    s.motor_gain_N_m_s = v.number("motor_gain");
-    s.motor_torque_limit_Nm = v.number("motor_torque_limit");
-    if (!(s.chassis_mass_kg > 0 && s.wheel_mass_kg > 0 && track > 0 && s.motor_gain_N_m_s > 0 &&
-          s.motor_torque_limit_Nm > 0 && size[0] > 0 && size[1] > 0 && size[2] > 0)) {
-      v.fail("", "masses, sizes, track, motor_gain and motor_torque_limit must be > 0");
-    }
-    v.reject_unknown();
-  }
-  {
-    const Table d(sub_table(root, "drive", path), "drive.", path);
-    s.drive.time_s = d.numbers("time_s", 1);
-    s.drive.left_rad_s = d.numbers("left_rad_s", 1);
-    s.drive.right_rad_s = d.numbers("right_rad_s", 1);
-    s.drive.split_rad_s = d.numbers_or("split_rad_s", {});
-    if (!s.drive.split_rad_s.empty() && s.drive.split_rad_s.size() != s.drive.time_s.size()) {
-      d.fail("split_rad_s", "must have as many entries as time_s");
-    }
-    if (s.drive.left_rad_s.size() != s.drive.time_s.size() || s.drive.right_rad_s.size() != s.drive.time_s.size()) {
-      d.fail("left_rad_s", "and right_rad_s must have as many entries as time_s");
-    }
-    check_increasing(s.drive.time_s, "drive.time_s", path);
-    d.reject_unknown();
-  }
-  {
-    const toml::table& tt = sub_table(root, "terrain", path);
-    const Table t(tt, "terrain.", path);
-    const std::vector<double> xr = t.numbers("x_range", 2), yr = t.numbers("y_range", 2);
-    s.terrain.x_min_m = xr[0];
-    s.terrain.x_max_m = xr[1];
-    s.terrain.y_min_m = yr[0];
-    s.terrain.y_max_m = yr[1];
-    s.terrain.spacing_m = t.number("spacing");
-    s.terrain.slope_x_m = t.numbers_or("slope_x", {0.0});
-    s.terrain.slope_deg = t.numbers_or("slope_deg", {0.0});
-    if (s.terrain.slope_x_m.size() != s.terrain.slope_deg.size()) t.fail("slope_deg", "must match slope_x");
-    check_increasing(s.terrain.slope_x_m, "terrain.slope_x", path);
-    for (double a : s.terrain.slope_deg) {
-      if (!(std::abs(a) < 60.0)) t.fail("slope_deg", "must be in (-60, 60)");
-    }
-    if (!(xr[1] > xr[0] && yr[1] > yr[0] && s.terrain.spacing_m > 0)) t.fail("x_range", "and y_range must be increasing");
-    if (const toml::array* patches = tt["patch"].as_array()) {
-      for (const toml::node& n : *patches) {
-        const toml::table* pt = n.as_table();
-        if (pt == nullptr) t.fail("patch", "must be an array of tables");
-        const Table p(*pt, "terrain.patch.", path);
-        const std::vector<double> px = p.numbers("x_range", 2), py = p.numbers("y_range", 2);
-        s.soil_patches.push_back(SoilPatch{resolve(p.string("soil")), px[0], px[1], py[0], py[1]});
-        p.reject_unknown();
-      }
-    }
-    t.get("patch");
-    t.reject_unknown();
-  }
-  {
-    const Table st(sub_table(root, "start", path), "start.", path);
-    s.start_x_m = st.number("x");
-    s.start_y_m = st.number("y");
-    s.start_yaw_deg = st.number("yaw_deg");
-    st.reject_unknown();
-  }
-  {
-    const Table sim(sub_table(root, "sim", path), "sim.", path);
-    s.timestep_s = sim.number("timestep");
-    s.damping_ratio = sim.number("damping_ratio");
-    s.standstill_speed_m_s = sim.number_or("standstill_speed", s.standstill_speed_m_s);
-    if (!(s.timestep_s > 0 && s.damping_ratio >= 0 && s.standstill_speed_m_s > 0)) {
-      sim.fail("timestep", "and standstill_speed must be > 0, damping_ratio >= 0");
-    }
-    sim.reject_unknown();
-  }
+  read_vehicle(root, path, dir, &s);
+  read_drive(root, path, &s);
+  read_terrain(root, path, dir, &s);
+  read_start(root, path, &s);
+  read_sim(root, path, &s);
   if (const toml::table* hil = root["hil"].as_table()) s.hil = read_hil(*hil, s.wheels.size(), path);
-  for (const auto& [k, v] : root) {
-    const std::string key(k.str());
-    if (key != "vehicle" && key != "drive" && key != "terrain" && key != "start" && key != "sim" && key != "hil") {
-      throw std::runtime_error(path + ": unknown table [" + key + "]");
-    }
-    (void)v;
-  }
+  reject_unknown_tables(root, path);
   return s;
 }
 
