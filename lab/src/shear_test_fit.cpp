@@ -73,7 +73,7 @@ void robust_peak(const std::vector<ShearReading>& rs, const std::vector<int>& cu
   });
   std::vector<double> steps;
   for (std::size_t i = 0; i + 1 < mine.size(); ++i) steps.push_back(mine[i + 1]->shear_stress_Pa - mine[i]->shear_stress_Pa);
-  const double limit = detail::kOutlierScales * detail::robust_scale(steps);
+  const double limit = detail::kOutlierScales * estimator::robust_sigma(steps);
   const ShearReading* peak = nullptr;
   for (std::size_t i = 0; i < mine.size(); ++i) {
     const double tau = mine[i]->shear_stress_Pa;

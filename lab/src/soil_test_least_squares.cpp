@@ -33,15 +33,6 @@ void RobustReadings::drop(const std::vector<bool>& outlier) {
   }
 }
 
-double robust_scale(const std::vector<double>& residuals) {
-  std::vector<double> a;
-  for (double r : residuals) a.push_back(std::abs(r));
-  if (a.empty()) return 0.0;
-  const auto mid = a.begin() + static_cast<std::ptrdiff_t>(a.size() / 2);
-  std::nth_element(a.begin(), mid, a.end());
-  return 1.4826 * *mid;
-}
-
 namespace {
 
 ceres::Solver::Summary solve(ceres::Problem* problem) {
@@ -59,7 +50,7 @@ ceres::Solver::Summary solve(ceres::Problem* problem) {
 /// Marks the outliers of the final fit and fills the counts and chi2 over the inliers.
 std::vector<bool> mark_outliers(const std::vector<double>& r, int n_free, FitQuality* quality,
                                 std::vector<int>* outliers) {
-  const double scale = robust_scale(r);
+  const double scale = estimator::robust_sigma(r);
   std::vector<bool> outlier(r.size(), false);
   double chi2 = 0.0;
   int inliers = 0;
@@ -83,7 +74,7 @@ LeastSquaresSolution solve_block(ceres::Problem* problem, double* x, int n, int 
                                  SigmaSource sigma, FitQuality* quality) {
   ceres::Solver::Summary summary;
   for (int pass = 0; pass < kRobustPasses; ++pass) {
-    const double scale = robust_scale(readings->residuals());
+    const double scale = estimator::robust_sigma(readings->residuals());
     if (pass == 0) {
       readings->use_huber(kHuberTuning * scale);
     } else {

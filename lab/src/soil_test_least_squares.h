@@ -5,8 +5,9 @@
 //
 // The solve is robust: one plate reading of 1e6 Pa among 20 good ones gave
 // k_phi = -1.0e12 with n at its bound, "converged" (issue 14, item 6).  Each
-// reading's residual goes through a Cauchy loss whose scale is the robust
-// (MAD) scale of the residuals, re-estimated over a few solves; a reading
+// reading's residual goes through a Huber loss, then a Cauchy loss, whose
+// scale is the robust (MAD) scale of the residuals (estimator::robust_sigma),
+// re-estimated over a few solves; a reading
 // beyond kOutlierScales robust scales is an outlier, named in the report and
 // left out of the covariance and chi2.
 #pragma once
@@ -18,6 +19,7 @@
 #include <ceres/ceres.h>
 #include <Eigen/Dense>
 
+#include "wtim/estimator/noise_model.h"  // robust_sigma: the MAD scale
 #include "wtim/lab/soil_test_estimate.h"
 
 namespace wtim::lab::detail {
@@ -64,9 +66,6 @@ class RobustReadings {
   std::vector<ceres::LossFunctionWrapper*> losses_;
 };
 
-/// 1.4826 x the median absolute residual: the sigma of Gaussian residuals,
-/// unmoved by a few gross ones.
-double robust_scale(const std::vector<double>& residuals);
 
 /// Solves `problem` for the block x (size n, n_free of them not held),
 /// robustly over `readings`, and fills `quality` (readings, outliers, dof,

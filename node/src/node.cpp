@@ -23,16 +23,16 @@ namespace {
 
 constexpr int kLcmWait_ms = 2;  ///< the estimation loop's idle wait for LCM input
 
-double cpu_seconds() {
+double now_s() { return static_cast<double>(realtime_ns()) * 1e-9; }
+
+}  // namespace
+
+double process_cpu_s() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
          1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
-
-double now_s() { return static_cast<double>(realtime_ns()) * 1e-9; }
-
-}  // namespace
 
 double RunSummary::latency_percentile_s(double p) const {
   if (estimate_latency_s.empty()) return 0.0;
@@ -58,7 +58,7 @@ int run_node(const NodeConfig& config, const RunOptions& options, CanSource& can
   }
   can.start();
 
-  const double t0 = now_s(), cpu0 = cpu_seconds();
+  const double t0 = now_s(), cpu0 = process_cpu_s();
   double cpu_mark = cpu0, wall_mark = t0;
   bool lcm_failed = false;
   drivers::WheelMeasurement m;
@@ -81,7 +81,7 @@ int run_node(const NodeConfig& config, const RunOptions& options, CanSource& can
     nc.transport_errors = rc.transport.bad_size + rc.transport.truncated + rc.transport.malformed +
                           rc.transport.read_errors;
     if (t - wall_mark >= 1.0) {
-      const double cpu = cpu_seconds();
+      const double cpu = process_cpu_s();
       loop.set_cpu_load((cpu - cpu_mark) / (t - wall_mark));
       cpu_mark = cpu, wall_mark = t;
     }
@@ -95,7 +95,7 @@ int run_node(const NodeConfig& config, const RunOptions& options, CanSource& can
   loop.flush(now_s(), stats);
 
   summary.wall_s = now_s() - t0;
-  summary.cpu_s = cpu_seconds() - cpu0;
+  summary.cpu_s = process_cpu_s() - cpu0;
   summary.frames_received = stats.frames_received;
   summary.measurements = stats.measurements;
   summary.samples_used = loop.counters().samples_used;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <ctime>
 #include <fstream>
 #include <memory>
 #include <ostream>
@@ -120,15 +119,14 @@ int run_replay(const NodeConfig& live_config, const ReplayOptions& replay, const
   CanFrontEnd front_end(config);
   MergedLogs logs(can_in, lcm_log.get());
   const auto wall_t0 = std::chrono::steady_clock::now();
-  const std::clock_t cpu_t0 = std::clock();
+  const double cpu_t0 = process_cpu_s();
   const double log_t0 = logs.done() ? 0.0 : logs.next_time_s();
   double t = log_t0;
   double skipped_s = 0.0;  // log time jumped over (beyond max_gap_s), left out of the pacing
   // Frames whose log time runs behind the latest one: the estimator gates
   // them out (time not increasing), so they are counted and named here.
   double latest_frame_s = -1e300;
-  std::uint64_t frames = 0, backwards = 0;
-  std::size_t first_backwards_line = 0;
+  ReplayLosses& losses = summary.replay_losses;  // counted here, carried by health_t and the summary
   drivers::WheelMeasurement m;
   while (!logs.done() && !(options.stop != nullptr && options.stop->load())) {
     const double previous = t;
@@ -139,14 +137,14 @@ int run_replay(const NodeConfig& live_config, const ReplayOptions& replay, const
           << ": log time jumps +" << (t - previous) << " s (beyond --replay-max-gap " << replay.max_gap_s
           << " s): not slept through\n";
       skipped_s += t - previous;
-      ++summary.replay_losses.time_jumps;
+      ++losses.time_jumps;
     }
     if (options.duration_s > 0.0 && t - log_t0 - skipped_s >= options.duration_s) break;
     pace(t - log_t0 - skipped_s, wall_t0, replay.speed, options.stop);
     if (logs.next_is_frame()) {
-      ++frames;
+      ++losses.frames;
       if (t < latest_frame_s) {
-        if (backwards++ == 0) first_backwards_line = logs.line_number();
+        if (losses.frames_time_backwards++ == 0) losses.first_backwards_line = logs.line_number();
       } else {
         latest_frame_s = t;
       }
@@ -158,8 +156,8 @@ int run_replay(const NodeConfig& live_config, const ReplayOptions& replay, const
     logs.pop();
     NodeCounters& counters = loop.counters();  // health_t carries the losses as they happen
     counters.replay_malformed_lines = logs.malformed().size();
-    counters.replay_frames_time_backwards = backwards;
-    counters.replay_time_jumps = summary.replay_losses.time_jumps;
+    counters.replay_frames_time_backwards = losses.frames_time_backwards;
+    counters.replay_time_jumps = losses.time_jumps;
     counters.replay_lcm_corrupt_events = lcm_log ? lcm_log->corruptions().size() : 0;
     loop.tick(t, front_end.stats());
   }
@@ -180,7 +178,7 @@ int run_replay(const NodeConfig& live_config, const ReplayOptions& replay, const
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_t0).count();
   // One thread and no queue: the process's CPU time is the replay's, and
   // queue_overflows stays 0 (there is no queue to overflow).
-  summary.cpu_s = static_cast<double>(std::clock() - cpu_t0) / CLOCKS_PER_SEC;
+  summary.cpu_s = process_cpu_s() - cpu_t0;
   summary.frames_received = front_end.stats().frames_received;
   summary.measurements = front_end.stats().measurements;
   summary.samples_used = loop.counters().samples_used;
@@ -188,17 +186,14 @@ int run_replay(const NodeConfig& live_config, const ReplayOptions& replay, const
   summary.messages_published = bus.published();
   summary.publish_failures = bus.publish_failures();
   summary.replay = true;
-  ReplayLosses& losses = summary.replay_losses;
-  losses.frames = frames;
   losses.malformed_lines = logs.malformed().size();
-  losses.frames_time_backwards = backwards;
-  losses.first_backwards_line = first_backwards_line;
   losses.lcm_events = lcm_log ? lcm_log->events_read() : 0;
   losses.lcm_corrupt = corrupt;
   losses.lcm_bytes_skipped = lcm_log ? lcm_log->bytes_skipped() : 0;
+  const std::uint64_t frames = losses.frames, backwards = losses.frames_time_backwards;
   if (backwards > 0) {
     err << "wtim-node: " << replay.can_log << ": " << (frames - backwards) << " of " << frames
-        << " frames usable (time runs backwards at line " << first_backwards_line << ")\n";
+        << " frames usable (time runs backwards at line " << losses.first_backwards_line << ")\n";
   }
   if (frames > 0 && static_cast<double>(frames - backwards) < replay.min_usable * static_cast<double>(frames)) {
     return kReplayMostlyUnusable;

@@ -1,14 +1,11 @@
 #include "wtim/sim/sim_can_source.h"
 
-#include "wtim/sim/plant_messages.h"
-
-#include <algorithm>
 #include <chrono>
 #include <cstring>
-
 #include <ostream>
 
 #include "wtim/node/can_reader.h"
+#include "wtim/sim/plant_messages.h"
 
 namespace wtim::sim {
 

@@ -16,6 +16,7 @@ add_library(wtim_fuzz_targets STATIC promise.cpp drivers_targets.cpp config_targ
 target_link_libraries(wtim_fuzz_targets PUBLIC wtim::drivers wtim::config wtim::io PRIVATE wtim_warnings)
 add_library(wtim_fuzz_solve_targets STATIC fit_targets.cpp)
 target_link_libraries(wtim_fuzz_solve_targets PUBLIC wtim_fuzz_targets wtim::estimator wtim::lab PRIVATE wtim_warnings)
+target_compile_definitions(wtim_fuzz_solve_targets PRIVATE WTIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 wtim_add_gtest(NAME fuzz_replay_test
   SOURCES fuzz_replay_test.cpp

@@ -11,7 +11,6 @@
 
 #include "fuzz_targets.hpp"
 #include "promise.hpp"
-#include "wtim/config/config_reader.h"
 #include "wtim/config/model_config.h"
 #include "wtim/estimator/batch_fit.h"
 #include "wtim/io/measurement_csv.h"
@@ -26,29 +25,9 @@ constexpr std::size_t kMaxFitRows = 32;
 /// Iterations of the fuzzed fit: enough to move, few enough for many inputs.
 constexpr int kFitIterations = 30;
 
-// Paper Table III with wheel A (data/paper/table4_fjs1_wheel_a.toml), inline
-// so that the target needs no file.
-constexpr const char* kFjs1 = R"(
-[soil]
-cohesion = 800.0
-friction_angle_deg = 37.2
-sinkage_exponent = 1.0
-k_c = 1370.0
-k_phi = 814000.0
-shear_modulus = 0.020
-unit_weight = 15680.0
-[wheel]
-radius = 0.092
-width = 0.107
-grouser_height = 0.0
-grouser_area_ratio = 0.0
-[model]
-theta_m = [0.25, 0.50]
-theta_r = [-0.15, 0.0]
-)";
-
 const ModelConfig& fjs1() {
-  static const ModelConfig c = read_model_config(ConfigReader::from_string(kFjs1, "fjs1.toml"));
+  // Paper Table III with wheel A, the config the tools' tests use.
+  static const ModelConfig c = load_model_config(std::string(WTIM_SOURCE_DIR) + "/data/paper/table4_fjs1_wheel_a.toml");
   return c;
 }
 

@@ -61,6 +61,10 @@ struct RunSummary {
 int run_node(const NodeConfig& config, const RunOptions& options, CanSource& can, std::ostream& out,
              std::ostream& err, RunSummary* summary = nullptr);
 
+/// User + system CPU time of the process so far [s] (getrusage), for the
+/// summary's CPU line of a live run and of a replay.
+double process_cpu_s();
+
 /// The exit summary: counters, latency p50/p99, CPU use, and for a replay
 /// what the logs held that could not be used.
 void print_summary(const RunSummary& s, std::ostream& out);

@@ -45,10 +45,7 @@ class SimCanSource : public node::CanSource {
   }
   /// The estimation thread's side: every plant input since the last call.
   void poll_inputs(RobotInputs* inputs) override;
-  /// The newest plant input, for tests.
-  bool pop_inputs(plant::RobotInputs& out) { return inputs_.pop(out); }
   std::uint64_t input_overflows() const { return input_overflows_.load(); }
-  const plant::PlantConfig& plant_config() const { return plant_config_; }
 
  private:
   void run();
