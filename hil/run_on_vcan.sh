@@ -2,7 +2,10 @@
 # How ctest runs a HIL test (label hil): on a real vcan0, whichever is at hand.
 #
 #   hil/run_on_vcan.sh --out DIR -- COMMAND [ARG]...
-#   hil/run_on_vcan.sh --prepare          (the fixture: fetch and build the guest once)
+#   hil/run_on_vcan.sh --prepare [--measure-slowdown BUILD_DIR]
+#                     (the fixture: fetch and build the guest once; then time the
+#                     guest against the host, hil/measure_slowdown.sh, into
+#                     BUILD_DIR/hil/slowdown/slowdown.json for the rig check)
 #
 # 1. This machine has a vcan0 (or this is the HIL guest): run COMMAND here.
 # 2. Else, with qemu-system-x86_64 and busybox-static: run it inside the
@@ -18,10 +21,12 @@ readonly ARPHRD_CAN=280
 
 out=""
 prepare=0
+slowdown_build=""
 while (($#)); do
   case "$1" in
     --out) out=$2; shift 2 ;;
     --prepare) prepare=1; shift ;;
+    --measure-slowdown) slowdown_build=$2; shift 2 ;;
     --) shift; break ;;
     *) echo "run_on_vcan: unknown option '$1'" >&2; exit 64 ;;
   esac
@@ -41,7 +46,11 @@ missing_for_qemu() {
 
 if native_vcan; then
   echo "run_on_vcan: vcan0 is here; running directly"
-  ((prepare)) && exit 0
+  if ((prepare)); then
+    # No emulation: no slowdown to measure, and none left from a guest run.
+    [[ -z "$slowdown_build" ]] || rm -f "$slowdown_build/hil/slowdown/slowdown.json"
+    exit 0
+  fi
   mkdir -p "$out/artefacts"
   export WTIM_HIL_ARTEFACT_DIR="$out/artefacts"
   exec "$@"
@@ -57,6 +66,11 @@ if [[ -n "$missing" ]]; then
   exit "$EXIT_SKIP"
 fi
 
-((prepare)) && exec "$here/vcan_guest.sh" --prepare
+if ((prepare)); then
+  "$here/vcan_guest.sh" --prepare
+  # One round: a figure for the rig check, not a benchmark.
+  [[ -z "$slowdown_build" ]] || "$here/measure_slowdown.sh" "$slowdown_build" "$slowdown_build/hil/slowdown" 1
+  exit 0
+fi
 [[ -n "$out" ]] || { echo "run_on_vcan: --out DIR is required" >&2; exit 64; }
 exec "$here/vcan_guest.sh" --out "$out" -- "$@"

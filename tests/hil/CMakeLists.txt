@@ -11,8 +11,10 @@ add_library(wtim_hil_test_support STATIC support/hil_env.cpp support/child_proce
 target_include_directories(wtim_hil_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wtim_hil_test_support PRIVATE wtim_warnings)
 
-# Fetches the kernel and builds the initramfs once, before any guest boots.
-add_test(NAME hil.prepare_guest COMMAND "${WTIM_HIL_RUN}" --prepare)
+# Fetches the kernel and builds the initramfs once, before any guest boots,
+# and measures the guest's headroom (hil/measure_slowdown.sh, one round) into
+# <build>/hil/slowdown/slowdown.json for the scenarios' rig check.
+add_test(NAME hil.prepare_guest COMMAND "${WTIM_HIL_RUN}" --prepare --measure-slowdown "${PROJECT_BINARY_DIR}")
 set_tests_properties(hil.prepare_guest PROPERTIES LABELS hil FIXTURES_SETUP wtim_hil_guest
                                                   SKIP_RETURN_CODE 77 TIMEOUT 900)
 
@@ -55,7 +57,7 @@ add_library(wtim_thread_alloc_probe MODULE support/thread_alloc_probe.cpp)
 target_link_libraries(wtim_thread_alloc_probe PRIVATE ${CMAKE_DL_LIBS} wtim_warnings)
 
 add_library(wtim_hil_scenario_support STATIC support/scenario.cpp support/scenario_log.cpp support/scenario_report.cpp
-            support/scenario_checks.cpp)
+            support/scenario_checks.cpp support/rig_headroom.cpp)
 target_include_directories(wtim_hil_scenario_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wtim_hil_scenario_support PUBLIC wtim_hil_test_support wtim::firmware wtim::drivers wtim::lcmtypes
                       nlohmann_json::nlohmann_json GTest::gtest PRIVATE wtim_warnings)
@@ -92,7 +94,10 @@ function(wtim_add_hil_scenario)
                     TIMEOUT ${ARG_TIMEOUT})
   # Two emulated CPUs, so that the node and the plant do not take turns on
   # one, and nothing else at the same time: both host cores are the guest's.
-  set_tests_properties(hil.scenario_${ARG_NAME} PROPERTIES ENVIRONMENT WTIM_HIL_SMP=2 RUN_SERIAL TRUE)
+  # A rig that fell behind (support/rig_headroom.hpp) skips outside CI: gtest
+  # prints SKIPPED for it, and ctest shows the test as skipped, not passed.
+  set_tests_properties(hil.scenario_${ARG_NAME} PROPERTIES ENVIRONMENT WTIM_HIL_SMP=2 RUN_SERIAL TRUE
+                       SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\] HilScenario\\.")
 endfunction()
 
 if(TARGET wtim-node AND TARGET wtim-plant AND TARGET wtim::lcmtypes)
@@ -107,6 +112,12 @@ if(TARGET wtim-node AND TARGET wtim-plant AND TARGET wtim::lcmtypes)
   set_tests_properties(hil.latency_host PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 300
                        ENVIRONMENT WTIM_HIL_ARTEFACT_DIR=${WTIM_HIL_OUT}/latency_host/artefacts
                        FIXTURES_REQUIRED wtim_hil_guest)
+
+  # The rig check's own logic, on the host (label unit: quick, no guest).
+  add_executable(hil_rig_headroom_test rig_headroom_test.cpp)
+  target_link_libraries(hil_rig_headroom_test PRIVATE wtim_hil_scenario_support GTest::gtest GTest::gtest_main wtim_warnings)
+  add_test(NAME hil.rig_headroom COMMAND hil_rig_headroom_test)
+  set_tests_properties(hil.rig_headroom PROPERTIES LABELS unit)
 
   # After the scenarios: their reports joined into <build>/hil/report.{json,md}.
   add_test(NAME hil.report COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/hil/merge_reports.py" "${WTIM_HIL_OUT}")

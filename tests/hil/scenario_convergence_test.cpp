@@ -14,6 +14,7 @@
 #include <algorithm>
 
 #include "support/hil_env.hpp"
+#include "support/rig_headroom.hpp"
 #include "support/scenario.hpp"
 #include "support/scenario_checks.hpp"
 #include "support/scenario_log.hpp"
@@ -64,6 +65,7 @@ TEST(HilScenario, ConvergenceTwoBallastsFjs1) {
                                     truth.phi_rad / kDegToRad};
   report.figures["last_K_mm (value, sigma, truth)"] = {last.shear_modulus_m * 1e3, last.shear_modulus_sigma_m * 1e3, truth.K_m * 1e3};
   add_node_figures(report, run, log);
+  check_rig(report, log);
   write_and_expect(report, run);
 }
 

@@ -37,6 +37,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/hil_env.hpp"
+#include "support/rig_headroom.hpp"
 #include "support/scenario.hpp"
 #include "support/scenario_checks.hpp"
 #include "support/scenario_log.hpp"
@@ -237,6 +238,7 @@ TEST(HilScenario, FaultsOneAfterAnother) {
   add_frame_accounting(report, run, log);
   add_reader_allocations(report, run);
   add_node_figures(report, run, log);
+  check_rig(report, log);
   write_and_expect(report, run);
 }
 

@@ -8,12 +8,13 @@
 // Two halves, each a test of its own:
 //   HilScenario.LatencyFourWheels100Hz  on vcan0 (in the QEMU guest under
 //     TCG: not representative of hardware, and labelled so).  Criteria: p99
-//     <= kGuestP99Limit_ms of guest time, no sample dropped by the node's
-//     queue, every frame accounted for, no allocation on the reader thread.
+//     <= kGuestP99Limit_ms of guest time, every frame accounted for, no
+//     allocation on the reader thread.  A sample dropped by the node's queue
+//     there is the rig falling behind (support/rig_headroom.hpp).
 //   HostTransport.LatencyFourWheels100Hz  on the host, the same config with
 //     wtim-node --sim (the same plant over an in-process socketpair of real
 //     struct can_frame), so that the report has the figure without emulation.
-//     Criterion: p99 <= kHostP99Limit_ms.
+//     Criteria: p99 <= kHostP99Limit_ms, no sample dropped by the node's queue.
 // The limits bound the solve behind an estimate (an acquisition solve of up
 // to 20 iterations) plus one 100 ms block of samples; they are not wall-clock
 // assertions on a noisy machine but the budget a control loop would be given.
@@ -21,6 +22,7 @@
 
 #include "support/child_process.hpp"
 #include "support/hil_env.hpp"
+#include "support/rig_headroom.hpp"
 #include "support/scenario.hpp"
 #include "support/scenario_checks.hpp"
 #include "support/scenario_log.hpp"
@@ -70,8 +72,6 @@ TEST(HilScenario, LatencyFourWheels100Hz) {
   report.scenario = spec.name;
   report.description = std::string(kDescription) + ", on vcan0; " + fixed(kRunSeconds, 0) + " s. The host-transport figure is scenario latency_host.";
   add_latency(report, node_latency(run.node_out), kGuestP99Limit_ms);
-  const health_t& h = log.healths.back();
-  report.add("no sample dropped by the node's queue", "0 overflows", std::to_string(h.queue_overflows), h.queue_overflows == 0);
   // A p99 of a handful of estimates says nothing: the plant must keep up
   // (ground speed on time) for the node to use its samples and solve.
   report.add("estimates behind the percentiles", ">= " + std::to_string(kMinEstimates), std::to_string(log.estimates.size()),
@@ -79,6 +79,7 @@ TEST(HilScenario, LatencyFourWheels100Hz) {
   add_frame_accounting(report, run, log);
   add_reader_allocations(report, run);
   add_node_figures(report, run, log);
+  check_rig(report, log);
   write_and_expect(report, run);
 }
 
@@ -99,6 +100,11 @@ TEST(HostTransport, LatencyFourWheels100Hz) {
                        fixed(kRunSeconds, 0) + " s.";
   report.ran_on = "the host, no emulation: the node's CAN path over an in-process socketpair of struct can_frame";
   add_latency(report, node_latency(dir / "node.out"), kHostP99Limit_ms);
+  // In the guest a dropped sample is the rig falling behind (check_rig); here,
+  // with no emulation, it is the product's.
+  const std::optional<long> overflows = node_queue_overflows(dir / "node.out");
+  report.add("no sample dropped by the node's queue", "0 overflows", overflows ? std::to_string(*overflows) : "no summary",
+             overflows && *overflows == 0);
   ScenarioRun host;
   host.dir = dir;
   write_and_expect(report, host);

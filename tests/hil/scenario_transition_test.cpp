@@ -19,6 +19,7 @@
 #include <algorithm>
 
 #include "support/hil_env.hpp"
+#include "support/rig_headroom.hpp"
 #include "support/scenario.hpp"
 #include "support/scenario_checks.hpp"
 #include "support/scenario_log.hpp"
@@ -105,6 +106,7 @@ TEST(HilScenario, TerrainTransitionFjs1ToFirm) {
   const soil_estimate_t& e = log.estimates.back();
   report.figures["last_estimate (c_Pa, phi_deg, K_mm)"] = {e.cohesion_Pa, e.friction_angle_rad / kDegToRad, e.shear_modulus_m * 1e3};
   add_node_figures(report, run, log);
+  check_rig(report, log);
   write_and_expect(report, run);
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <numeric>
 
@@ -15,9 +16,9 @@ SoilTruth soil_truth(const Params<double>& p) {
 }
 
 bool in_bounds(const soil_estimate_t& e, const SoilTruth& t) {
-  return std::fabs(e.friction_angle_rad - t.phi_rad) <= kPhiBound_rad &&
-         std::fabs(e.shear_modulus_m - t.K_m) <= kShearModulusBoundRel * t.K_m &&
-         std::fabs(e.cohesion_Pa - t.c_Pa) <= std::max(kCohesionBoundAbs_Pa, kCohesionBoundRel * t.c_Pa);
+  return std::fabs(e.friction_angle_rad - t.phi_rad) <= accuracy_bound(Param::kFrictionAngle, t.phi_rad) &&
+         std::fabs(e.shear_modulus_m - t.K_m) <= accuracy_bound(Param::kShearModulus, t.K_m) &&
+         std::fabs(e.cohesion_Pa - t.c_Pa) <= accuracy_bound(Param::kCohesion, t.c_Pa);
 }
 
 std::optional<double> entered_for_good(const ScenarioLog& log, const SoilTruth& t, double from_s, double until_s) {
@@ -96,6 +97,16 @@ void run_and_read(const ScenarioSpec& spec, ScenarioRun* run, ScenarioLog* log) 
 
 void write_and_expect(const ScenarioReport& report, const ScenarioRun& run) {
   report.write(run.dir);
+  if (!report.rig_too_slow.empty()) {
+    // Not a product verdict either way: CI must have a rig that keeps up.
+    const char* required = std::getenv("WTIM_REQUIRE_VCAN");
+    if (required != nullptr && std::string(required) == "1") {
+      ADD_FAILURE() << report.rig_too_slow << " (WTIM_REQUIRE_VCAN=1; report: " << (run.dir / "report.md") << ")";
+    } else {
+      GTEST_SKIP() << report.rig_too_slow << " (report: " << (run.dir / "report.md") << ")";
+    }
+    return;
+  }
   for (const Criterion& c : report.criteria) {
     EXPECT_TRUE(c.passed) << c.name << ": limit " << c.limit << ", measured " << c.measured << " (report: "
                           << (run.dir / "report.md") << ")";

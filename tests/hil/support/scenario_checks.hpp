@@ -14,11 +14,9 @@
 
 namespace wtim::hil {
 
-/// Issue 3's accuracy bounds: phi +- 1.5 deg, K +- 15 %, c within max(0.3 kPa, 30 %).
-constexpr double kPhiBound_rad = 1.5 * kDegToRad;
-constexpr double kShearModulusBoundRel = 0.15;
-constexpr double kCohesionBoundAbs_Pa = 300.0;
-constexpr double kCohesionBoundRel = 0.30;
+/// Issue 3's accuracy bounds, from the one parameter table (params.h):
+/// phi +- 1.5 deg, K +- 15 %, c within max(0.3 kPa, 30 %).
+inline double accuracy_bound(Param p, double truth_si) { return param_info(p).accuracy.two_sigma_at(truth_si); }
 
 struct SoilTruth {
   double c_Pa = 0.0, phi_rad = 0.0, K_m = 0.0;
@@ -51,7 +49,9 @@ void add_node_figures(ScenarioReport& report, const ScenarioRun& run, const Scen
 /// hold no soil estimate or no health message.
 void run_and_read(const ScenarioSpec& spec, ScenarioRun* run, ScenarioLog* log);
 
-/// Writes the report and fails the test on each criterion that failed.
+/// Writes the report and fails the test on each criterion that failed; when
+/// the rig fell behind (report.rig_too_slow, see check_rig) it fails with that
+/// message under WTIM_REQUIRE_VCAN=1 and skips otherwise, judging nothing.
 void write_and_expect(const ScenarioReport& report, const ScenarioRun& run);
 
 }  // namespace wtim::hil

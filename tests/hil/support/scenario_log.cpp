@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 
 #include "wtim/drivers/candump_log.hpp"
@@ -83,6 +84,19 @@ std::optional<NodeLatency> node_latency(const std::filesystem::path& node_out) {
     if (at != std::string::npos && std::sscanf(line.c_str() + at, "p50 %lf ms, p99 %lf ms", &l.p50_ms, &l.p99_ms) == 2) {
       return l;
     }
+  }
+  return std::nullopt;
+}
+
+std::optional<long> node_queue_overflows(const std::filesystem::path& node_out) {
+  std::ifstream in(node_out);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("summary:", 0) != 0) continue;
+    const std::size_t end = line.rfind(" queue overflows");
+    if (end == std::string::npos) return std::nullopt;
+    const std::size_t start = line.rfind(' ', end - 1);
+    return std::strtol(line.c_str() + start + 1, nullptr, 10);
   }
   return std::nullopt;
 }

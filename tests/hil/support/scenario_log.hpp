@@ -47,4 +47,8 @@ struct NodeLatency {
 };
 std::optional<NodeLatency> node_latency(const std::filesystem::path& node_out);
 
+/// The node's summary line's "N queue overflows": samples its bounded queue
+/// dropped; nullopt if there is no summary.
+std::optional<long> node_queue_overflows(const std::filesystem::path& node_out);
+
 }  // namespace wtim::hil

@@ -34,11 +34,13 @@ void ScenarioReport::write(const std::filesystem::path& dir) const {
     j["criteria"].push_back({{"name", c.name}, {"limit", c.limit}, {"measured", c.measured}, {"passed", c.passed}});
     all = all && c.passed;
   }
-  j["passed"] = all;
+  j["rig_too_slow"] = rig_too_slow;
+  j["passed"] = all && rig_too_slow.empty();
   std::ofstream(dir / "report.json") << j.dump(2) << "\n";
 
   std::ofstream md(dir / "report.md");
   md << "## HIL scenario: " << scenario << "\n\n" << description << "\n\nRan on: " << where << ".\n\n";
+  if (!rig_too_slow.empty()) md << "**" << rig_too_slow << "**: the criteria below are no verdict on the product.\n\n";
   md << "| criterion | limit | measured | |\n|---|---|---|---|\n";
   for (const Criterion& c : criteria) {
     md << "| " << c.name << " | " << c.limit << " | " << c.measured << " | " << (c.passed ? "pass" : "**FAIL**")

@@ -25,6 +25,9 @@ struct ScenarioReport {
   std::string ran_on;       ///< where, if not on vcan0 (e.g. the host transport); empty: found out
   std::vector<Criterion> criteria;
   nlohmann::json figures = nlohmann::json::object();  ///< measured numbers, SI units in the keys
+  /// "rig too slow: ..." when the rig fell behind (rig_headroom.hpp): then the
+  /// criteria are recorded but are no verdict on the product.
+  std::string rig_too_slow;
 
   Criterion& add(std::string name, std::string limit, std::string measured, bool passed);
   /// Writes report.json and report.md into `dir`, with where it ran (the QEMU
