@@ -1,7 +1,6 @@
 # Soil-parameter estimation (issue 3): batch fit, online estimator, terrain
 # classification, traction feed-forward and the linearised baseline.
 find_package(Ceres REQUIRED)
-find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 wtim_add_library(estimator
@@ -29,7 +28,6 @@ wtim_add_library(estimator
     src/linearized_baseline.cpp
     src/solver_logging.cpp
   PUBLIC wtim::firmware wtim::config wtim::io Ceres::ceres nlohmann_json::nlohmann_json
-  PRIVATE tomlplusplus::tomlplusplus
   PACKAGES Ceres)
 # data/soils.toml: the source tree's copy first, then the installed one.
 target_compile_definitions(wtim_estimator PRIVATE

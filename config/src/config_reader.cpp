@@ -14,11 +14,18 @@ std::string format_value(const toml::node& n) {
   return os.str();
 }
 
+/// Every leaf key, dotted, with arrays of tables as "key[i].leaf" (the
+/// paths toml++'s at_path reads).
 void collect_leaf_keys(const toml::table& t, const std::string& prefix, std::vector<std::string>* out) {
   for (const auto& [k, v] : t) {
     const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     if (const toml::table* sub = v.as_table()) {
       collect_leaf_keys(*sub, key, out);
+    } else if (v.is_array_of_tables()) {
+      const toml::array& tables = *v.as_array();
+      for (std::size_t i = 0; i < tables.size(); ++i) {
+        collect_leaf_keys(*tables.get(i)->as_table(), ConfigReader::element(key, i), out);
+      }
     } else {
       out->push_back(key);
     }
@@ -162,9 +169,30 @@ std::optional<std::vector<double>> ConfigReader::optional_number_list(const std:
   return number_array(key, kAnyLength);
 }
 
+std::optional<std::int64_t> ConfigReader::optional_integer(const std::string& key) const {
+  const toml::node* n = find(key);
+  if (n == nullptr) return std::nullopt;
+  if (!n->is_integer()) fail(key, "must be a whole number, got " + format_value(*n));
+  return *n->value<std::int64_t>();
+}
+
+std::string ConfigReader::required_string(const std::string& key) const {
+  const std::optional<std::string> v = optional_string(key);
+  if (!v) fail(key, "is required but missing" + near_miss_hint(key));
+  if (v->empty()) fail(key, "must not be empty");
+  return *v;
+}
+
+std::size_t ConfigReader::array_of_tables_size(const std::string& key) const {
+  const toml::node* n = find(key);
+  if (n == nullptr) return 0;
+  if (!n->is_array_of_tables()) fail(key, "must be an array of tables ([[" + key + "]]), got " + format_value(*n));
+  return n->as_array()->size();
+}
+
 std::vector<std::string> ConfigReader::table_keys(const std::string& table) const {
   std::vector<std::string> out;
-  const toml::node* n = table_.at_path(table).node();
+  const toml::node* n = table.empty() ? &table_ : table_.at_path(table).node();  // "": the document's root
   if (n == nullptr) return out;
   const toml::table* t = n->as_table();
   if (t == nullptr) fail(table, "must be a table");

@@ -66,6 +66,33 @@ TEST(SoilLibrary, RejectsDuplicateIdsMissingSourcesAndUnknownKeys) {
                ConfigError);
 }
 
+std::string parse_error(const std::string& text) {
+  try {
+    SoilLibrary::parse(text, "lib.toml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SoilLibrary, ErrorsNameTheClassKeyAndValueLikeEveryConfigError) {
+  const std::string a =
+      "[[soil]]\nid = \"a\"\nnumber = 1\nname = \"A\"\nsource = \"s\"\nspread_source = \"cv\"\ncv = 0.3\n"
+      "cohesion = 100.0\n";
+  std::string b = a;
+  b.replace(b.find("\"a\""), 3, "\"b\"");
+  b.replace(b.find("number = 1"), 10, "number = 2");
+  EXPECT_EQ(parse_error(a + b), "");
+  EXPECT_EQ(parse_error(a + b + "cohesoin = 1.0\n"),
+            "lib.toml: key 'soil[1].cohesoin' is not a soil parameter or a known field");
+  EXPECT_EQ(parse_error(a + b + "range.cohesion = [200.0, 300.0]\n"),
+            "lib.toml: key 'soil[1].range.cohesion' must contain the value 100.000000");
+  EXPECT_EQ(parse_error(a + "[extra]\nx = 1\n"), "lib.toml: key 'extra.x' is not a known setting (misspelt, or in the wrong table?)");
+  EXPECT_EQ(parse_error("soil = 3\n"), "lib.toml: key 'soil' must be an array of tables ([[soil]]), got 3");
+  EXPECT_EQ(parse_error(a + b.substr(0, b.find("number")) + "number = 1.5\n"),
+            "lib.toml: key 'soil[1].number' must be a whole number, got 1.5");
+}
+
 TEST(Classifier, EachClassIsRecognisedAtItsOwnValues) {
   const SoilLibrary lib = library();
   for (const SoilClass& c : lib.classes()) {

@@ -223,28 +223,28 @@ std::string hil_error(const std::string& hil_table) {
 
 TEST(HilSpecReader, BadKeysAreNamedWithTheirValue) {
   const std::string drives = "torque_constant_Nm_per_A = 0.03\ngear_ratio = 20.0\nefficiency = 0.9\n";
-  EXPECT_NE(hil_error("[hil]\nnode_ids = [1, 2, 3]\n" + drives).find("hil.node_ids has 3 entries for 4 wheels"),
+  EXPECT_NE(hil_error("[hil]\nnode_ids = [1, 2, 3]\n" + drives).find("'hil.node_ids' has 3 entries for 4 wheels"),
             std::string::npos);
   EXPECT_NE(hil_error("[hil]\nnode_ids = [1, 2, 3, 64]\n" + drives).find("hil.node_ids"), std::string::npos);
   EXPECT_NE(hil_error("[hil]\nnode_ids = [1, 2, 3, 4]\ntorque_constant_Nm_per_A = 0.03\ngear_ratio = 20.0\n"
                       "efficiency = 1.5\n")
-                .find("hil.efficiency = 1.5"),
+                .find("'hil.efficiency' = 1.5"),
             std::string::npos);
   EXPECT_NE(hil_error("[hil]\nnode_ids = [1, 2, 3, 4]\ngear_ratio = 20.0\nefficiency = 0.9\n")
                 .find("hil.torque_constant_Nm_per_A"),
             std::string::npos);
-  EXPECT_NE(hil_error("[hil]\nnode_ids = [1, 2, 3, 4]\n" + drives + "iq_hz = -1\n").find("hil.iq_hz = -1"),
+  EXPECT_NE(hil_error("[hil]\nnode_ids = [1, 2, 3, 4]\n" + drives + "iq_hz = -1\n").find("'hil.iq_hz' = -1"),
             std::string::npos);
   EXPECT_NE(hil_error("[hil]\nnode_ids = [1, 2, 3, 4]\n" + drives + "drawbar_sensor = true\n")
-                .find("hil.drawbar_sensor is not a known key"),
+                .find("'hil.drawbar_sensor' is not a known setting"),
             std::string::npos);
-  EXPECT_NE(hil_error("[hil]\nnode_ids = [1, 2, 3, 4]\n" + drives + "seed = 1.5\n").find("hil.seed = 1.5"),
+  EXPECT_NE(hil_error("[hil]\nnode_ids = [1, 2, 3, 4]\n" + drives + "seed = 1.5\n").find("'hil.seed' = 1.5"),
             std::string::npos);
   EXPECT_NE(hil_error("[hil]\nnode_ids = [1, 2, 3, 4]\n" + drives + "interface = \"can 0\"\n")
-                .find("hil.interface = 'can 0'"),
+                .find("'hil.interface' = 'can 0'"),
             std::string::npos);
   EXPECT_NE(hil_error("[hil]\nnode_ids = [1, 2, 3, 4]\n" + drives + "load_sensor = 1\n")
-                .find("hil.load_sensor must be true or false"),
+                .find("'hil.load_sensor' must be true or false"),
             std::string::npos);
   EXPECT_EQ(hil_error("[hil]\nnode_ids = [1, 2, 3, 4]\n" + drives), "");
 }

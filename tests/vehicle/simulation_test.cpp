@@ -47,6 +47,32 @@ TEST(VehicleModel, BadScenarioKeysAreNamed) {
   }
 }
 
+std::string spec_error_with(const std::string& appended) {
+  std::FILE* in = std::fopen(WTIM_SOURCE_DIR "/data/vehicle/rover4-slope.toml", "r");
+  std::string text;
+  for (int c; (c = std::fgetc(in)) != EOF;) text += static_cast<char>(c);
+  std::fclose(in);
+  std::FILE* f = std::fopen((testing::TempDir() + "/patch_spec.toml").c_str(), "w");
+  std::fputs((text + appended).c_str(), f);
+  std::fclose(f);
+  try {
+    load_vehicle_spec(testing::TempDir() + "/patch_spec.toml");
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(VehicleModel, SoilPatchesAreReadAndTheirBadKeysNamedWithTheirIndex) {
+  const std::string patch = "[[terrain.patch]]\nsoil = \"b.toml\"\nx_range = [1.0, 2.0]\ny_range = [-1.0, 1.0]\n";
+  EXPECT_EQ(spec_error_with(patch + patch), "");
+  EXPECT_NE(spec_error_with(patch + patch + "bogus = 1\n").find("key 'terrain.patch[1].bogus' is not a known setting"),
+            std::string::npos);
+  EXPECT_NE(spec_error_with(patch + "[[terrain.patch]]\nsoil = \"b.toml\"\n").find("'terrain.patch[1].x_range' is required"),
+            std::string::npos);
+  EXPECT_NE(spec_error_with("[extra]\nx = 1\n").find("unknown table [extra]"), std::string::npos);
+}
+
 TEST(VehicleModel, XfrcShiftEqualsTheWrenchAtTheWheelCentre) {
   // A COM off the wheel centre: the generalised force of (F, M + (p - c) x F)
   // at the COM must equal that of (F, M) at the centre p.

@@ -6,7 +6,7 @@
 #include <set>
 #include <stdexcept>
 
-#include <toml++/toml.h>
+#include "wtim/config/config_reader.h"
 
 namespace wtim::vehicle {
 
@@ -21,86 +21,50 @@ double interpolate(const std::vector<double>& x, const std::vector<double>& y, d
   return y[i - 1] + f * (y[i] - y[i - 1]);
 }
 
-/// Strict access: every key read is noted, and unknown keys are errors.
-class Table {
+/// One table of the spec ("vehicle", "hil", "terrain.patch[0]"), read
+/// through the project's one TOML reader, ConfigReader, so that every error
+/// names the file, the dotted key and the value in the same words.  A view
+/// that prefixes keys, nothing more.
+class Section {
  public:
-  Table(const toml::table& t, std::string prefix, std::string source)
-      : t_(t), prefix_(std::move(prefix)), source_(std::move(source)) {}
-  ~Table() = default;
-  Table(const Table&) = delete;
-  Table& operator=(const Table&) = delete;
+  Section(const ConfigReader& r, std::string table) : r_(r), prefix_(std::move(table) + ".") {}
 
-  [[noreturn]] void fail(const std::string& key, const std::string& why) const {
-    throw std::runtime_error(source_ + ": " + prefix_ + key + " " + why);
+  std::string key(const std::string& k) const { return prefix_ + k; }
+  [[noreturn]] void fail(const std::string& k, const std::string& why) const { r_.fail(key(k), why); }
+  bool has(const std::string& k) const { return r_.has(key(k)); }
+  double number(const std::string& k) const { return r_.number(key(k)); }
+  double number_or(const std::string& k, double fallback) const { return r_.number_or(key(k), fallback); }
+  bool boolean_or(const std::string& k, bool fallback) const { return r_.boolean_or(key(k), fallback); }
+  std::string string(const std::string& k) const { return r_.required_string(key(k)); }
+  std::string string_or(const std::string& k, const std::string& fallback) const {
+    return r_.optional_string(key(k)).value_or(fallback);
   }
-  const toml::node* get(const std::string& key) const {
-    used_.insert(key);
-    return t_.get(key);
+  std::vector<double> numbers(const std::string& k, std::size_t min_size) const {
+    const std::optional<std::vector<double>> v = r_.optional_number_list(key(k));
+    if (!v) fail(k, "is required but missing");
+    if (v->size() < min_size) fail(k, "needs at least " + std::to_string(min_size) + " numbers");
+    return *v;
   }
-  double number(const std::string& key) const {
-    const toml::node* n = get(key);
-    if (n == nullptr) fail(key, "is missing");
-    if (auto v = n->value<double>()) return *v;
-    fail(key, "must be a number");
-  }
-  double number_or(const std::string& key, double fallback) const {
-    return get(key) == nullptr ? fallback : number(key);
-  }
-  std::string string(const std::string& key) const {
-    const toml::node* n = get(key);
-    if (n == nullptr) fail(key, "is missing");
-    if (auto v = n->value<std::string>()) return *v;
-    fail(key, "must be a string");
-  }
-  std::vector<double> numbers(const std::string& key, std::size_t min_size) const {
-    const toml::node* n = get(key);
-    if (n == nullptr) fail(key, "is missing");
-    const toml::array* a = n->as_array();
-    if (a == nullptr) fail(key, "must be an array of numbers");
-    std::vector<double> out;
-    for (const toml::node& e : *a) {
-      auto v = e.value<double>();
-      if (!v) fail(key, "must be an array of numbers");
-      out.push_back(*v);
-    }
-    if (out.size() < min_size) fail(key, "needs at least " + std::to_string(min_size) + " numbers");
-    return out;
-  }
-  bool boolean_or(const std::string& key, bool fallback) const {
-    const toml::node* n = get(key);
-    if (n == nullptr) return fallback;
-    // as_boolean, not value<bool>: toml++ would read an integer as a bool.
-    if (const toml::value<bool>* v = n->as_boolean()) return v->get();
-    fail(key, "must be true or false");
-  }
-  std::string string_or(const std::string& key, const std::string& fallback) const {
-    return get(key) == nullptr ? fallback : string(key);
-  }
-  std::vector<double> numbers_or(const std::string& key, std::vector<double> fallback) const {
-    return get(key) == nullptr ? fallback : numbers(key, 1);
-  }
-  void reject_unknown() const {
-    for (const auto& [k, v] : t_) {
-      const std::string key(k.str());
-      if (!used_.count(key) && !v.is_table() && !v.is_array_of_tables()) fail(key, "is not a known key");
-    }
+  std::vector<double> numbers_or(const std::string& k, std::vector<double> fallback) const {
+    return has(k) ? numbers(k, 1) : fallback;
   }
 
  private:
-  const toml::table& t_;
-  std::string prefix_, source_;
-  mutable std::set<std::string> used_;
+  const ConfigReader& r_;
+  std::string prefix_;
 };
 
-const toml::table& sub_table(const toml::table& root, const std::string& name, const std::string& source) {
-  const toml::table* t = root[name].as_table();
-  if (t == nullptr) throw std::runtime_error(source + ": table [" + name + "] is missing");
-  return *t;
+/// The spec's tables; each but [hil] is required.
+const char* const kTables[] = {"vehicle", "drive", "terrain", "start", "sim", "hil"};
+
+Section section(const ConfigReader& r, const std::string& name) {
+  if (!r.has(name)) throw ConfigError(r.source() + ": table [" + name + "] is missing");
+  return Section(r, name);
 }
 
-void check_increasing(const std::vector<double>& x, const std::string& what, const std::string& source) {
+void check_increasing(const std::vector<double>& x, const Section& t, const std::string& key) {
   for (std::size_t i = 1; i < x.size(); ++i) {
-    if (!(x[i] > x[i - 1])) throw std::runtime_error(source + ": " + what + " must be strictly increasing");
+    if (!(x[i] > x[i - 1])) t.fail(key, "must be strictly increasing");
   }
 }
 
@@ -108,7 +72,7 @@ void check_increasing(const std::vector<double>& x, const std::string& what, con
 constexpr double kRequired = -1.0;
 
 /// `fallback` == kRequired: the key must be given.
-double positive(const Table& t, const std::string& key, double fallback, bool zero_ok = false) {
+double positive(const Section& t, const std::string& key, double fallback, bool zero_ok = false) {
   const double v = fallback == kRequired ? t.number(key) : t.number_or(key, fallback);
   if (!(zero_ok ? v >= 0.0 : v > 0.0) || !std::isfinite(v)) {
     t.fail(key, "= " + std::to_string(v) + " must be " + (zero_ok ? ">= 0" : "> 0"));
@@ -116,8 +80,8 @@ double positive(const Table& t, const std::string& key, double fallback, bool ze
   return v;
 }
 
-HilSpec read_hil(const toml::table& table, std::size_t num_wheels, const std::string& source) {
-  const Table t(table, "hil.", source);
+HilSpec read_hil(const ConfigReader& r, std::size_t num_wheels) {
+  const Section t = section(r, "hil");
   HilSpec h;
   h.enabled = true;
   for (double id : t.numbers("node_ids", 1)) {
@@ -151,7 +115,6 @@ HilSpec read_hil(const toml::table& table, std::size_t num_wheels, const std::st
   if (h.interface.empty() || h.interface.size() > 15 || h.interface.find_first_of(" \t") != std::string::npos) {
     t.fail("interface", "= '" + h.interface + "' must be 1 to 15 characters without spaces");
   }
-  t.reject_unknown();
   return h;
 }
 
@@ -173,10 +136,10 @@ std::string resolve_against(const std::filesystem::path& dir, const std::string&
 }
 
 /// [vehicle]: the chassis, the wheels (two per axle) and the motors.
-void read_vehicle(const toml::table& root, const std::string& path, const std::filesystem::path& dir, VehicleSpec* spec) {
+void read_vehicle(const ConfigReader& r, const std::filesystem::path& dir, VehicleSpec* spec) {
   VehicleSpec& s = *spec;
   const auto resolve = [&dir](const std::string& p) { return resolve_against(dir, p); };
-  const Table v(sub_table(root, "vehicle", path), "vehicle.", path);
+  const Section v = section(r, "vehicle");
   s.name = v.string("name");
   s.soil_file = resolve(v.string("soil"));
   s.chassis_mass_kg = v.number("chassis_mass");
@@ -202,15 +165,14 @@ void read_vehicle(const toml::table& root, const std::string& path, const std::f
   s.motor_torque_limit_Nm = v.number("motor_torque_limit");
   if (!(s.chassis_mass_kg > 0 && s.wheel_mass_kg > 0 && track > 0 && s.motor_gain_N_m_s > 0 &&
         s.motor_torque_limit_Nm > 0 && size[0] > 0 && size[1] > 0 && size[2] > 0)) {
-    v.fail("", "masses, sizes, track, motor_gain and motor_torque_limit must be > 0");
+    v.fail("chassis_mass", "and the other masses, sizes, track, motor_gain and motor_torque_limit must be > 0");
   }
-  v.reject_unknown();
 }
 
 /// [drive]: the wheel-speed commands over time.
-void read_drive(const toml::table& root, const std::string& path, VehicleSpec* spec) {
+void read_drive(const ConfigReader& r, VehicleSpec* spec) {
   VehicleSpec& s = *spec;
-  const Table d(sub_table(root, "drive", path), "drive.", path);
+  const Section d = section(r, "drive");
   s.drive.time_s = d.numbers("time_s", 1);
   s.drive.left_rad_s = d.numbers("left_rad_s", 1);
   s.drive.right_rad_s = d.numbers("right_rad_s", 1);
@@ -221,16 +183,14 @@ void read_drive(const toml::table& root, const std::string& path, VehicleSpec* s
   if (s.drive.left_rad_s.size() != s.drive.time_s.size() || s.drive.right_rad_s.size() != s.drive.time_s.size()) {
     d.fail("left_rad_s", "and right_rad_s must have as many entries as time_s");
   }
-  check_increasing(s.drive.time_s, "drive.time_s", path);
-  d.reject_unknown();
+  check_increasing(s.drive.time_s, d, "time_s");
 }
 
 /// [terrain]: the heightfield's extent, its slope profile and soil patches.
-void read_terrain(const toml::table& root, const std::string& path, const std::filesystem::path& dir, VehicleSpec* spec) {
+void read_terrain(const ConfigReader& r, const std::filesystem::path& dir, VehicleSpec* spec) {
   VehicleSpec& s = *spec;
   const auto resolve = [&dir](const std::string& p) { return resolve_against(dir, p); };
-  const toml::table& tt = sub_table(root, "terrain", path);
-  const Table t(tt, "terrain.", path);
+  const Section t = section(r, "terrain");
   const std::vector<double> xr = t.numbers("x_range", 2), yr = t.numbers("y_range", 2);
   s.terrain.x_min_m = xr[0];
   s.terrain.x_max_m = xr[1];
@@ -240,77 +200,64 @@ void read_terrain(const toml::table& root, const std::string& path, const std::f
   s.terrain.slope_x_m = t.numbers_or("slope_x", {0.0});
   s.terrain.slope_deg = t.numbers_or("slope_deg", {0.0});
   if (s.terrain.slope_x_m.size() != s.terrain.slope_deg.size()) t.fail("slope_deg", "must match slope_x");
-  check_increasing(s.terrain.slope_x_m, "terrain.slope_x", path);
+  check_increasing(s.terrain.slope_x_m, t, "slope_x");
   for (double a : s.terrain.slope_deg) {
     if (!(std::abs(a) < 60.0)) t.fail("slope_deg", "must be in (-60, 60)");
   }
   if (!(xr[1] > xr[0] && yr[1] > yr[0] && s.terrain.spacing_m > 0)) t.fail("x_range", "and y_range must be increasing");
-  if (const toml::array* patches = tt["patch"].as_array()) {
-    for (const toml::node& n : *patches) {
-      const toml::table* pt = n.as_table();
-      if (pt == nullptr) t.fail("patch", "must be an array of tables");
-      const Table p(*pt, "terrain.patch.", path);
-      const std::vector<double> px = p.numbers("x_range", 2), py = p.numbers("y_range", 2);
-      s.soil_patches.push_back(SoilPatch{resolve(p.string("soil")), px[0], px[1], py[0], py[1]});
-      p.reject_unknown();
-    }
+  const std::size_t patches = r.array_of_tables_size(t.key("patch"));
+  for (std::size_t i = 0; i < patches; ++i) {
+    const Section p(r, ConfigReader::element(t.key("patch"), i));
+    const std::vector<double> px = p.numbers("x_range", 2), py = p.numbers("y_range", 2);
+    s.soil_patches.push_back(SoilPatch{resolve(p.string("soil")), px[0], px[1], py[0], py[1]});
   }
-  t.get("patch");
-  t.reject_unknown();
 }
 
 /// [start]: the initial pose.
-void read_start(const toml::table& root, const std::string& path, VehicleSpec* spec) {
+void read_start(const ConfigReader& r, VehicleSpec* spec) {
   VehicleSpec& s = *spec;
-  const Table st(sub_table(root, "start", path), "start.", path);
+  const Section st = section(r, "start");
   s.start_x_m = st.number("x");
   s.start_y_m = st.number("y");
   s.start_yaw_deg = st.number("yaw_deg");
-  st.reject_unknown();
 }
 
 /// [sim]: the time step and the contact damping.
-void read_sim(const toml::table& root, const std::string& path, VehicleSpec* spec) {
+void read_sim(const ConfigReader& r, VehicleSpec* spec) {
   VehicleSpec& s = *spec;
-  const Table sim(sub_table(root, "sim", path), "sim.", path);
+  const Section sim = section(r, "sim");
   s.timestep_s = sim.number("timestep");
   s.damping_ratio = sim.number("damping_ratio");
   s.standstill_speed_m_s = sim.number_or("standstill_speed", s.standstill_speed_m_s);
   if (!(s.timestep_s > 0 && s.damping_ratio >= 0 && s.standstill_speed_m_s > 0)) {
     sim.fail("timestep", "and standstill_speed must be > 0, damping_ratio >= 0");
   }
-  sim.reject_unknown();
 }
 
-/// Only the spec's tables are allowed at the top level.
-void reject_unknown_tables(const toml::table& root, const std::string& path) {
-  for (const auto& [k, v] : root) {
-    const std::string key(k.str());
-    if (key != "vehicle" && key != "drive" && key != "terrain" && key != "start" && key != "sim" && key != "hil") {
-      throw std::runtime_error(path + ": unknown table [" + key + "]");
+/// Only the spec's tables are allowed at the top level: a misspelt table
+/// name is named as such, before its keys would be named one by one.
+void reject_unknown_tables(const ConfigReader& r) {
+  for (const std::string& key : r.table_keys("")) {
+    if (std::find(std::begin(kTables), std::end(kTables), key) == std::end(kTables)) {
+      throw ConfigError(r.source() + ": unknown table [" + key + "]");
     }
-    (void)v;
   }
 }
 
 }  // namespace
 
 VehicleSpec load_vehicle_spec(const std::string& path) {
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw std::runtime_error(path + ": " + std::string(e.description()));
-  }
+  const ConfigReader r = ConfigReader::from_file(path);
+  reject_unknown_tables(r);
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   VehicleSpec s;
-  read_vehicle(root, path, dir, &s);
-  read_drive(root, path, &s);
-  read_terrain(root, path, dir, &s);
-  read_start(root, path, &s);
-  read_sim(root, path, &s);
-  if (const toml::table* hil = root["hil"].as_table()) s.hil = read_hil(*hil, s.wheels.size(), path);
-  reject_unknown_tables(root, path);
+  read_vehicle(r, dir, &s);
+  read_drive(r, &s);
+  read_terrain(r, dir, &s);
+  read_start(r, &s);
+  read_sim(r, &s);
+  if (r.has("hil")) s.hil = read_hil(r, s.wheels.size());
+  r.reject_unknown();
   return s;
 }
 

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -55,18 +56,34 @@ class ConfigReader {
   }
   /// An array of finite numbers of any length (e.g. one per wheel).
   std::optional<std::vector<double>> optional_number_list(const std::string& key) const;
-  /// The keys directly under a table, e.g. the effect names under [effects].
+  /// A whole number (a TOML integer, not 1.0); nullopt if missing.
+  std::optional<std::int64_t> optional_integer(const std::string& key) const;
+  /// A non-empty string; missing or empty: error naming the key.
+  std::string required_string(const std::string& key) const;
+  /// The keys directly under a table, e.g. the effect names under [effects]
+  /// (also an element of an array of tables: "soil[2]"; "" is the root).
   std::vector<std::string> table_keys(const std::string& table) const;
+
+  /// The number of tables in an array of tables ([[soil]], [[terrain.patch]]);
+  /// 0 if the key is absent, an error if it is something else.  Element i's
+  /// keys are read as element(key, i) + ".name", e.g. "soil[2].id", and
+  /// reject_unknown covers them too.
+  std::size_t array_of_tables_size(const std::string& key) const;
+  static std::string element(const std::string& key, std::size_t i) { return key + "[" + std::to_string(i) + "]"; }
 
   /// Throws ConfigError naming the first key that was never read.
   void reject_unknown() const;
+
+  /// Throws ConfigError in the one format of every config error: the file,
+  /// the key, and the reason (which names the value), e.g. for a range check
+  /// the reader cannot know: fail("hil.efficiency", "= 1.5 must be in (0, 1]").
+  [[noreturn]] void fail(const std::string& key, const std::string& reason) const;
 
  private:
   ConfigReader(toml::table table, std::string source);
   const toml::node* find(const std::string& key) const;
   static constexpr std::size_t kAnyLength = static_cast<std::size_t>(-1);
   std::vector<double> number_array(const std::string& key, std::size_t n) const;
-  [[noreturn]] void fail(const std::string& key, const std::string& reason) const;
   std::string near_miss_hint(const std::string& key) const;
 
   toml::table table_;
