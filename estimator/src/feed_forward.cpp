@@ -5,6 +5,7 @@
 #include <ceres/jet.h>
 
 #include "wtim/equilibrium.h"
+#include "wtim/max_drawbar.h"
 
 namespace wtim::estimator {
 
@@ -12,7 +13,6 @@ namespace {
 constexpr int kJetDim = kMaxFreeParams + 1;  // the free parameters, then the sinkage
 using Jet = ceres::Jet<double, kJetDim>;
 constexpr double kSlipStep = 1e-2;  ///< central differences in slip for the optimum's curvature
-constexpr double kGoldenTolerance = 1e-5;
 
 struct Sensitivity {
   double drawbar_N = 0.0, torque_Nm = 0.0;
@@ -53,37 +53,6 @@ double delta_sigma(const Eigen::VectorXd& g, const Eigen::MatrixXd& cov) {
   return std::sqrt(std::max(0.0, g.dot(cov * g)));
 }
 
-Status drawbar_only(const EstimateView& e, double load_N, double slip, double beta, double* dp) {
-  EquilibriumResult eq;
-  const Status st = solve_equilibrium(e.model->with(e.theta_si), e.model->options, load_N, slip, beta, {}, &eq);
-  *dp = eq.output.wrench.force_N.x();
-  return st;
-}
-
-/// Golden-section search for the maximum of DP on [a, b].
-Status golden_max(const EstimateView& e, double load_N, double beta, double a, double b, double* best) {
-  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-  double x1 = b - g * (b - a), x2 = a + g * (b - a), f1 = 0.0, f2 = 0.0;
-  Status st = drawbar_only(e, load_N, x1, beta, &f1);
-  if (st.ok()) st = drawbar_only(e, load_N, x2, beta, &f2);
-  while (st.ok() && b - a > kGoldenTolerance) {
-    if (f1 > f2) {
-      b = x2;
-      x2 = x1;
-      f2 = f1;
-      x1 = b - g * (b - a);
-      st = drawbar_only(e, load_N, x1, beta, &f1);
-    } else {
-      a = x1;
-      x1 = x2;
-      f1 = f2;
-      x2 = a + g * (b - a);
-      st = drawbar_only(e, load_N, x2, beta, &f2);
-    }
-  }
-  *best = 0.5 * (a + b);
-  return st;
-}
 }  // namespace
 
 Status traction_at(const EstimateView& e, double load_N, double slip, double beta, TractionPoint* out) {
@@ -119,26 +88,14 @@ Status torque_for_slip(const EstimateView& e, double load_N, double target_slip,
 
 Status max_drawbar(const EstimateView& e, double load_N, double slip_from, double slip_to, double beta,
                    MaxDrawbar* out) {
-  constexpr int kGrid = 33;
-  int best_i = 0;
-  double best = -1e300;
-  for (int i = 0; i < kGrid; ++i) {
-    const double s = slip_from + (slip_to - slip_from) * i / (kGrid - 1);
-    double dp = 0.0;
-    const Status st = drawbar_only(e, load_N, s, beta, &dp);
-    if (!st.ok()) return st;
-    if (dp > best) {
-      best = dp;
-      best_i = i;
-    }
-  }
-  const double step = (slip_to - slip_from) / (kGrid - 1);
-  double s_star = slip_from + step * best_i;
-  out->at_range_edge = best_i == 0 || best_i == kGrid - 1;
-  if (!out->at_range_edge) {
-    const Status st = golden_max(e, load_N, beta, s_star - step, s_star + step, &s_star);
-    if (!st.ok()) return st;
-  }
+  // The search is firmware_lib's (the vehicle's slope prediction uses it too);
+  // the uncertainty of its result is the estimator's, below.
+  DrawbarPeak found;
+  const Status searched = find_max_drawbar(e.model->with(e.theta_si), e.model->options, load_N, slip_from, slip_to,
+                                           beta, MaxDrawbarSearch{}, &found);
+  if (!searched.ok()) return searched;
+  const double s_star = found.slip;
+  out->at_range_edge = found.at_range_edge;
   Sensitivity mid, lo, hi;
   Status st = sensitivity(e, load_N, s_star, beta, &mid);
   if (!st.ok()) return st;

@@ -3,7 +3,7 @@ find_package(Ceres REQUIRED)
 wtim_add_gtest(NAME firmware_model_test
   SOURCES model_properties_test.cpp geometry_kinematics_test.cpp shear_law_test.cpp quadrature_test.cpp
           bad_input_test.cpp frames_test.cpp paper_behaviour_test.cpp effects_test.cpp
-          effect_hooks_test.cpp param_table_test.cpp
+          effect_hooks_test.cpp param_table_test.cpp max_drawbar_test.cpp
   LIBS wtim::config)
 target_include_directories(firmware_model_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support)
 

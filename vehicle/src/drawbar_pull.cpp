@@ -5,6 +5,7 @@
 #include <string>
 
 #include "wtim/equilibrium.h"
+#include "wtim/max_drawbar.h"
 
 namespace wtim::vehicle {
 
@@ -28,17 +29,23 @@ std::vector<DrawbarPullPoint> drawbar_pull_curve(const Params<double>& p, const 
 
 SlopePrediction predict_max_slope(const Params<double>& p, const ModelOptions& opt, double weight_per_wheel_N,
                                   int num_slips) {
+  constexpr double kSlopeTolerance_rad = 1e-6;
+  constexpr int kMaxIterations = 30;
+  MaxDrawbarSearch search;
+  search.grid_points = num_slips;
   SlopePrediction pred;
-  for (int iter = 0; iter < 30; ++iter) {
+  for (int iter = 0; iter < kMaxIterations; ++iter) {
     const double load = weight_per_wheel_N * std::cos(pred.slope_rad);
-    DrawbarPullPoint best;
-    best.dp_over_w = -1e300;
-    for (const DrawbarPullPoint& pt : drawbar_pull_curve(p, opt, load, num_slips)) {
-      if (pt.dp_over_w > best.dp_over_w) best = pt;
+    DrawbarPeak best;
+    const Status st = find_max_drawbar(p, opt, load, 0.0, 1.0, 0.0, search, &best);
+    if (!st.ok()) {
+      throw std::runtime_error(std::string("predict_max_slope: the search for the maximum drawbar pull failed: ") +
+                               status_name(st.code) + " (" + st.field + " = " + std::to_string(st.value) + ")");
     }
-    const double next = std::atan(best.dp_over_w);
-    const bool done = std::abs(next - pred.slope_rad) < 1e-6;
-    pred = SlopePrediction{next, best.dp_over_w, best.slip, load};
+    const double dp_over_w = best.drawbar_N / load;
+    const double next = std::atan(dp_over_w);
+    const bool done = std::abs(next - pred.slope_rad) < kSlopeTolerance_rad;
+    pred = SlopePrediction{next, dp_over_w, best.slip, load};
     if (done) break;
   }
   return pred;

@@ -30,7 +30,9 @@ struct SlopePrediction {
 
 /// Max climbable slope for wheels each carrying `weight_per_wheel_N` (on the
 /// level): on a slope theta the normal load is W cos(theta), so this solves
-/// tan(theta) = max_s DP/W(W cos theta) by fixed-point iteration.
+/// tan(theta) = max_s DP/W(W cos theta) by fixed-point iteration; the
+/// maximum is firmware_lib's find_max_drawbar over slips in [0, 1], from a
+/// grid of `num_slips`.  Throws std::runtime_error if a solve fails.
 SlopePrediction predict_max_slope(const Params<double>& p, const ModelOptions& opt, double weight_per_wheel_N,
                                   int num_slips = 101);
 
