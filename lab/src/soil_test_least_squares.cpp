@@ -14,15 +14,14 @@ ceres::LossFunction* RobustReadings::add() {
   return losses_.back();
 }
 
-void RobustReadings::use_huber(double scale) {
-  for (ceres::LossFunctionWrapper* loss : losses_) {
-    loss->Reset(scale > 0.0 ? new ceres::HuberLoss(scale) : nullptr, ceres::TAKE_OWNERSHIP);
-  }
-}
-
-void RobustReadings::use_cauchy(double scale) {
-  for (ceres::LossFunctionWrapper* loss : losses_) {
-    loss->Reset(scale > 0.0 ? new ceres::CauchyLoss(scale) : nullptr, ceres::TAKE_OWNERSHIP);
+void RobustReadings::use(Loss loss, double scale) {
+  for (ceres::LossFunctionWrapper* wrapper : losses_) {
+    ceres::LossFunction* f = nullptr;
+    if (scale > 0.0) {
+      f = loss == Loss::kHuber ? static_cast<ceres::LossFunction*>(new ceres::HuberLoss(scale))
+                               : static_cast<ceres::LossFunction*>(new ceres::CauchyLoss(scale));
+    }
+    wrapper->Reset(f, ceres::TAKE_OWNERSHIP);
   }
 }
 
@@ -75,10 +74,12 @@ LeastSquaresSolution solve_block(ceres::Problem* problem, double* x, int n, int 
   ceres::Solver::Summary summary;
   for (int pass = 0; pass < kRobustPasses; ++pass) {
     const double scale = estimator::robust_sigma(readings->residuals());
+    // Huber first, which is convex and finds the basin; then Cauchy, which
+    // gives a gross outlier almost no weight.
     if (pass == 0) {
-      readings->use_huber(kHuberTuning * scale);
+      readings->use(RobustReadings::Loss::kHuber, kHuberTuning * scale);
     } else {
-      readings->use_cauchy(kCauchyTuning * scale);
+      readings->use(RobustReadings::Loss::kCauchy, kCauchyTuning * scale);
     }
     summary = solve(problem);
     if (!summary.IsSolutionUsable()) break;

@@ -54,9 +54,9 @@ class RobustReadings {
   ceres::LossFunction* add();
 
   std::vector<double> residuals() const { return residuals_(); }
+  enum class Loss { kHuber, kCauchy };
   /// Every reading's loss: Huber or Cauchy at `scale`, or plain (scale 0: exact data).
-  void use_huber(double scale);
-  void use_cauchy(double scale);
+  void use(Loss loss, double scale);
   /// Plain least squares for the inliers, zero weight for the outliers.
   void drop(const std::vector<bool>& outlier);
   int size() const { return static_cast<int>(losses_.size()); }

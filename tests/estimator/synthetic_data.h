@@ -74,12 +74,12 @@ inline SyntheticRun synthetic_run(const ModelConfig& truth, const SyntheticSpec&
   return run;
 }
 
-/// The accuracy goal: phi within 1.5 deg, K within 15 %, c within the
-/// larger of 0.3 kPa and 30 %.
-constexpr double kPhiBound_deg = 1.5;
-constexpr double kShearModulusBoundRel = 0.15;
-constexpr double kCohesionBoundAbs_Pa = 300.0;
-constexpr double kCohesionBoundRel = 0.30;
+/// The accuracy goal, from the one parameter table (params.h): phi within
+/// 1.5 deg, K within 15 %, c within the larger of 0.3 kPa and 30 %.
+constexpr double kPhiBound_deg = param_info(Param::kFrictionAngle).accuracy.absolute_si * kRadToDeg;
+constexpr double kShearModulusBoundRel = param_info(Param::kShearModulus).accuracy.relative;
+constexpr double kCohesionBoundAbs_Pa = param_info(Param::kCohesion).accuracy.absolute_si;
+constexpr double kCohesionBoundRel = param_info(Param::kCohesion).accuracy.relative;
 
 inline bool cohesion_within(double estimate_Pa, double truth_Pa) {
   return std::abs(estimate_Pa - truth_Pa) <= std::max(kCohesionBoundAbs_Pa, kCohesionBoundRel * truth_Pa);

@@ -136,12 +136,12 @@ TEST(RimFrictionEffect, ItsKeyIsInDegrees) {
 
 TEST(EffectHooks, NoPointwiseWorkWithoutAPointwiseEffect) {
   ModelConfig c = fjs1();
-  EXPECT_FALSE(any_pointwise_stress_effect(c.params, c.options));
+  EXPECT_FALSE(any_pointwise_stress_effect(c.options));
   c.options.enable<Rut>();
   c.options.enable<FrontBulldozing>();
-  EXPECT_FALSE(any_pointwise_stress_effect(c.params, c.options)) << "geometry and wrench effects act once";
+  EXPECT_FALSE(any_pointwise_stress_effect(c.options)) << "geometry and wrench effects act once";
   c.options.enable<RimFriction>();
-  EXPECT_TRUE(any_pointwise_stress_effect(c.params, c.options));
+  EXPECT_TRUE(any_pointwise_stress_effect(c.options));
 }
 
 }  // namespace

@@ -35,8 +35,7 @@ struct StressLaw {
   T modulus_t_m, modulus_l_m;  ///< K_t, K_l (anisotropic Janosi) or K_wt, K_wl (anisotropic Wong)
   T speed_scale_m_s;           ///< |v| + |omega_y r|: scale for the zero-shear-velocity guard
   T slip;
-  T friction_angle_rad;        ///< phi, for the stress effects
-  const Params<T>* params;     ///< the effects' parameters
+  const Params<T>* params;     ///< the effects' parameters (and phi, c for their context)
   const ModelOptions* options;
   bool pointwise_effects;      ///< an enabled effect acts at each point (effects/apply.h)
 };
@@ -85,10 +84,9 @@ StressLaw<T> make_stress_law(const Params<T>& p, const ModelOptions& opt, const 
   law.modulus_l_m = wong ? p[Param::kPeakShearDisplacementLateral] : p[Param::kShearModulusLateral];
   law.speed_scale_m_s = speed_scale_m_s;
   law.slip = slip;
-  law.friction_angle_rad = p.friction_angle_rad();
   law.params = &p;
   law.options = &opt;
-  law.pointwise_effects = any_pointwise_stress_effect(p, opt);
+  law.pointwise_effects = any_pointwise_stress_effect(opt);
   return law;
 }
 
@@ -190,8 +188,8 @@ void shear_stress(const StressLaw<T>& law, const T& sigma, const ShearDisplaceme
 template <typename T>
 StressContext<T> stress_context(const StressLaw<T>& law, const SectionGeometry<T>& g, const T& radius_m,
                                 const Angle<T>& theta) {
-  return StressContext<T>{theta.rad, g.theta_f_rad, g.theta_r_rad, g.sinkage_m, radius_m,
-                          law.slip,  law.cohesion_Pa, law.friction_angle_rad};
+  return StressContext<T>{theta.rad, g.theta_f_rad, g.theta_r_rad,    g.sinkage_m,
+                          radius_m,  law.slip,      law.cohesion_Pa, law.params->friction_angle_rad()};
 }
 
 /// All stresses at P(y, theta) on the cylinder of radius r, after the
@@ -201,18 +199,18 @@ SurfaceStress<T> cylinder_stress(const StressLaw<T>& law, const SectionGeometry<
                                  const T& radius_m, const Angle<T>& theta) {
   SurfaceStress<T> out;
   out.normal_Pa = equivalent_normal_stress(law, g, theta);
-  // The context is built only when an effect reads it: per point, it would
-  // copy eight Jets in every fit.
-  if (law.pointwise_effects) {
-    apply_normal_stress_effects(*law.params, *law.options, stress_context(law, g, radius_m, theta), &out.normal_Pa);
-  }
   const ShearVelocity<T> v = shear_velocity(m, radius_m, theta);
   const ShearDisplacement<T> j = shear_displacement(m, radius_m, theta, g.entry);
-  shear_stress(law, out.normal_Pa, j, v, &out.tangential_Pa, &out.lateral_Pa);
-  if (law.pointwise_effects) {
-    apply_shear_stress_effects(*law.params, *law.options, stress_context(law, g, radius_m, theta), out.normal_Pa,
-                               &out.tangential_Pa, &out.lateral_Pa);
+  // The context is built only when an effect reads it (per point it copies
+  // eight Jets in every fit), and once for both appliers.
+  if (!law.pointwise_effects) {
+    shear_stress(law, out.normal_Pa, j, v, &out.tangential_Pa, &out.lateral_Pa);
+    return out;
   }
+  const StressContext<T> at = stress_context(law, g, radius_m, theta);
+  apply_normal_stress_effects(*law.params, *law.options, at, &out.normal_Pa);
+  shear_stress(law, out.normal_Pa, j, v, &out.tangential_Pa, &out.lateral_Pa);
+  apply_shear_stress_effects(*law.params, *law.options, at, out.normal_Pa, &out.tangential_Pa, &out.lateral_Pa);
   return out;
 }
 

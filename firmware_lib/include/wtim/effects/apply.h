@@ -25,14 +25,12 @@ T effective_sinkage_exponent(const Params<T>& p, const ModelOptions& opt, const 
 
 /// True when an enabled effect acts at each point of the rim: the stress
 /// appliers below are then called per point, and skipped otherwise.
-template <typename T>
-bool any_pointwise_stress_effect(const Params<T>& p, const ModelOptions& opt) {
+inline bool any_pointwise_stress_effect(const ModelOptions& opt) {
   bool any = false;
   RegisteredEffects::for_each([&](auto effect, int index, int /*offset*/) {
     constexpr ActsOn where = decltype(effect)::kActsOn;
     if (where == ActsOn::kNormalStress || where == ActsOn::kShearStress) any = any || opt.effect_enabled(index);
   });
-  static_cast<void>(p);
   return any;
 }
 

@@ -23,9 +23,9 @@ struct RimFriction : EffectBase {
       "soil-metal friction of running gear, M. G. Bekker, Introduction to Terrain-Vehicle Systems (1969)";
   // The key is in degrees: the table's config_to_si converts it.
   static constexpr std::array<EffectParam, 1> kParams = {{
-      {"effects.rim_friction.angle_deg", "deg", kPi / 180.0, 25.0 * kPi / 180.0,
-       {1.0 * kPi / 180.0, 60.0 * kPi / 180.0}, {10.0 * kPi / 180.0, 45.0 * kPi / 180.0},
-       {10.0 * kPi / 180.0, 0.0}, kNoAccuracyTarget},
+      {"effects.rim_friction.angle_deg", "deg", kDegToRad, 25.0 * kDegToRad,
+       {1.0 * kDegToRad, 60.0 * kDegToRad}, {10.0 * kDegToRad, 45.0 * kDegToRad},
+       {10.0 * kDegToRad, 0.0}, kNoAccuracyTarget},
   }};
 
   /// Scales (tau_t, tau_l) down to the interface's limit where it exceeds it;
