@@ -138,6 +138,19 @@ def candidates_table(report):
     return "\n".join(out)
 
 
+def provenance_html(report):
+    """What the report came from: version, commit, files with SHA-256, seed."""
+    p = report.get("provenance")
+    if not p:
+        return "<p>Provenance: not recorded in report.json.</p>"
+    files = [p.get("config") or {}] + list(p.get("data") or [])
+    rows = "".join("<tr><td style='text-align:left'>%s</td><td style='text-align:left'><code>%s</code></td></tr>" % (
+        html.escape(str(f.get("path"))), html.escape(str(f.get("sha256")))) for f in files if f)
+    return ('<h2>Provenance</h2>\n<p id="provenance">wtim %s, commit %s, seed %s</p>\n'
+            "<table><tr><th>file</th><th>SHA-256</th></tr>%s</table>") % (
+        html.escape(str(p.get("version"))), html.escape(str(p.get("commit"))), html.escape(str(p.get("seed"))), rows)
+
+
 def main(out_dir):
     with open(os.path.join(out_dir, "report.json")) as f:
         report = json.load(f)
@@ -175,6 +188,7 @@ td,th{border:1px solid #999;padding:3px 8px;text-align:right} img.plot{max-width
 <h2>Candidates</h2>
 %s
 %s
+%s
 <script>
 // Marks each plot that the browser decoded, for the headless-Chromium test.
 window.addEventListener("load", function () {
@@ -187,7 +201,7 @@ window.addEventListener("load", function () {
 """ % (html.escape(rec) if rec else "none (no candidate explains the residual)",
        html.escape(report.get("verdict", "")), report["samples"], report["baseline"]["evaluated"],
        html.escape(json.dumps(report["baseline"]["statuses"])), rms_table(report), candidates_table(report),
-       "\n".join(parts))
+       "\n".join(parts), provenance_html(report))
     with open(os.path.join(out_dir, "report.html"), "w") as f:
         f.write(page)
 

@@ -6,6 +6,7 @@ screenshot, and checks that every plot rendered.
 
 Exits 77 (ctest SKIP_RETURN_CODE) when Debian's chromium is not installed.
 """
+import json
 import os
 import re
 import shutil
@@ -45,6 +46,11 @@ def main(wtim, source, work):
     with open(page) as f:
         expected = len(re.findall(r'<img class="plot"', f.read()))
     assert expected == 4, "expected 4 plots in the page, found %d" % expected
+    with open(page) as f:
+        html_text = f.read()
+    with open(os.path.join(out, "report.json")) as f:
+        commit = json.load(f)["provenance"]["commit"]
+    assert 'id="provenance"' in html_text and commit in html_text, "the page names no provenance (commit %s)" % commit
     with tempfile.TemporaryDirectory() as profile:
         flags = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking", "--no-first-run",
                  "--user-data-dir=" + profile, "--window-size=1400,2400"]
