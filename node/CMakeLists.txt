@@ -11,6 +11,7 @@ find_package(Threads REQUIRED)
 
 set(WTIM_NODE_SOURCES
   src/node_config.cpp
+  src/channel_names.cpp
   src/robot_inputs.cpp
   src/sample_builder.cpp
   src/sample_averager.cpp

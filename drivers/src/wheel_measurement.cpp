@@ -38,6 +38,7 @@ bool validate(const WheelConfig& config, WheelConfigError& error) {
     if (!positive_finite(d.efficiency) || d.efficiency > 1.0) {
       return fail(error, "wheels.efficiency", d.efficiency, "must be in (0, 1]");
     }
+    if (w.direction != 1 && w.direction != -1) return fail(error, "wheels.direction", w.direction, "must be 1 or -1");
     for (std::size_t j = 0; j < i; ++j) {
       if (config.wheels[j].node_id == w.node_id) return fail(error, "wheels.node_id", w.node_id, "used by two wheels");
       if (config.wheels[j].wheel_index == w.wheel_index) {
@@ -91,10 +92,13 @@ bool WheelAssembler::try_emit(std::size_t channel, WheelMeasurement& out) {
   m.node_id = w.node_id;
   m.time_s = std::max(p.speed_time_s, p.torque_time_s);
   m.motor_speed_rad_s = p.motor_speed_rad_s;
-  m.wheel_speed_rad_s = wheel_speed_from_motor_rad_s(w.drivetrain, p.motor_speed_rad_s);
+  // The gearbox's power flow is decided in the motor's frame (torque and
+  // speed of one sign: driving); the direction then maps both to the wheel's.
+  const double sign = static_cast<double>(w.direction);
+  m.wheel_speed_rad_s = sign * wheel_speed_from_motor_rad_s(w.drivetrain, p.motor_speed_rad_s);
   m.motor_current_A = p.motor_current_A;
   m.motor_torque_Nm = p.motor_torque_Nm;
-  m.wheel_torque_Nm = wheel_torque_from_motor_Nm(w.drivetrain, p.motor_torque_Nm, p.motor_speed_rad_s);
+  m.wheel_torque_Nm = sign * wheel_torque_from_motor_Nm(w.drivetrain, p.motor_torque_Nm, p.motor_speed_rad_s);
   m.torque_source = config_.torque_source;
   p = Pending{};
   out = m;

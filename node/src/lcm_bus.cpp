@@ -3,7 +3,6 @@
 #include <climits>
 #include <cstdint>
 
-#include "wtim/lcm_inputs/channels.h"
 
 namespace wtim::node {
 
@@ -11,8 +10,9 @@ namespace wtim::node {
 /// same function the replay of an LCM log uses.
 struct LcmBus::InputHandlers {
   EstimationLoop* loop;
+  const ChannelNames* names;
   void on_message(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
-    dispatch_input(channel, rbuf->data, rbuf->data_size, loop);
+    dispatch_input(*names, channel, rbuf->data, rbuf->data_size, loop);
   }
 };
 
@@ -28,25 +28,25 @@ DispatchResult decode_and(const void* data, std::size_t size, Handler&& handle) 
   return DispatchResult::kHandled;
 }
 
-DispatchResult dispatch_decoded(const std::string& channel, const void* data, std::size_t size,
-                                EstimationLoop* loop) {
+DispatchResult dispatch_decoded(const ChannelNames& names, const std::string& channel, const void* data,
+                                std::size_t size, EstimationLoop* loop) {
   RobotInputs& in = loop->inputs();
-  if (channel == channel::kGroundSpeed) {
+  if (channel == names.of(LcmChannel::kGroundSpeed)) {
     return decode_and<ground_speed_t>(data, size, [&](const ground_speed_t& m) { in.on_ground_speed(m); });
   }
-  if (channel == channel::kWheelLoad) {
+  if (channel == names.of(LcmChannel::kWheelLoad)) {
     return decode_and<wheel_load_t>(data, size, [&](const wheel_load_t& m) { in.on_wheel_load(m); });
   }
-  if (channel == channel::kAttitude) {
+  if (channel == names.of(LcmChannel::kAttitude)) {
     return decode_and<attitude_t>(data, size, [&](const attitude_t& m) { in.on_attitude(m); });
   }
-  if (channel == channel::kDrawbar) {
+  if (channel == names.of(LcmChannel::kDrawbar)) {
     return decode_and<drawbar_t>(data, size, [&](const drawbar_t& m) { in.on_drawbar(m); });
   }
-  if (channel == channel::kSinkage) {
+  if (channel == names.of(LcmChannel::kSinkage)) {
     return decode_and<sinkage_t>(data, size, [&](const sinkage_t& m) { in.on_sinkage(m); });
   }
-  if (channel == channel::kCommand) {
+  if (channel == names.of(LcmChannel::kCommand)) {
     return decode_and<command_t>(data, size, [&](const command_t& m) { loop->on_command(m); });
   }
   return DispatchResult::kNotAnInput;
@@ -54,8 +54,9 @@ DispatchResult dispatch_decoded(const std::string& channel, const void* data, st
 
 }  // namespace
 
-DispatchResult dispatch_input(const std::string& channel, const void* data, std::size_t size, EstimationLoop* loop) {
-  const DispatchResult r = dispatch_decoded(channel, data, size, loop);
+DispatchResult dispatch_input(const ChannelNames& names, const std::string& channel, const void* data,
+                              std::size_t size, EstimationLoop* loop) {
+  const DispatchResult r = dispatch_decoded(names, channel, data, size, loop);
   if (r == DispatchResult::kUndecodable) loop->refuse_input();
   return r;
 }
@@ -63,7 +64,8 @@ DispatchResult dispatch_input(const std::string& channel, const void* data, std:
 LcmBus::LcmBus() = default;
 LcmBus::~LcmBus() = default;
 
-bool LcmBus::open(const std::string& url, std::string* error) {
+bool LcmBus::open(const std::string& url, const ChannelNames& names, std::string* error) {
+  names_ = names;
   const std::string u = url.empty() ? kDefaultLcmUrl : url;
   lcm_ = std::make_unique<lcm::LCM>(u);
   if (lcm_->good()) return true;
@@ -79,10 +81,9 @@ bool LcmBus::open(const std::string& url, std::string* error) {
 }
 
 void LcmBus::subscribe_inputs(EstimationLoop* loop) {
-  handlers_ = std::make_unique<InputHandlers>(InputHandlers{loop});
-  for (const char* c : {channel::kGroundSpeed, channel::kWheelLoad, channel::kAttitude, channel::kDrawbar,
-                        channel::kSinkage, channel::kCommand}) {
-    lcm_->subscribe(c, &InputHandlers::on_message, handlers_.get());
+  handlers_ = std::make_unique<InputHandlers>(InputHandlers{loop, &names_});
+  for (const LcmChannelInfo& c : kLcmChannelInfo) {
+    if (c.input) lcm_->subscribe(names_.of(c.id), &InputHandlers::on_message, handlers_.get());
   }
 }
 

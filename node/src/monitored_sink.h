@@ -73,7 +73,7 @@ struct NodeOutputs {
   bool open(const NodeConfig& config, const RunOptions& options, std::ostream& out, std::ostream& err,
             RunSummary* summary) {
     std::string error;
-    if (!bus.open(options.lcm_url.empty() ? config.lcm_url : options.lcm_url, &error)) {
+    if (!bus.open(options.lcm_url.empty() ? config.lcm_url : options.lcm_url, config.channels, &error)) {
       err << "wtim-node: " << error << "\n";
       return false;
     }

@@ -1,5 +1,6 @@
 #include "wtim/node/node_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -85,14 +86,54 @@ std::vector<double> wheel_list(const ConfigReader& r, const std::string& key, st
   return *v;
 }
 
-drivers::DrivetrainConfig read_drivetrain(const ConfigReader& r) {
+/// The hardware keys of a drivetrain table.
+constexpr const char* kDrivetrainHardwareKeys[] = {"torque_constant_Nm_per_A", "gear_ratio", "efficiency"};
+
+drivers::DrivetrainConfig read_drivetrain(const ConfigReader& r, const std::string& table) {
   drivers::DrivetrainConfig d;
-  d.torque_constant_Nm_per_A = positive(r, "drivetrain.torque_constant_Nm_per_A", 0.0);
-  d.gear_ratio = positive(r, "drivetrain.gear_ratio", d.gear_ratio);
-  d.efficiency = positive(r, "drivetrain.efficiency", d.efficiency);
+  d.torque_constant_Nm_per_A = positive(r, table + ".torque_constant_Nm_per_A", 0.0);
+  d.gear_ratio = positive(r, table + ".gear_ratio", d.gear_ratio);
+  d.efficiency = positive(r, table + ".efficiency", d.efficiency);
+  if (d.efficiency > 1.0) fail(r, table + ".efficiency", "must be in (0, 1], got " + format_number(d.efficiency));
   return d;
 }
 
+/// Each wheel's drivetrain: the [drivetrains.<name>] table its entry of
+/// wheels.drivetrain names, or, without that list, the one [drivetrain].
+std::vector<drivers::DrivetrainConfig> read_wheel_drivetrains(const ConfigReader& r, std::size_t n) {
+  if (!r.has("wheels.drivetrain")) {
+    for (const std::string& key : r.table_keys("drivetrains")) {
+      fail(r, "drivetrains." + key, "is named by no wheel: list one name per wheel in wheels.drivetrain");
+    }
+    return std::vector<drivers::DrivetrainConfig>(n, read_drivetrain(r, "drivetrain"));
+  }
+  for (const char* key : kDrivetrainHardwareKeys) {
+    if (r.has(std::string("drivetrain.") + key)) {
+      fail(r, std::string("drivetrain.") + key,
+           "is unused: every wheel names a [drivetrains.*] table in wheels.drivetrain (keep only torque_source and "
+           "max_pair_skew_s in [drivetrain])");
+    }
+  }
+  const std::vector<std::string> names = r.string_list("wheels.drivetrain");
+  if (names.size() != n) {
+    fail(r, "wheels.drivetrain", "must have one entry per wheel (" + std::to_string(n) + "), got " +
+                                     std::to_string(names.size()));
+  }
+  std::vector<drivers::DrivetrainConfig> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (r.table_keys("drivetrains." + names[i]).empty()) {
+      fail(r, "wheels.drivetrain", "entry " + std::to_string(i) + " names [drivetrains." + names[i] +
+                                       "], which is not in this config");
+    }
+    out.push_back(read_drivetrain(r, "drivetrains." + names[i]));
+  }
+  for (const std::string& key : r.table_keys("drivetrains")) {
+    if (std::find(names.begin(), names.end(), key) == names.end()) {
+      fail(r, "drivetrains." + key, "is named by no wheel in wheels.drivetrain");
+    }
+  }
+  return out;
+}
 
 /// The node config's key for a field of the drivers' wheel table (which
 /// names it "wheels.node_id", "wheels.gear_ratio"...): prefixing it once more
@@ -100,7 +141,20 @@ drivers::DrivetrainConfig read_drivetrain(const ConfigReader& r) {
 std::string config_key_of(const std::string& driver_field) {
   const std::string name = driver_field.substr(driver_field.find('.') + 1);
   if (name == "node_id" || name == "index") return "wheels.node_ids";
+  if (name == "direction") return "wheels.direction";
   return "drivetrain." + name;
+}
+
+/// The node ids the bus protocol can address: CAN Simple (ODrive) 0..63,
+/// CiA 402 (CANopen) 1..127.
+void check_node_id(const ConfigReader& r, Protocol protocol, std::size_t i, double id) {
+  const double lo = protocol == Protocol::kOdrive ? 0.0 : 1.0;
+  const double hi = protocol == Protocol::kOdrive ? 63.0 : 127.0;
+  if (id < lo || id > hi || id != std::floor(id)) {
+    fail(r, "wheels.node_ids",
+         "entry " + std::to_string(i) + " must be a " + (protocol == Protocol::kOdrive ? "CAN Simple (ODrive)" : "CANopen") +
+             " node id " + format_number(lo) + ".." + format_number(hi) + ", got " + format_number(id));
+  }
 }
 
 void read_wheels(const ConfigReader& r, NodeConfig* c) {
@@ -109,7 +163,8 @@ void read_wheels(const ConfigReader& r, NodeConfig* c) {
   const std::vector<double> loads = wheel_list(r, "wheels.static_load_N", &n, true);
   const std::vector<double> xs = wheel_list(r, "wheels.position_x_m", &n, false);
   const std::vector<double> ys = wheel_list(r, "wheels.position_y_m", &n, false);
-  const drivers::DrivetrainConfig drivetrain = read_drivetrain(r);
+  const std::vector<double> directions = wheel_list(r, "wheels.direction", &n, false);
+  const std::vector<drivers::DrivetrainConfig> drivetrains = read_wheel_drivetrains(r, n);
   c->wheels.num_wheels = n;
   c->wheels.torque_source = r.choice_or("drivetrain.torque_source", {"current", "drive_estimate"}, "current") ==
                                     "current"
@@ -117,14 +172,16 @@ void read_wheels(const ConfigReader& r, NodeConfig* c) {
                                 : drivers::TorqueSource::kFromDriveEstimate;
   c->wheels.max_pair_skew_s = positive(r, "drivetrain.max_pair_skew_s", c->wheels.max_pair_skew_s);
   for (std::size_t i = 0; i < n; ++i) {
-    if (ids[i] < 0.0 || ids[i] > 127.0 || ids[i] != std::floor(ids[i])) {
-      fail(r, "wheels.node_ids", "entry " + std::to_string(i) + " must be a node id 0..127, got " +
-                                     format_number(ids[i]));
-    }
+    check_node_id(r, c->can.protocol, i, ids[i]);
     if (!(loads[i] > 0.0)) {
       fail(r, "wheels.static_load_N", "entry " + std::to_string(i) + " must be > 0, got " + format_number(loads[i]));
     }
-    c->wheels.wheels[i] = {static_cast<std::uint8_t>(ids[i]), static_cast<std::uint8_t>(i), drivetrain};
+    const double direction = directions.empty() ? 1.0 : directions[i];
+    if (direction != 1.0 && direction != -1.0) {
+      fail(r, "wheels.direction", "entry " + std::to_string(i) + " must be 1 or -1, got " + format_number(direction));
+    }
+    c->wheels.wheels[i] = {static_cast<std::uint8_t>(ids[i]), static_cast<std::uint8_t>(i), drivetrains[i],
+                           static_cast<std::int8_t>(direction)};
     c->static_load_N[i] = loads[i];
     c->placement[i] = {xs.empty() ? 0.0 : xs[i], ys.empty() ? 0.0 : ys[i]};
   }
@@ -134,6 +191,7 @@ void read_wheels(const ConfigReader& r, NodeConfig* c) {
 
 void read_node_table(const ConfigReader& r, NodeConfig* c) {
   c->lcm_url = r.optional_string("node.lcm_url").value_or("");
+  c->channels = read_channel_names(r);
   c->sample_rate_hz = non_negative(r, "node.sample_rate_hz", c->sample_rate_hz);
   c->rates.soil_estimate_hz = positive(r, "node.soil_estimate_hz", c->rates.soil_estimate_hz);
   c->rates.traction_ff_hz = positive(r, "node.traction_ff_hz", c->rates.traction_ff_hz);
@@ -183,7 +241,7 @@ NodeConfig read_node_config(const ConfigReader& r, const std::string& base_dir) 
   c.model = read_model_config(r);
   read_estimator(r, &c);
   read_node_table(r, &c);
-  read_can(r, &c.can);
+  read_can(r, &c.can);  // before the wheels: the protocol decides the node id range
   read_wheels(r, &c);
   if (const auto plant = r.optional_string("sim.plant")) c.sim_plant_path = resolve_path(base_dir, *plant);
   r.reject_unknown();
@@ -194,6 +252,21 @@ NodeConfig load_node_config(const std::string& path) {
   const std::size_t slash = path.find_last_of('/');
   const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash);
   return read_node_config(ConfigReader::from_file(path), dir);
+}
+
+void describe(const NodeConfig& c, std::ostream& out) {
+  out << c.source << ": ok. CAN interface " << c.can.interface << " ("
+      << (c.can.protocol == Protocol::kOdrive ? "ODrive CAN Simple" : "CANopen CiA 402")
+      << ", not looked up), " << c.wheels.num_wheels << " wheels, free";
+  for (int i = 0; i < c.free.size(); ++i) out << (i == 0 ? " " : ", ") << c.free.path(i);
+  out << "\n";
+  for (std::size_t i = 0; i < c.wheels.num_wheels; ++i) {
+    const drivers::WheelChannel& w = c.wheels.wheels[i];
+    out << "  wheel " << i << ": node id " << static_cast<int>(w.node_id) << ", direction "
+        << (w.direction > 0 ? "+1" : "-1 (mirrored)") << ", K_t " << w.drivetrain.torque_constant_Nm_per_A
+        << " N.m/A, gear ratio " << w.drivetrain.gear_ratio << ", efficiency " << w.drivetrain.efficiency
+        << ", static load " << c.static_load_N[i] << " N\n";
+  }
 }
 
 std::string default_sim_config_path() {

@@ -151,7 +151,7 @@ int run_replay(const NodeConfig& live_config, const ReplayOptions& replay, const
       if (front_end.handle(logs.frame(), m)) loop.on_measurement(m);
     } else {
       const LcmLogEvent& e = logs.event();
-      dispatch_input(e.channel, e.data.data(), e.data.size(), &loop);
+      dispatch_input(config.channels, e.channel, e.data.data(), e.data.size(), &loop);
     }
     logs.pop();
     NodeCounters& counters = loop.counters();  // health_t carries the losses as they happen

@@ -44,6 +44,9 @@ PlantWheel read_wheel(const ConfigReader& r, const std::string& table) {
   w.drivetrain.torque_constant_Nm_per_A = r.number(table + ".torque_constant_Nm_per_A");
   w.drivetrain.gear_ratio = r.number_or(table + ".gear_ratio", 1.0);
   w.drivetrain.efficiency = r.number_or(table + ".efficiency", 1.0);
+  const double direction = r.number_or(table + ".direction", 1.0);
+  if (direction != 1.0 && direction != -1.0) fail(r, table + ".direction", direction, "must be 1 or -1");
+  w.direction = static_cast<std::int8_t>(direction);
   return w;
 }
 

@@ -46,7 +46,7 @@ bool check_drivetrains(const PlantConfig& c, PlantError* e) {
     const PlantWheel& w = c.wheels[i];
     drivers::WheelConfig one;
     one.num_wheels = 1;
-    one.wheels[0] = drivers::WheelChannel{w.node_id, w.wheel_index, w.drivetrain};
+    one.wheels[0] = drivers::WheelChannel{w.node_id, w.wheel_index, w.drivetrain, w.direction};
     drivers::WheelConfigError we;
     if (!drivers::validate(one, we)) {
       const std::string key = std::string(we.field).substr(std::string("wheels.").size());
@@ -168,7 +168,8 @@ drivers::WheelConfig wheel_config(const PlantConfig& config) {
   w.num_wheels = std::min(config.wheels.size(), drivers::kMaxWheels);
   for (std::size_t i = 0; i < w.num_wheels; ++i) {
     w.wheels[i] =
-        drivers::WheelChannel{config.wheels[i].node_id, config.wheels[i].wheel_index, config.wheels[i].drivetrain};
+        drivers::WheelChannel{config.wheels[i].node_id, config.wheels[i].wheel_index, config.wheels[i].drivetrain,
+                              config.wheels[i].direction};
   }
   return w;
 }

@@ -197,7 +197,7 @@ void WheelPlant::advance_lifted(Slot& slot, double dt_s, double time_s) {
   const double position_rev =
       t.position_rev + rev_per_s(command_rad_s * dt_s + (previous_rad_s - command_rad_s) * tau_s * (1.0 - decay));
   t = WheelTruth{};
-  t.wheel_speed_rad_s = motor_rad_s / slot.wheel.drivetrain.gear_ratio;
+  t.wheel_speed_rad_s = static_cast<double>(slot.wheel.direction) * motor_rad_s / slot.wheel.drivetrain.gear_ratio;
   t.position_rev = position_rev;
   t.phase = phase;
   t.lifted = true;
@@ -211,7 +211,8 @@ void WheelPlant::finish_truth(Slot& slot, const SoilContact& contact) {
   t.drawbar_N = contact.drawbar_N;
   t.lateral_N = contact.lateral_N;
   t.sinkage_m = contact.sinkage_m;
-  const MotorState motor = motor_from_wheel(slot.wheel.drivetrain, t.wheel_speed_rad_s, t.wheel_torque_Nm);
+  const MotorState motor =
+      motor_from_wheel(slot.wheel.drivetrain, slot.wheel.direction, t.wheel_speed_rad_s, t.wheel_torque_Nm);
   t.motor_speed_rad_s = motor.speed_rad_s;
   t.motor_torque_Nm = motor.torque_Nm;
   t.motor_current_A = motor.current_A;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <utility>
+
 namespace wtim::drivers {
 namespace {
 
@@ -85,6 +87,36 @@ TEST(WheelAssembler, PairsOdriveSpeedAndCurrentPerWheel) {
   ASSERT_TRUE(a.update(iq_msg(1, -2.0F, 1000 * kMs), m));
   EXPECT_EQ(m.wheel_index, 0);
   EXPECT_LT(m.wheel_torque_Nm, 0.0);
+}
+
+TEST(WheelAssembler, AMirroredMotorDrivesItsWheelForward) {
+  // The left side of a rover: the same drive and frames, the motor mounted
+  // the other way round.  Its wheel's speed and torque are the right side's
+  // with the sign changed, gearbox losses included (driving stays driving).
+  WheelConfig mirrored = two_wheels();
+  mirrored.wheels[1].direction = -1;
+  WheelAssembler right(two_wheels()), left(mirrored);
+  WheelMeasurement r, l;
+  for (const auto& [speed_rev_s, iq_A] : {std::pair{5.0F, 4.0F}, std::pair{5.0F, -4.0F}, std::pair{-5.0F, 4.0F}}) {
+    right.update(encoder_msg(2, speed_rev_s, 1000 * kMs), r);
+    left.update(encoder_msg(2, speed_rev_s, 1000 * kMs), l);
+    ASSERT_TRUE(right.update(iq_msg(2, iq_A, 1001 * kMs), r));
+    ASSERT_TRUE(left.update(iq_msg(2, iq_A, 1001 * kMs), l));
+    EXPECT_DOUBLE_EQ(l.wheel_speed_rad_s, -r.wheel_speed_rad_s);
+    EXPECT_DOUBLE_EQ(l.wheel_torque_Nm, -r.wheel_torque_Nm);
+    EXPECT_DOUBLE_EQ(l.motor_speed_rad_s, r.motor_speed_rad_s) << "the motor's own values stay as reported";
+    EXPECT_DOUBLE_EQ(l.motor_torque_Nm, r.motor_torque_Nm);
+  }
+}
+
+TEST(WheelConversion, ADirectionOtherThanPlusOrMinusOneIsRefused) {
+  WheelConfig c = two_wheels();
+  c.wheels[1].direction = 0;
+  WheelConfigError e;
+  EXPECT_FALSE(validate(c, e));
+  EXPECT_STREQ(e.field, "wheels.direction");
+  c.wheels[1].direction = -1;
+  EXPECT_TRUE(validate(c, e));
 }
 
 TEST(WheelAssembler, RefusesSkewedPairsAndCountsUnmappedNodes) {

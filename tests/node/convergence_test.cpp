@@ -32,6 +32,26 @@ TEST(PipelineConvergence, NoiseFreeTelemetryRecoversThePlantSoil) {
   EXPECT_TRUE(last.quality_flags & soil_estimate_t::QUALITY_CONVERGED);
 }
 
+TEST(PipelineConvergence, AMirroredLeftSideAndMixedDrivetrainsRecoverThePlantSoil) {
+  // The plant's left motors turn backwards and its rear wheels have other
+  // gearboxes; the node is told so per wheel.  The same recovery as above.
+  const std::string plant_path = testing::TempDir() + "/rover4_mirrored_mixed.toml";
+  test::write_mirrored_mixed_plant(plant_path);
+  Pipeline p(test::config_from_text(test::mirrored_mixed_node_text(plant_path)), /*noise=*/false);
+  ASSERT_EQ(p.plant_config.wheels[0].direction, -1);
+  ASSERT_DOUBLE_EQ(p.plant_config.wheels[3].drivetrain.gear_ratio, test::kRearGearRatio);
+  p.run(30.0);
+  ASSERT_FALSE(p.out.estimates.empty());
+  const soil_estimate_t& last = p.out.estimates.back();
+  const Params<double>& truth = p.plant_config.truth.params;
+  constexpr double kRelTol = 0.01;
+  for (Param id : {Param::kCohesion, Param::kFrictionAngle, Param::kShearModulus}) {
+    EXPECT_NEAR(estimated(last, id), truth[id], kRelTol * truth[id]) << param_info(id).path;
+  }
+  EXPECT_TRUE(last.quality_flags & soil_estimate_t::QUALITY_CONVERGED);
+  for (const wheel_state_t& w : p.out.wheel_states) EXPECT_GT(w.wheel_speed_rad_s, 0.0) << "every wheel drives forward";
+}
+
 TEST(PipelineConvergence, NoisyTelemetryLandsInsideTheEstimatorIssueBounds) {
   Pipeline p(test::sim_config(), /*noise=*/true);
   p.run(40.0);

@@ -19,4 +19,18 @@ std::string sim_config_text_with(const std::string& from, const std::string& to)
 /// Reads a config text as if it were data/node/sim.toml.
 NodeConfig config_from_text(const std::string& text);
 
+/// A robot with a mirrored left side (wheels 0 and 2, direction -1) and two
+/// drivetrains, the front's (the sim's) and a rear one of another gear
+/// ratio, torque constant and efficiency:
+///  - the node config: data/node/sim.toml with wheels.direction,
+///    wheels.drivetrain and [drivetrains.front|rear]; its [sim] plant is
+///    `plant_path` (empty: unchanged);
+///  - the plant that matches it: data/plant/rover4_rear_heavy.toml with the
+///    same per-wheel hardware, written to `plant_path`.
+std::string mirrored_mixed_node_text(const std::string& plant_path = "");
+void write_mirrored_mixed_plant(const std::string& plant_path);
+constexpr double kRearGearRatio = 32.0;
+constexpr double kRearTorqueConstant_Nm_per_A = 0.05;
+constexpr double kRearEfficiency = 0.8;
+
 }  // namespace wtim::node::test

@@ -54,18 +54,25 @@ TEST(DrivetrainInverse, DriversDecodeGivesBackTheWheel) {
   d.torque_constant_Nm_per_A = 0.0306;
   d.gear_ratio = 20.0;
   d.efficiency = 0.85;
-  for (double omega : {2.0, -2.0, 0.0}) {
-    for (double torque : {3.0, -3.0, 0.0}) {
-      const MotorState m = motor_from_wheel(d, omega, torque);
-      const double motor_torque = drivers::motor_torque_from_current_Nm(d, m.current_A);
-      EXPECT_NEAR(drivers::wheel_speed_from_motor_rad_s(d, m.speed_rad_s), omega, kRoundTripRelTol);
-      EXPECT_NEAR(drivers::wheel_torque_from_motor_Nm(d, motor_torque, m.speed_rad_s), torque, kRoundTripRelTol * 3.0)
-          << omega << " " << torque;
+  // A mirrored motor (direction -1) reports the opposite signs; drivers'
+  // WheelAssembler multiplies its decode by the direction again.
+  for (int direction : {1, -1}) {
+    const double sign = direction;
+    for (double omega : {2.0, -2.0, 0.0}) {
+      for (double torque : {3.0, -3.0, 0.0}) {
+        const MotorState m = motor_from_wheel(d, direction, omega, torque);
+        const double motor_torque = drivers::motor_torque_from_current_Nm(d, m.current_A);
+        EXPECT_NEAR(sign * drivers::wheel_speed_from_motor_rad_s(d, m.speed_rad_s), omega, kRoundTripRelTol);
+        EXPECT_NEAR(sign * drivers::wheel_torque_from_motor_Nm(d, motor_torque, m.speed_rad_s), torque,
+                    kRoundTripRelTol * 3.0)
+            << direction << " " << omega << " " << torque;
+      }
     }
   }
+  EXPECT_DOUBLE_EQ(motor_from_wheel(d, -1, 2.0, 3.0).speed_rad_s, -motor_from_wheel(d, 1, 2.0, 3.0).speed_rad_s);
   // Driving costs the motor more torque than the wheel gets (per N); braking less.
-  EXPECT_GT(motor_from_wheel(d, 2.0, 3.0).torque_Nm * d.gear_ratio, 3.0);
-  EXPECT_LT(motor_from_wheel(d, -2.0, 3.0).torque_Nm * d.gear_ratio, 3.0);
+  EXPECT_GT(motor_from_wheel(d, 1, 2.0, 3.0).torque_Nm * d.gear_ratio, 3.0);
+  EXPECT_LT(motor_from_wheel(d, 1, -2.0, 3.0).torque_Nm * d.gear_ratio, 3.0);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 //   wtim-node --config robot.toml            on the robot's CAN interface
 //   wtim-node --config robot.toml --replay bus.log --replay-lcm inputs.lcmlog
 //   wtim-node --sim --calibrate-drivetrain   (wheels lifted!)
+//   wtim-node --check-config robot.toml      validate a config without a bus
 // See --help and node/README.md.
 #include <memory>
 #include <csignal>
@@ -45,7 +46,11 @@ int main(int argc, char** argv) {
       "on LCM.  SIGINT/SIGTERM stop it cleanly."};
   app.set_version_flag("--version", wtim::version_string());
   std::string config_path;
+  std::string check_path;
   wtim::node::RunOptions options;
+  app.add_option("--check-config", check_path,
+                 "validate this node config and print what it sets up, per wheel; opens no bus (exit 0, or 3 "
+                 "naming the bad key)");
   bool sim = false, quiet = false;
   app.add_option("--config", config_path,
                  "node config (TOML: model, [node], [can], [drivetrain], [wheels], ...); default with --sim: " +
@@ -97,6 +102,15 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  }
+  if (!check_path.empty()) {
+    try {
+      wtim::node::describe(wtim::node::load_node_config(check_path), std::cout);
+      return 0;
+    } catch (const std::exception& e) {
+      std::cerr << "wtim-node: " << e.what() << "\n";
+      return 3;
+    }
   }
   if (config_path.empty()) {
     if (!sim) {

@@ -56,7 +56,7 @@ drivers::CanFrame DriveEmulator::encode(const Simulation& sim, std::size_t wheel
   const int i = static_cast<int>(wheel);
   const auto node = static_cast<std::uint8_t>(hil_.node_ids[wheel]);
   const plant::MotorState motor =
-      plant::motor_from_wheel(drivetrain_, sim.wheel_speed_rad_s(i), sim.applied_motor_torque_Nm(i));
+      plant::motor_from_wheel(drivetrain_, 1, sim.wheel_speed_rad_s(i), sim.applied_motor_torque_Nm(i));
   drivers::CanFrame frame;
   switch (message) {
     case plant::Cyclic::kEncoder: {

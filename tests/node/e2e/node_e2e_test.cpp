@@ -174,5 +174,25 @@ TEST(NodeEndToEnd, BadCommandLinesAndConfigsAreNamed) {
   EXPECT_NE(r.out.find("is required but missing"), std::string::npos) << r.out;  // the first missing key is named
 }
 
+TEST(NodeEndToEnd, CheckConfigValidatesTheRobotTemplateWithoutABus) {
+  const fs::path dir = scratch("checkconfig");
+  const std::string robot = std::string(WTIM_SOURCE_DIR) + "/data/node/robot.toml";
+  ShellResult r = shell(kNode + " --check-config " + robot, dir);
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("CAN interface can0"), std::string::npos) << r.out;  // named, not opened
+  EXPECT_NE(r.out.find("wheel 0: node id 1, direction -1 (mirrored)"), std::string::npos) << r.out;
+  std::ifstream in(robot);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string bad = text.str();
+  bad.replace(bad.find("node_ids = [1, 2, 3, 4]"), 23, "node_ids = [1, 2, 3, 100]");
+  std::ofstream(dir / "bad_ids.toml") << bad;
+  r = shell(kNode + " --check-config " + (dir / "bad_ids.toml").string(), dir);
+  EXPECT_EQ(r.exit_code, 3) << r.out;
+  EXPECT_NE(r.out.find("'wheels.node_ids' entry 3 must be a CAN Simple (ODrive) node id 0..63, got 100"),
+            std::string::npos)
+      << r.out;
+}
+
 }  // namespace
 }  // namespace wtim::node

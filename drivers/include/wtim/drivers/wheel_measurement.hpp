@@ -33,6 +33,11 @@ struct WheelChannel {
   std::uint8_t node_id = 0;      ///< CAN node id of the wheel's drive
   std::uint8_t wheel_index = 0;  ///< 0-based, < kMaxWheels; the robot's wheel numbering
   DrivetrainConfig drivetrain;
+  /// +1 or -1: the sign that turns the drive's positive rotation into the
+  /// wheel's forward rotation.  Mirrored motors (the left side of most
+  /// rovers) are -1; the wheel's speed and torque then change sign, the
+  /// motor's stay as the drive reports them.
+  std::int8_t direction = 1;
 };
 
 struct WheelConfig {
@@ -48,11 +53,11 @@ struct WheelMeasurement {
   std::uint8_t wheel_index = 0;
   std::uint8_t node_id = 0;
   double time_s = 0.0;              ///< [s] since the Unix epoch, the later of the paired frames
-  double motor_speed_rad_s = 0.0;   ///< [rad/s] motor shaft
-  double wheel_speed_rad_s = 0.0;   ///< [rad/s] wheel, after the gearbox
+  double motor_speed_rad_s = 0.0;   ///< [rad/s] motor shaft, as the drive reports it
+  double wheel_speed_rad_s = 0.0;   ///< [rad/s] wheel, after the gearbox, > 0 forward
   double motor_current_A = 0.0;     ///< [A] q-axis (0 if the drive sent torque only)
-  double motor_torque_Nm = 0.0;     ///< [N.m] motor shaft
-  double wheel_torque_Nm = 0.0;     ///< [N.m] wheel, after gearbox ratio and losses
+  double motor_torque_Nm = 0.0;     ///< [N.m] motor shaft, as the drive reports it
+  double wheel_torque_Nm = 0.0;     ///< [N.m] wheel, after gearbox ratio and losses, > 0 driving forward
   TorqueSource torque_source = TorqueSource::kFromCurrent;
 };
 
@@ -62,7 +67,8 @@ struct WheelConfigError {
   const char* reason = "";
 };
 
-/// Checks ratios, efficiencies and that node ids and wheel indices are unique.
+/// Checks ratios, efficiencies, directions (+-1) and that node ids and wheel
+/// indices are unique.
 bool validate(const WheelConfig& config, WheelConfigError& error);
 
 /// Motor torque [N.m] = K_t [N.m/A] * current [A].

@@ -9,7 +9,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
-#include "wtim/lcm_inputs/channels.h"
+#include "wtim/node/channel_names.h"
 #include "wtim/node/estimation_loop.h"
 
 namespace wtim::node {
@@ -19,18 +19,20 @@ inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
 
 enum class DispatchResult { kHandled, kNotAnInput, kUndecodable };
 
-/// Decodes one message of an input channel (WTIM_GROUND_SPEED, ...,
-/// WTIM_COMMAND) into `loop`.  The live subscriptions and the replay of an
-/// LCM log both come through here.
-DispatchResult dispatch_input(const std::string& channel, const void* data, std::size_t size, EstimationLoop* loop);
+/// Decodes one message of an input channel (`names`' ground speed, ...,
+/// command) into `loop`.  The live subscriptions and the replay of an LCM
+/// log both come through here.
+DispatchResult dispatch_input(const ChannelNames& names, const std::string& channel, const void* data,
+                              std::size_t size, EstimationLoop* loop);
 
 class LcmBus : public MessageSink {
  public:
   LcmBus();
   ~LcmBus() override;
-  /// Opens `url` (empty: LCM's default).  False with a message that says
-  /// why and how to fix it (e.g. no multicast route).
-  bool open(const std::string& url, std::string* error);
+  /// Opens `url` (empty: LCM's default), to publish and subscribe on
+  /// `names`.  False with a message that says why and how to fix it (e.g.
+  /// no multicast route).
+  bool open(const std::string& url, const ChannelNames& names, std::string* error);
   /// Routes the input channels to `loop`.
   void subscribe_inputs(EstimationLoop* loop);
   /// Dispatches every pending input message (waiting at most `timeout_ms`
@@ -38,10 +40,10 @@ class LcmBus : public MessageSink {
   /// Returns false on an LCM error.
   bool handle(int timeout_ms);
 
-  void publish(const wheel_state_t& m) override { send(channel::kWheelState, m); }
-  void publish(const soil_estimate_t& m) override { send(channel::kSoilEstimate, m); }
-  void publish(const traction_ff_t& m) override { send(channel::kTractionFf, m); }
-  void publish(const health_t& m) override { send(channel::kHealth, m); }
+  void publish(const wheel_state_t& m) override { send(names_.of(LcmChannel::kWheelState), m); }
+  void publish(const soil_estimate_t& m) override { send(names_.of(LcmChannel::kSoilEstimate), m); }
+  void publish(const traction_ff_t& m) override { send(names_.of(LcmChannel::kTractionFf), m); }
+  void publish(const health_t& m) override { send(names_.of(LcmChannel::kHealth), m); }
 
   std::uint64_t published() const { return published_; }
   std::uint64_t publish_failures() const { return publish_failures_; }
@@ -50,7 +52,7 @@ class LcmBus : public MessageSink {
 
  private:
   template <typename Message>
-  void send(const char* channel, const Message& m) {
+  void send(const std::string& channel, const Message& m) {
     if (lcm_->publish(channel, &m) == 0) {
       ++published_;
     } else {
@@ -60,6 +62,7 @@ class LcmBus : public MessageSink {
 
   struct InputHandlers;
   std::unique_ptr<lcm::LCM> lcm_;
+  ChannelNames names_;
   std::unique_ptr<InputHandlers> handlers_;  ///< lcm-cpp keeps it by pointer
   std::uint64_t published_ = 0;
   std::uint64_t publish_failures_ = 0;

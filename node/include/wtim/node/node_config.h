@@ -5,8 +5,14 @@
 //   [node]       free = "c,phi,K", lcm_url, sample_rate_hz, publish rates [Hz], timeouts [s]
 //   [can]        interface, protocol = "odrive" | "cia402", request_iq_hz
 //   [cia402]     rated_current_A, rated_torque_Nm, velocity_rad_s_per_unit, position_rad_per_unit
-//   [drivetrain] torque_constant_Nm_per_A, gear_ratio, efficiency, torque_source
-//   [wheels]     node_ids, static_load_N, position_x_m, position_y_m (arrays, one entry per wheel)
+//   [drivetrain] torque_constant_Nm_per_A, gear_ratio, efficiency (every wheel's,
+//                unless wheels.drivetrain names tables), torque_source, max_pair_skew_s
+//   [drivetrains.<name>] torque_constant_Nm_per_A, gear_ratio, efficiency: one per
+//                kind of drivetrain, named per wheel by wheels.drivetrain
+//   [wheels]     node_ids (ODrive 0..63, CiA 402 1..127), static_load_N, position_x_m,
+//                position_y_m, direction (+1, or -1 for a mirrored motor; default +1),
+//                drivetrain (names of [drivetrains.*]) (arrays, one entry per wheel)
+//   [channels]   wheel_state, soil_estimate, ..., command = "LCM channel name" (channel_names.h)
 //   [sim]        plant = "<path of a [plant] config>" (for --sim)
 //
 // Everything is read with the strict ConfigReader: unknown keys, wrong types
@@ -14,11 +20,13 @@
 #pragma once
 
 #include <array>
+#include <ostream>
 #include <string>
 
 #include "wtim/config/config_reader.h"
 #include "wtim/config/model_config.h"
 #include "wtim/drivers/can_socket.hpp"
+#include "wtim/node/channel_names.h"
 #include "wtim/drivers/cia402_tpdo.hpp"
 #include "wtim/drivers/wheel_measurement.hpp"
 #include "wtim/estimator/free_parameters.h"
@@ -87,6 +95,7 @@ struct NodeConfig {
   std::array<WheelPlacement, drivers::kMaxWheels> placement{};
   CanSettings can;
   std::string lcm_url;  ///< empty: LCM's default (udpm://239.255.76.67:7667?ttl=0)
+  ChannelNames channels;  ///< [channels]: the LCM channel names, defaults of lcm_inputs/channels.h
   /// Per wheel, samples enter the estimator as block means at this rate
   /// [Hz] (see sample_averager.h); 0 pushes every sample.
   double sample_rate_hz = 10.0;
@@ -99,6 +108,11 @@ struct NodeConfig {
 /// Reads every table above from `reader` and rejects unknown keys.
 NodeConfig read_node_config(const ConfigReader& reader, const std::string& base_dir);
 NodeConfig load_node_config(const std::string& path);
+
+/// What `wtim-node --check-config` prints of a config that loaded: the bus,
+/// and per wheel its node id, direction, drivetrain and static load, one
+/// line each, so that a person can compare it with the robot.
+void describe(const NodeConfig& c, std::ostream& out);
 
 /// The node config `--sim` uses when no --config is given: data/node/sim.toml
 /// of the source tree, else of the install.

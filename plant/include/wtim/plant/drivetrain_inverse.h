@@ -14,10 +14,12 @@ struct MotorState {
   double current_A = 0.0;    ///< [A] q-axis
 };
 
-/// Motor speed = wheel speed * N.  Motor torque: when the motor drives the
-/// wheel (wheel torque and speed of one sign, or standstill) T_m = T_w / (N eta),
-/// when the wheel back-drives the motor T_m = T_w eta / N.  Current = T_m / K_t.
-MotorState motor_from_wheel(const drivers::DrivetrainConfig& drivetrain, double wheel_speed_rad_s,
+/// Motor speed = direction * wheel speed * N.  Motor torque: when the motor
+/// drives the wheel (wheel torque and speed of one sign, or standstill)
+/// T_m = direction * T_w / (N eta), when the wheel back-drives the motor
+/// T_m = direction * T_w eta / N.  Current = T_m / K_t.  `direction` is -1
+/// for a mirrored motor (drivers::WheelChannel::direction).
+MotorState motor_from_wheel(const drivers::DrivetrainConfig& drivetrain, int direction, double wheel_speed_rad_s,
                             double wheel_torque_Nm);
 
 /// [rad/s] -> [rev/s], the unit of ODrive's encoder estimates.

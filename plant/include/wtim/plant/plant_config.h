@@ -23,6 +23,7 @@ struct PlantWheel {
   std::uint8_t node_id = 0;      ///< ODrive CAN node id (0..63)
   std::uint8_t wheel_index = 0;  ///< the robot's wheel numbering, < kMaxPlantWheels
   drivers::DrivetrainConfig drivetrain;
+  std::int8_t direction = 1;  ///< +1, or -1 for a mirrored motor (drivers::WheelChannel::direction)
   double load_N = 0.0;       ///< [N] vertical load the wheel carries
   double sweep_phase = 0.0;  ///< [-] offset of this wheel's slip sweep, a fraction of its period
 };
