@@ -183,6 +183,20 @@ std::string ConfigReader::required_string(const std::string& key) const {
   return *v;
 }
 
+std::vector<std::string> ConfigReader::string_list(const std::string& key) const {
+  const toml::node* n = find(key);
+  if (n == nullptr) fail(key, "is required but missing" + near_miss_hint(key));
+  const toml::array* arr = n->as_array();
+  if (arr == nullptr) fail(key, "must be an array of strings, got " + format_value(*n));
+  std::vector<std::string> out;
+  for (const toml::node& e : *arr) {
+    const std::optional<std::string> v = e.value<std::string>();
+    if (!e.is_string() || !v || v->empty()) fail(key, "must hold non-empty strings, got " + format_value(*n));
+    out.push_back(*v);
+  }
+  return out;
+}
+
 std::size_t ConfigReader::array_of_tables_size(const std::string& key) const {
   const toml::node* n = find(key);
   if (n == nullptr) return 0;

@@ -10,6 +10,8 @@
 #     CORPUS_ROOT   corpus (the parsers, default) or corpus_solves (the whole
 #                   solves: build them with --target wtim_fuzzers_solves)
 #     RUNS_EACH     stop a target after this many executions (default: time only)
+# WTIM_FUZZ_ONLY="a b" runs only the named targets of the root (to run two
+# long targets side by side, one per core).
 # The campaign of the README: 10^6 executions or 1 h per target, whichever
 # comes first, the whole-fit target capped at 32 rows (fit_targets.cpp):
 #   tests/fuzz/run_fuzzers.sh build-fuzz 3600 corpus 1000000
@@ -24,13 +26,17 @@ runs=${4:-}
 run_limit=()
 [[ -n "$runs" ]] && run_limit=(-runs="$runs")
 [[ "$seconds" =~ ^[0-9]+$ && "$seconds" -gt 0 ]] || { echo "run_fuzzers: SECONDS_EACH '$seconds' is not a positive whole number" >&2; exit 64; }
-readonly PER_INPUT_TIMEOUT_S=10  # one slow input is a finding too
+# One slow input is a finding too.  libFuzzer's timeout is wall-clock time:
+# a campaign that shares the machine may raise it (WTIM_FUZZ_INPUT_TIMEOUT_S),
+# and says so, since a starved process hits it with no slow input at all.
+readonly PER_INPUT_TIMEOUT_S=${WTIM_FUZZ_INPUT_TIMEOUT_S:-10}
 readonly RSS_LIMIT_MB=2048
 
 failed=()
 total_execs=0
 for kept in "$here/$root"/*/; do
   target=$(basename "$kept")
+  if [[ -n "${WTIM_FUZZ_ONLY:-}" && " $WTIM_FUZZ_ONLY " != *" $target "* ]]; then continue; fi
   exe="$build/bin/fuzz_$target"
   if [[ ! -x "$exe" ]]; then
     echo "run_fuzzers: corpus/$target has no fuzzer $exe (add it to WTIM_FUZZ_TARGETS)" >&2

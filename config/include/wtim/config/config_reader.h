@@ -60,6 +60,8 @@ class ConfigReader {
   std::optional<std::int64_t> optional_integer(const std::string& key) const;
   /// A non-empty string; missing or empty: error naming the key.
   std::string required_string(const std::string& key) const;
+  /// An array of non-empty strings (e.g. one name per wheel); missing: error.
+  std::vector<std::string> string_list(const std::string& key) const;
   /// The keys directly under a table, e.g. the effect names under [effects]
   /// (also an element of an array of tables: "soil[2]"; "" is the root).
   std::vector<std::string> table_keys(const std::string& table) const;
