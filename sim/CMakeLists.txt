@@ -19,7 +19,7 @@ if(NOT TARGET wtim::node)
   return()
 endif()
 wtim_add_library(sim
-  SOURCES src/sim_can_source.cpp
+  SOURCES src/sim_can_source.cpp src/sim_settings.cpp
   PUBLIC wtim::node wtim::plant wtim_plant_messages)
 
 # The onboard library never links the simulator again.

@@ -214,11 +214,22 @@ std::vector<std::string> ConfigReader::table_keys(const std::string& table) cons
   return out;
 }
 
-void ConfigReader::reject_unknown() const {
+void ConfigReader::reject_unknown(const std::string& under) const {
   std::vector<std::string> keys;
   collect_leaf_keys(table_, "", &keys);
+  const std::string prefix = under.empty() ? "" : under + ".";
   for (const std::string& k : keys) {
+    if (k.rfind(prefix, 0) != 0) continue;
     if (used_.count(k) == 0) fail(k, "is not a known setting (misspelt, or in the wrong table?)");
+  }
+}
+
+void ConfigReader::delegate(const std::string& table) const {
+  std::vector<std::string> keys;
+  collect_leaf_keys(table_, "", &keys);
+  const std::string prefix = table + ".";
+  for (const std::string& k : keys) {
+    if (k.rfind(prefix, 0) == 0) used_.insert(k);
   }
 }
 

@@ -243,7 +243,7 @@ NodeConfig read_node_config(const ConfigReader& r, const std::string& base_dir) 
   read_node_table(r, &c);
   read_can(r, &c.can);  // before the wheels: the protocol decides the node id range
   read_wheels(r, &c);
-  if (const auto plant = r.optional_string("sim.plant")) c.sim_plant_path = resolve_path(base_dir, *plant);
+  r.delegate("sim");  // --sim's own table, read by wtim::sim (sim_settings.h): the node knows no plant
   r.reject_unknown();
   return c;
 }

@@ -27,13 +27,9 @@ class TransportSink : public plant::FrameSink {
 
 }  // namespace
 
-bool SimCanSource::init(const NodeConfig& node, std::string* error) {
-  if (node.sim_plant_path.empty()) {
-    *error = node.source + ": --sim needs key 'sim.plant', the path of a [plant] config";
-    return false;
-  }
+bool SimCanSource::init(const SimSettings& sim, std::string* error) {
   try {
-    plant_config_ = plant::load_plant_config(node.sim_plant_path);
+    plant_config_ = plant::load_plant_config(sim.plant_path);
   } catch (const std::exception& e) {
     *error = e.what();
     return false;
@@ -61,10 +57,17 @@ void SimCanSource::poll_inputs(RobotInputs* inputs) {
   while (inputs_.pop(in)) feed(in, plant_config_, inputs);
 }
 
-std::unique_ptr<node::CanSource> open_sim(const NodeConfig& config, std::ostream& err) {
+std::unique_ptr<node::CanSource> open_sim(const std::string& config_path, std::ostream& err) {
   auto sim = std::make_unique<SimCanSource>();
   std::string error;
-  if (!sim->init(config, &error)) {
+  SimSettings settings;
+  try {
+    settings = load_sim_settings(config_path);
+  } catch (const ConfigError& e) {
+    err << "wtim-node: --sim: " << e.what() << "\n";
+    return nullptr;
+  }
+  if (!sim->init(settings, &error)) {
     err << "wtim-node: --sim: " << error << "\n";
     return nullptr;
   }

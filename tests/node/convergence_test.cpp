@@ -37,7 +37,7 @@ TEST(PipelineConvergence, AMirroredLeftSideAndMixedDrivetrainsRecoverThePlantSoi
   // gearboxes; the node is told so per wheel.  The same recovery as above.
   const std::string plant_path = testing::TempDir() + "/rover4_mirrored_mixed.toml";
   test::write_mirrored_mixed_plant(plant_path);
-  Pipeline p(test::config_from_text(test::mirrored_mixed_node_text(plant_path)), /*noise=*/false);
+  Pipeline p(test::config_from_text(test::mirrored_mixed_node_text()), /*noise=*/false, plant_path);
   ASSERT_EQ(p.plant_config.wheels[0].direction, -1);
   ASSERT_DOUBLE_EQ(p.plant_config.wheels[3].drivetrain.gear_ratio, test::kRearGearRatio);
   p.run(30.0);
@@ -82,8 +82,7 @@ bool in_bounds(const soil_estimate_t& e, const Params<double>& truth) {
 TEST(PipelineConvergence, ATerrainChangeIsFoundAndNoMixOfTwoSoilsIsCalledConverged) {
   constexpr double kDetectedWithin_s = 3.0, kReconvergedWithin_s = 15.0, kRun_s = 60.0;
   NodeConfig config = load_node_config(std::string(WTIM_SOURCE_DIR) + "/hil/scenarios/two_wheels_node.toml");
-  config.sim_plant_path = std::string(WTIM_SOURCE_DIR) + "/hil/scenarios/transition_plant.toml";
-  Pipeline p(config, /*noise=*/true);
+  Pipeline p(config, /*noise=*/true, std::string(WTIM_SOURCE_DIR) + "/hil/scenarios/transition_plant.toml");
   ASSERT_EQ(p.plant_config.schedule.size(), 2u);
   const double switch_s = p.plant_config.schedule[1].start_s;
   const Params<double>& a = p.plant_config.schedule[0].model.params;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "node_test_support.h"
+#include "wtim/sim/sim_settings.h"
 
 namespace wtim::node {
 namespace {
@@ -29,7 +30,6 @@ TEST(NodeConfig, TheBuiltInSimConfigLoads) {
   EXPECT_EQ(c.can.protocol, Protocol::kOdrive);
   EXPECT_DOUBLE_EQ(c.static_load_N[3], 79.36);
   EXPECT_DOUBLE_EQ(c.placement[1].y_m, -0.225);
-  EXPECT_FALSE(c.sim_plant_path.empty());
   EXPECT_DOUBLE_EQ(c.wheels.wheels[2].drivetrain.gear_ratio, 20.0);
   EXPECT_DOUBLE_EQ(c.can.expected_frame_rate_hz, 210.0);
 }
@@ -161,6 +161,22 @@ TEST(NodeConfig, ChannelNamesDefaultAndCanBeRenamed) {
   expect_refused(sim_config_text_with("[node]\n", "[channels]\nhealth = \"\"\n[node]\n"), "channels.health",
                  "must name an LCM channel");
   expect_refused(sim_config_text_with("[node]\n", "[channels]\nhealt = \"X\"\n[node]\n"), "channels.healt", "");
+}
+
+TEST(SimSettings, TheSimTableIsTheSimTargetsToRead) {
+  // The node delegates [sim]: it accepts any key there, and wtim::sim, which
+  // knows the plant, reads and checks the table.
+  const std::string text = sim_config_text_with("[sim]\n", "[sim]\nbogus = 1\n");
+  EXPECT_NO_THROW(config_from_text(text));
+  try {
+    sim::read_sim_settings(ConfigReader::from_string(text, "sim.toml"), "/base");
+    ADD_FAILURE() << "accepted sim.bogus";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'sim.bogus' is not a known setting"), std::string::npos) << e.what();
+  }
+  const sim::SimSettings s = sim::read_sim_settings(ConfigReader::from_string(sim_config_text_with("", ""), "sim.toml"), "/base");
+  EXPECT_EQ(s.plant_path, "/base/../plant/rover4_rear_heavy.toml");
+  EXPECT_THROW(sim::read_sim_settings(ConfigReader::from_string("[node]\n", "x.toml"), "/base"), ConfigError);
 }
 
 TEST(NodeConfig, UnknownKeysAreRefused) {

@@ -1,5 +1,7 @@
 #include "node_test_support.h"
 
+#include "wtim/sim/sim_settings.h"
+
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -44,13 +46,14 @@ std::string rear_drivetrain_keys() {
 
 }  // namespace
 
-std::string mirrored_mixed_node_text(const std::string& plant_path) {
+std::string sim_plant_path() { return sim::load_sim_settings(sim_config_path()).plant_path; }
+
+std::string mirrored_mixed_node_text() {
   std::string t = sim_config_text_with("node_ids      = [1, 2, 3, 4]",
                                        "node_ids      = [1, 2, 3, 4]\ndirection = [-1, 1, -1, 1]\n"
                                        "drivetrain = [\"front\", \"front\", \"rear\", \"rear\"]");
   replace_once(&t, "torque_constant_Nm_per_A = 0.0306 # motor K_t (the plant's drives)\ngear_ratio = 20.0\nefficiency = 0.9\n",
                "");
-  if (!plant_path.empty()) replace_once(&t, "plant = \"../plant/rover4_rear_heavy.toml\"", "plant = \"" + plant_path + "\"");
   return t + "\n[drivetrains.front]\ntorque_constant_Nm_per_A = 0.0306\ngear_ratio = 20.0\nefficiency = 0.9\n"
              "[drivetrains.rear]\n" + rear_drivetrain_keys();
 }

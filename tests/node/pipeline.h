@@ -49,8 +49,11 @@ struct Pipeline {
   EstimationLoop loop;
   std::unique_ptr<CanFrontEnd> front_end;
 
-  explicit Pipeline(NodeConfig c, bool noise) : config(std::move(c)) {
-    plant_config = plant::load_plant_config(config.sim_plant_path);
+  /// `plant_path`: the plant's config; by default the [sim] plant of
+  /// data/node/sim.toml (the built-in rover).
+  explicit Pipeline(NodeConfig c, bool noise, const std::string& plant_path = sim_plant_path())
+      : config(std::move(c)) {
+    plant_config = plant::load_plant_config(plant_path);
     if (!noise) plant_config.noise = plant::SensorNoise{};
     std::string error;
     EXPECT_TRUE(plant.init(plant_config, &error)) << error;

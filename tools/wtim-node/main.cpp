@@ -137,7 +137,7 @@ int main(int argc, char** argv) {
     } else {
       // The bus: the config's interface, or with --sim the simulator (wtim::sim).
       const std::unique_ptr<wtim::node::CanSource> can =
-          sim ? wtim::sim::open_sim(config, std::cerr) : wtim::node::open_socket_can(config, std::cerr);
+          sim ? wtim::sim::open_sim(config_path, std::cerr) : wtim::node::open_socket_can(config, std::cerr);
       if (!can) return 1;
       if (calibrate) return wtim::node::run_calibration(config, calibration, *can, std::cout, std::cerr);
       code = wtim::node::run_node(config, options, *can, std::cout, std::cerr, &summary);

@@ -2,7 +2,7 @@
 # real lcm-logger (label tools: skips without them unless WTIM_REQUIRE_TOOLS=1).
 wtim_add_gtest(NAME node_e2e_test
   SOURCES node_e2e_test.cpp
-  LIBS wtim::node wtim::plant
+  LIBS wtim::node wtim::plant wtim::sim
   LABELS slow tools)
 add_dependencies(node_e2e_test wtim-node)
 wtim_add_gtest(NAME node_tools_test

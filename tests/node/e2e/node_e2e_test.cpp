@@ -24,6 +24,7 @@
 #include "wtim/health_t.hpp"
 #include "wtim/lcm_inputs/channels.h"
 #include "wtim/node/node_config.h"
+#include "wtim/sim/sim_settings.h"
 #include "wtim/plant/plant_config.h"
 #include "wtim/soil_estimate_t.hpp"
 #include "wtim/traction_ff_t.hpp"
@@ -110,7 +111,8 @@ TEST(NodeEndToEnd, PublishesEveryChannelWithoutLossAndConvergesToThePlantSoil) {
   ASSERT_EQ(per_wheel.size(), config.wheels.num_wheels);
 
   // Counts per second of run: the configured rates.
-  const plant::PlantConfig plant = plant::load_plant_config(config.sim_plant_path);
+  const plant::PlantConfig plant =
+      plant::load_plant_config(sim::load_sim_settings(std::string(WTIM_SOURCE_DIR) + "/data/node/sim.toml").plant_path);
   constexpr double kRateTol = 0.1;
   for (const auto& [wheel, states] : per_wheel) {
     expect_no_gaps(states, "wheel state");

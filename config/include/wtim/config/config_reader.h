@@ -73,8 +73,13 @@ class ConfigReader {
   std::size_t array_of_tables_size(const std::string& key) const;
   static std::string element(const std::string& key, std::size_t i) { return key + "[" + std::to_string(i) + "]"; }
 
-  /// Throws ConfigError naming the first key that was never read.
-  void reject_unknown() const;
+  /// Throws ConfigError naming the first key that was never read; with
+  /// `under`, only among the keys of that table (a component that reads its
+  /// own table of a shared file checks just its own).
+  void reject_unknown(const std::string& under = "") const;
+  /// Marks every key of `table` as read: another component reads that table
+  /// from the same file with its own reader (e.g. [sim], wtim::sim's).
+  void delegate(const std::string& table) const;
 
   /// Throws ConfigError in the one format of every config error: the file,
   /// the key, and the reason (which names the value), e.g. for a range check

@@ -13,7 +13,7 @@
 //                position_y_m, direction (+1, or -1 for a mirrored motor; default +1),
 //                drivetrain (names of [drivetrains.*]) (arrays, one entry per wheel)
 //   [channels]   wheel_state, soil_estimate, ..., command = "LCM channel name" (channel_names.h)
-//   [sim]        plant = "<path of a [plant] config>" (for --sim)
+//   [sim]        --sim's table: not read here but by wtim::sim (sim/sim_settings.h)
 //
 // Everything is read with the strict ConfigReader: unknown keys, wrong types
 // and out-of-range values throw ConfigError naming the key and the value.
@@ -102,7 +102,6 @@ struct NodeConfig {
   PublishRates rates;
   Timeouts timeouts;
   FeedForwardSettings feed_forward;
-  std::string sim_plant_path;  ///< [sim] plant, resolved against base_dir; empty if absent
 };
 
 /// Reads every table above from `reader` and rejects unknown keys.

@@ -4,7 +4,7 @@
 // unchanged.  The plant's non-CAN inputs (ground speed, drawbar pull,
 // sinkage) reach the estimation thread through a bounded queue, as they
 // would over LCM.  A node::CanSource: the node itself links no plant.
-// Its config is the node config's [sim] table: plant = "<a [plant] config>".
+// Its config is the node config's [sim] table (sim_settings.h).
 #pragma once
 
 #include <atomic>
@@ -20,6 +20,7 @@
 #include "wtim/node/node_config.h"
 #include "wtim/node/robot_inputs.h"
 #include "wtim/plant/wheel_plant.h"
+#include "wtim/sim/sim_settings.h"
 
 namespace wtim::sim {
 
@@ -31,8 +32,8 @@ class SimCanSource : public node::CanSource {
   static constexpr double kInputRate_hz = 50.0;  ///< ground speed etc., as a robot's odometry would
   static constexpr std::size_t kInputCapacity = 256;
 
-  /// Loads node.sim_plant_path and connects the socketpair.
-  bool init(const NodeConfig& node, std::string* error);
+  /// Loads the plant of `sim` and connects the socketpair.
+  bool init(const SimSettings& sim, std::string* error);
   ~SimCanSource() override { stop(); }
   /// The node's end of the in-process bus.
   drivers::FdTransport& transport() override { return *node_end_; }
@@ -64,8 +65,8 @@ class SimCanSource : public node::CanSource {
 /// where the plant has those sensors) into `inputs`.
 void feed(const plant::RobotInputs& in, const plant::PlantConfig& config, RobotInputs* inputs);
 
-/// `--sim`: the source of `config`'s [sim] plant, or nullptr with the
-/// reason on `err`.
-std::unique_ptr<node::CanSource> open_sim(const NodeConfig& config, std::ostream& err);
+/// `--sim`: the source of the [sim] plant of the node config file at
+/// `config_path`, or nullptr with the reason on `err`.
+std::unique_ptr<node::CanSource> open_sim(const std::string& config_path, std::ostream& err);
 
 }  // namespace wtim::sim
