@@ -209,6 +209,10 @@ FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
                 ", and one more Gauss-Newton step would move " + param_info(input.free.id(step.largest)).path + " by " +
                 std::to_string(step.largest_sigmas) + " posterior sigmas";
   }
+  if (r.failure.empty() && !r.posterior.well_posed) {
+    r.failure = "the posterior information is not positive definite (smallest normalised eigenvalue " +
+                std::to_string(r.posterior.eigenvalues.minCoeff()) + ", 1 = the prior alone): no sigma can be given";
+  }
   r.failed = !r.failure.empty();
   if (r.failed) std::fill(r.posterior.identifiable.begin(), r.posterior.identifiable.end(), false);  // nothing identified
   return r;

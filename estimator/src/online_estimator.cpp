@@ -326,7 +326,8 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
   // nothing would notice a change under them.
   set_change_reference(n, res);
   const bool fits = res.chi2_per_dof(k) <= settings_.converged_max_chi2_per_dof;
-  const bool converged = detector_.ready() && fits && (o.converged || (usable && near_optimum(q, post)));
+  const bool converged =
+      post.well_posed && detector_.ready() && fits && (o.converged || (usable && near_optimum(q, post)));
   estimate_.value_si = theta_;
   estimate_.covariance_si.setZero();
   estimate_.covariance_si.topLeftCorner(k, k) = post.covariance_si;

@@ -1,6 +1,7 @@
 #include "wtim/estimator/posterior.h"
 
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Eigenvalues>
 
@@ -22,6 +23,18 @@ Posterior analyse_posterior(const Eigen::MatrixXd& data_information, const Prior
   Posterior post;
   post.eigenvalues = eig.eigenvalues();
   post.eigenvectors = eig.eigenvectors();
+  // The prior alone gives eigenvalues of exactly 1, and data only add to
+  // them; and the smallest must stand clear of the eigensolver's rounding,
+  // about eps * the largest, or its sigma is noise.  A fuzzed fit of 8 rows
+  // had eigenvalues 3.9e24 and -1.9e7: -1.9e7 is rounding at that scale.
+  constexpr double kPriorFloorTolerance = 1e-6;
+  constexpr double kEigenRounding = 64.0;       ///< rounding of an eigenvalue, in eps * the largest
+  constexpr double kResolvedFraction = 0.01;    ///< ... at most this part of the smallest
+  const double lambda_min = post.eigenvalues.minCoeff(), lambda_max = post.eigenvalues.maxCoeff();
+  post.well_posed = eig.info() == Eigen::Success && post.eigenvalues.allFinite() &&
+                    lambda_min >= 1.0 - kPriorFloorTolerance &&
+                    kEigenRounding * std::numeric_limits<double>::epsilon() * lambda_max <=
+                        kResolvedFraction * lambda_min;
   // Hn^-1 = V diag(1/lambda) V^T; every lambda >= 1 because of the prior.
   const Eigen::MatrixXd cov_n =
       post.eigenvectors * post.eigenvalues.cwiseInverse().asDiagonal() * post.eigenvectors.transpose();
@@ -32,7 +45,10 @@ Posterior analyse_posterior(const Eigen::MatrixXd& data_information, const Prior
   for (Eigen::Index i = 0; i < k; ++i) {
     for (Eigen::Index j = 0; j < k; ++j) post.correlation(i, j) /= post.std_si[i] * post.std_si[j];
   }
-  for (Eigen::Index i = 0; i < k; ++i) post.identifiable.push_back(post.std_ratio[i] <= identifiable_ratio);
+  post.well_posed = post.well_posed && post.std_si.allFinite();
+  for (Eigen::Index i = 0; i < k; ++i) {
+    post.identifiable.push_back(post.well_posed && post.std_ratio[i] <= identifiable_ratio);
+  }
   return post;
 }
 

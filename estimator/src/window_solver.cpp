@@ -154,16 +154,16 @@ MarginalQuadratic marginal_quadratic(const FitModel& m, const FitSample* samples
       ++q.failed;
       continue;
     }
-    // Eliminate the sample's own sinkage: I = Jt^T Jt - (Jt^T jh)(jh^T Jt) / (jh^T jh),
-    // g = Jt^T r - (Jt^T jh)(jh^T r) / (jh^T jh).
+    // Eliminate the sample's own sinkage by projecting Jt onto the complement
+    // of jh: A = (I - jh jh^T / jh^T jh) Jt, then I += A^T A, g += A^T r.
+    // Equal to Jt^T Jt - (Jt^T jh)(jh^T Jt) / jh^T jh, but positive
+    // semi-definite as computed: that difference of two terms of 1e24 (the
+    // stiff F_z = W row) cancelled to an indefinite matrix, and a fit
+    // reported NaN sigmas as a success (the whole_fit fuzzer's find).
     const double hh = j_h.squaredNorm();
-    const Eigen::VectorXd th = j_theta.transpose() * j_h;
+    if (hh > 0.0) j_theta -= j_h * (j_h.transpose() * j_theta) / hh;
     q.information += j_theta.transpose() * j_theta;
     q.gradient += j_theta.transpose() * residual;
-    if (hh > 0.0) {
-      q.information -= th * th.transpose() / hh;
-      q.gradient -= th * (j_h.dot(residual) / hh);
-    }
   }
   return q;
 }

@@ -27,6 +27,12 @@ struct Posterior {
   Eigen::VectorXd std_ratio;     ///< posterior std / prior std
   std::vector<bool> identifiable;
   bool all_identifiable() const;
+  /// Every eigenvalue of Hn finite and >= 1 (the prior's floor), and the
+  /// smallest resolved above the eigensolver's rounding, so every sigma is a
+  /// number that means something.  False: no sigma can be trusted, a batch
+  /// fit with such a posterior is failed, and an online estimate is not
+  /// called converged.
+  bool well_posed = true;
 };
 
 Posterior analyse_posterior(const Eigen::MatrixXd& data_information, const Prior& prior,
