@@ -114,10 +114,7 @@ if(TARGET wtim-node AND TARGET wtim-plant AND TARGET wtim::lcmtypes)
                        FIXTURES_REQUIRED wtim_hil_guest)
 
   # The rig check's own logic, on the host (label unit: quick, no guest).
-  add_executable(hil_rig_headroom_test rig_headroom_test.cpp)
-  target_link_libraries(hil_rig_headroom_test PRIVATE wtim_hil_scenario_support GTest::gtest GTest::gtest_main wtim_warnings)
-  add_test(NAME hil.rig_headroom COMMAND hil_rig_headroom_test)
-  set_tests_properties(hil.rig_headroom PROPERTIES LABELS unit)
+  wtim_add_gtest(NAME hil_rig_headroom_test SOURCES rig_headroom_test.cpp LIBS wtim_hil_scenario_support LABELS unit)
 
   # After the scenarios: their reports joined into <build>/hil/report.{json,md}.
   add_test(NAME hil.report COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/hil/merge_reports.py" "${WTIM_HIL_OUT}")
