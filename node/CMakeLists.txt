@@ -12,6 +12,7 @@ find_package(Threads REQUIRED)
 set(WTIM_NODE_SOURCES
   src/node_config.cpp
   src/channel_names.cpp
+  src/console.cpp
   src/robot_inputs.cpp
   src/sample_builder.cpp
   src/sample_averager.cpp

@@ -9,6 +9,7 @@
 #include <string>
 #include <ostream>
 
+#include "wtim/node/console.h"
 #include "wtim/node/estimation_loop.h"
 #include "wtim/node/lcm_bus.h"
 #include "wtim/node/node.h"
@@ -19,8 +20,9 @@ namespace wtim::node {
 /// `csv` is given), and records their latency.
 class MonitoredSink : public MessageSink {
  public:
-  MonitoredSink(LcmBus* bus, bool print, std::ostream& out, RunSummary* s, std::ostream* csv = nullptr)
-      : bus_(bus), print_(print), out_(out), summary_(s), csv_(csv) {
+  MonitoredSink(LcmBus* bus, bool print, std::ostream& out, RunSummary* s, const std::string& soil_library_path,
+                std::ostream* csv = nullptr)
+      : bus_(bus), class_names_(soil_library_path), print_(print), out_(out), summary_(s), csv_(csv) {
     if (csv_ != nullptr) {
       *csv_ << "time_s,sequence,cohesion_Pa,cohesion_std_Pa,friction_angle_deg,friction_angle_std_deg,"
                "shear_modulus_m,shear_modulus_std_m,terrain_class_id,terrain_class_confidence,quality_flags\n";
@@ -38,23 +40,24 @@ class MonitoredSink : public MessageSink {
 
  private:
   void print(const soil_estimate_t& m) {
-    constexpr double kDeg = 180.0 / kPi;
+    constexpr double kDeg = kRadToDeg;
     const bool converged = (m.quality_flags & soil_estimate_t::QUALITY_CONVERGED) != 0;
     out_ << std::fixed << std::setprecision(1) << "estimate " << m.sequence << ": c = " << m.cohesion_Pa << " +- "
          << m.cohesion_sigma_Pa << " Pa, phi = " << std::setprecision(2) << m.friction_angle_rad * kDeg << " +- "
          << m.friction_angle_sigma_rad * kDeg << " deg, K = " << std::setprecision(2) << m.shear_modulus_m * 1e3
-         << " +- " << m.shear_modulus_sigma_m * 1e3 << " mm; class " << m.terrain_class_id << " ("
+         << " +- " << m.shear_modulus_sigma_m * 1e3 << " mm; class " << class_names_.of(m.terrain_class_id) << " ("
          << std::setprecision(2) << m.terrain_class_confidence << "), " << (converged ? "converged" : "settling")
-         << ", flags 0x" << std::hex << m.quality_flags << std::dec << "\n";
+         << "; flags: " << describe_quality_flags(m.quality_flags) << "\n";
   }
   void write_row(const soil_estimate_t& m) {
-    constexpr double kDeg = 180.0 / kPi;
+    constexpr double kDeg = kRadToDeg;
     *csv_ << std::setprecision(10) << utime_to_s(m.utime) << "," << m.sequence << "," << m.cohesion_Pa << ","
           << m.cohesion_sigma_Pa << "," << m.friction_angle_rad * kDeg << "," << m.friction_angle_sigma_rad * kDeg
           << "," << m.shear_modulus_m << "," << m.shear_modulus_sigma_m << "," << m.terrain_class_id << ","
           << m.terrain_class_confidence << "," << m.quality_flags << "\n";
   }
   LcmBus* bus_;
+  ClassNames class_names_;
   bool print_;
   std::ostream& out_;
   RunSummary* summary_;
@@ -84,7 +87,8 @@ struct NodeOutputs {
         return false;
       }
     }
-    sink = std::make_unique<MonitoredSink>(&bus, options.print_estimates, out, summary, csv.is_open() ? &csv : nullptr);
+    sink = std::make_unique<MonitoredSink>(&bus, options.print_estimates, out, summary, config.soil_library_path,
+                                           csv.is_open() ? &csv : nullptr);
     if (!loop.init(config, sink.get(), &error)) {
       err << "wtim-node: " << error << "\n";
       return false;
