@@ -7,6 +7,7 @@
 #include <fstream>
 #include <cmath>
 #include <iomanip>
+#include <sstream>
 #include <memory>
 #include <optional>
 #include <ostream>
@@ -99,6 +100,7 @@ int run_node(const NodeConfig& config, const RunOptions& options, CanSource& can
   summary.frames_received = stats.frames_received;
   summary.measurements = stats.measurements;
   summary.samples_used = loop.counters().samples_used;
+  summary.sample_period_s = config.sample_rate_hz > 0.0 ? 1.0 / config.sample_rate_hz : 0.0;
   summary.soil_estimates = static_cast<std::uint64_t>(loop.soil_estimates_published());
   summary.messages_published = bus.published();
   summary.publish_failures = bus.publish_failures();
@@ -106,11 +108,24 @@ int run_node(const NodeConfig& config, const RunOptions& options, CanSource& can
   return lcm_failed ? 1 : 0;  // what was pending is published, but the run failed
 }
 
+namespace {
+
+/// What "used" counts: the estimator takes block means, so far fewer than
+/// the wheel samples without any being lost.
+std::string used_means(const RunSummary& s) {
+  if (!(s.sample_period_s > 0.0)) return " (each wheel sample alone)";
+  std::ostringstream o;
+  o << " (block means of " << std::setprecision(3) << s.sample_period_s << " s per wheel, not losses)";
+  return o.str();
+}
+
+}  // namespace
+
 void print_summary(const RunSummary& s, std::ostream& out) {
   out << std::fixed << std::setprecision(3) << "summary: " << s.wall_s << " s, CPU " << s.cpu_s << " s ("
       << std::setprecision(1) << 100.0 * s.cpu_s / std::max(s.wall_s, 1e-9) << " % of one core); "
-      << s.frames_received << " CAN frames, " << s.measurements << " wheel samples, " << s.samples_used
-      << " used; " << s.soil_estimates << " soil estimates, " << s.messages_published << " LCM messages ("
+      << s.frames_received << " CAN frames, " << s.measurements << " wheel samples, " << s.samples_used << " used"
+      << used_means(s) << "; " << s.soil_estimates << " soil estimates, " << s.messages_published << " LCM messages ("
       << s.publish_failures << " failed); " << s.queue_overflows << " queue overflows\n"
       << std::setprecision(2) << "latency, newest CAN frame in an estimate -> its publication: p50 "
       << 1e3 * s.latency_percentile_s(0.5) << " ms, p99 " << 1e3 * s.latency_percentile_s(0.99) << " ms\n";

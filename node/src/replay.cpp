@@ -182,6 +182,7 @@ int run_replay(const NodeConfig& live_config, const ReplayOptions& replay, const
   summary.frames_received = front_end.stats().frames_received;
   summary.measurements = front_end.stats().measurements;
   summary.samples_used = loop.counters().samples_used;
+  summary.sample_period_s = config.sample_rate_hz > 0.0 ? 1.0 / config.sample_rate_hz : 0.0;
   summary.soil_estimates = static_cast<std::uint64_t>(loop.soil_estimates_published());
   summary.messages_published = bus.published();
   summary.publish_failures = bus.publish_failures();

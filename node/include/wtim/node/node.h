@@ -43,7 +43,8 @@ struct RunSummary {
   double cpu_s = 0.0;  ///< user + system time of the process
   std::uint64_t frames_received = 0;
   std::uint64_t measurements = 0;
-  std::uint64_t samples_used = 0;
+  std::uint64_t samples_used = 0;   ///< into the estimator: block means (sample_period_s), not single samples
+  double sample_period_s = 0.0;     ///< [s] of a block mean; 0: every sample enters alone
   std::uint64_t soil_estimates = 0;
   std::uint64_t messages_published = 0;
   std::uint64_t publish_failures = 0;
