@@ -1,5 +1,7 @@
 #include "wtim/node/channel_names.h"
 
+#include <cctype>
+
 namespace wtim::node {
 
 ChannelNames::ChannelNames() {
@@ -12,6 +14,13 @@ ChannelNames read_channel_names(const ConfigReader& r) {
     const std::string key = std::string("channels.") + c.key;
     if (const auto name = r.optional_string(key)) {
       if (name->empty()) r.fail(key, "must name an LCM channel, got \"\"");
+      // LCM subscribes by regular expression: letters, digits and '_' only,
+      // so that a name means itself (a '.' in one would match any character).
+      for (char ch : *name) {
+        if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_')) {
+          r.fail(key, "= \"" + *name + "\" may hold only letters, digits and '_' (LCM subscribes by regular expression)");
+        }
+      }
       names.set(c.id, *name);
     }
   }

@@ -8,11 +8,15 @@ namespace wtim::node {
 
 /// lcm-cpp's handler: every input channel goes through dispatch_input, the
 /// same function the replay of an LCM log uses.
+/// liblcm's C subscription rather than lcm-cpp's member-function template,
+/// whose callback trips UBSan's vptr check (lcm-cpp-impl.hpp, seen in a
+/// memq test under ./dev.sh sanitize).
 struct LcmBus::InputHandlers {
   EstimationLoop* loop;
   const ChannelNames* names;
-  void on_message(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
-    dispatch_input(*names, channel, rbuf->data, rbuf->data_size, loop);
+  static void on_message(const lcm_recv_buf_t* rbuf, const char* channel, void* user) {
+    const auto* self = static_cast<const InputHandlers*>(user);
+    dispatch_input(*self->names, channel, rbuf->data, rbuf->data_size, self->loop);
   }
 };
 
@@ -83,7 +87,7 @@ bool LcmBus::open(const std::string& url, const ChannelNames& names, std::string
 void LcmBus::subscribe_inputs(EstimationLoop* loop) {
   handlers_ = std::make_unique<InputHandlers>(InputHandlers{loop, &names_});
   for (const LcmChannelInfo& c : kLcmChannelInfo) {
-    if (c.input) lcm_->subscribe(names_.of(c.id), &InputHandlers::on_message, handlers_.get());
+    if (c.input) lcm_subscribe(lcm_->getUnderlyingLCM(), names_.of(c.id).c_str(), &InputHandlers::on_message, handlers_.get());
   }
 }
 

@@ -22,16 +22,20 @@ TEST(LcmBus, PublishesOnTheConfiguredChannelNames) {
   LcmBus bus;
   std::string error;
   ASSERT_TRUE(bus.open("memq://", renamed(), &error)) << error;
-  struct Heard {
-    std::vector<std::string> channels;
-    void on(const lcm::ReceiveBuffer*, const std::string& channel) { channels.push_back(channel); }
-  } heard;
-  bus.lcm().subscribe(".*", &Heard::on, &heard);
+  // liblcm's C subscription: lcm-cpp's member-function one trips UBSan's
+  // vptr check inside lcm-cpp-impl.hpp under ./dev.sh sanitize.
+  std::vector<std::string> heard;
+  lcm_subscribe(
+      bus.lcm().getUnderlyingLCM(), ".*",
+      [](const lcm_recv_buf_t*, const char* channel, void* user) {
+        static_cast<std::vector<std::string>*>(user)->push_back(channel);
+      },
+      &heard);
   bus.publish(soil_estimate_t{});
   bus.publish(health_t{});
   while (bus.lcm().handleTimeout(0) > 0) {
   }
-  EXPECT_EQ(heard.channels, (std::vector<std::string>{"ROVER1_SOIL", "WTIM_HEALTH"}));
+  EXPECT_EQ(heard, (std::vector<std::string>{"ROVER1_SOIL", "WTIM_HEALTH"}));
 }
 
 TEST(LcmBus, TakesInputsOnlyFromTheConfiguredChannelNames) {

@@ -161,6 +161,8 @@ TEST(NodeConfig, ChannelNamesDefaultAndCanBeRenamed) {
   expect_refused(sim_config_text_with("[node]\n", "[channels]\nhealth = \"\"\n[node]\n"), "channels.health",
                  "must name an LCM channel");
   expect_refused(sim_config_text_with("[node]\n", "[channels]\nhealt = \"X\"\n[node]\n"), "channels.healt", "");
+  expect_refused(sim_config_text_with("[node]\n", "[channels]\nhealth = \"ROVER.1\"\n[node]\n"), "channels.health",
+                 "only letters, digits and '_'");
 }
 
 TEST(SimSettings, TheSimTableIsTheSimTargetsToRead) {
