@@ -24,7 +24,9 @@ std::unique_ptr<CanSource> open_socket_can(const NodeConfig& config, std::ostrea
   drivers::CanOpenError e;
   std::optional<drivers::CanSocket> socket = drivers::CanSocket::open(socket_options(config.can), e);
   if (!socket) {
-    err << "wtim-node: " << e.message() << "\n";
+    // Named by the key that chose it, as every config error is.
+    err << "wtim-node: " << config.source << ": key 'can.interface' = '" << config.can.interface
+        << "': " << e.message() << "\n";
     return nullptr;
   }
   return std::make_unique<SocketCanSource>(std::move(*socket));

@@ -73,7 +73,7 @@ bool LcmBus::open(const std::string& url, const ChannelNames& names, std::string
   const std::string u = url.empty() ? kDefaultLcmUrl : url;
   lcm_ = std::make_unique<lcm::LCM>(u);
   if (lcm_->good()) return true;
-  *error = "cannot open LCM URL '" + u + "' (LCM's own reason is printed above).";
+  *error = "cannot open LCM URL '" + u + "' (--lcm-url, or the config's key 'node.lcm_url'; LCM's own reason is printed above).";
   if (u.rfind("udpm://", 0) == 0) {
     *error +=
         " udpm needs a multicast route: on one host, `sudo ip route add 224.0.0.0/4 dev lo` "

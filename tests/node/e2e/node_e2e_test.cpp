@@ -194,6 +194,17 @@ TEST(NodeEndToEnd, CheckConfigValidatesTheRobotTemplateWithoutABus) {
   EXPECT_NE(r.out.find("'wheels.node_ids' entry 3 must be a CAN Simple (ODrive) node id 0..63, got 100"),
             std::string::npos)
       << r.out;
+  // A bus that is not there, and an LCM URL that cannot be opened: one line each,
+  // naming the key, and a non-zero exit.
+  std::string missing = text.str();
+  missing.replace(missing.find("interface = \"can0\""), 18, "interface = \"nosuchcan0\"");
+  std::ofstream(dir / "no_bus.toml") << missing;
+  r = shell(kNode + " --config " + (dir / "no_bus.toml").string() + " --lcm-url memq://", dir);
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("key 'can.interface' = 'nosuchcan0'"), std::string::npos) << r.out;
+  r = shell(kNode + " --sim --duration 1 --lcm-url bogus://", dir);
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("'node.lcm_url'"), std::string::npos) << r.out;
 }
 
 }  // namespace
