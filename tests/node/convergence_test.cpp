@@ -17,19 +17,23 @@ double estimated(const soil_estimate_t& e, Param p) {
   }
 }
 
-TEST(PipelineConvergence, NoiseFreeTelemetryRecoversThePlantSoil) {
-  Pipeline p(test::sim_config(), /*noise=*/false);
-  p.run(30.0);
+/// Same model, exact telemetry: only CAN's float32 and the solver's
+/// tolerances stand between the last estimate and the plant's truth.
+void expect_recovers_the_plant_soil(const Pipeline& p) {
   ASSERT_FALSE(p.out.estimates.empty());
   const soil_estimate_t& last = p.out.estimates.back();
   const Params<double>& truth = p.plant_config.truth.params;
-  // Same model, exact telemetry: only CAN's float32 and the solver's
-  // tolerances stand between the estimate and the truth.
   constexpr double kRelTol = 0.01;
   for (Param id : {Param::kCohesion, Param::kFrictionAngle, Param::kShearModulus}) {
     EXPECT_NEAR(estimated(last, id), truth[id], kRelTol * truth[id]) << param_info(id).path;
   }
   EXPECT_TRUE(last.quality_flags & soil_estimate_t::QUALITY_CONVERGED);
+}
+
+TEST(PipelineConvergence, NoiseFreeTelemetryRecoversThePlantSoil) {
+  Pipeline p(test::sim_config(), /*noise=*/false);
+  p.run(30.0);
+  expect_recovers_the_plant_soil(p);
 }
 
 TEST(PipelineConvergence, AMirroredLeftSideAndMixedDrivetrainsRecoverThePlantSoil) {
@@ -41,14 +45,7 @@ TEST(PipelineConvergence, AMirroredLeftSideAndMixedDrivetrainsRecoverThePlantSoi
   ASSERT_EQ(p.plant_config.wheels[0].direction, -1);
   ASSERT_DOUBLE_EQ(p.plant_config.wheels[3].drivetrain.gear_ratio, test::kRearGearRatio);
   p.run(30.0);
-  ASSERT_FALSE(p.out.estimates.empty());
-  const soil_estimate_t& last = p.out.estimates.back();
-  const Params<double>& truth = p.plant_config.truth.params;
-  constexpr double kRelTol = 0.01;
-  for (Param id : {Param::kCohesion, Param::kFrictionAngle, Param::kShearModulus}) {
-    EXPECT_NEAR(estimated(last, id), truth[id], kRelTol * truth[id]) << param_info(id).path;
-  }
-  EXPECT_TRUE(last.quality_flags & soil_estimate_t::QUALITY_CONVERGED);
+  expect_recovers_the_plant_soil(p);
   for (const wheel_state_t& w : p.out.wheel_states) EXPECT_GT(w.wheel_speed_rad_s, 0.0) << "every wheel drives forward";
 }
 
