@@ -11,6 +11,8 @@ wtim_add_library(estimator
     src/jacobian_memo.cpp
     src/prior.cpp
     src/noise_model.cpp
+    src/input_noise.cpp
+    src/errors_in_variables.cpp
     src/window_solver.cpp
     src/posterior.cpp
     src/residual_stats.cpp

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <memory>
 
+#include "wtim/estimator/errors_in_variables.h"
+#include "wtim/estimator/input_noise.h"
 #include "wtim/estimator/multi_start.h"
 #include "wtim/estimator/residual_stats.h"
 #include "wtim/evaluator.h"
@@ -169,19 +171,60 @@ FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
   r.free = input.free;
   r.prior = input.prior;
   r.samples_without_channels = samples_given - n - static_cast<int>(r.rejected_samples.size());
+  // Input noise (input_noise.h): whitening only for the samples that state
+  // it, and no storage at all when none does.
+  const int with_input_noise = static_cast<int>(
+      std::count_if(samples.begin(), samples.end(), [](const FitSample& s) { return s.has_input_noise(); }));
+  std::vector<ResidualWhitening> whitening(with_input_noise > 0 ? samples.size() : 0);
+  const ResidualWhitening* white = whitening.empty() ? nullptr : whitening.data();
+  const auto rewhiten = [&] {
+    if (whitening.empty()) return;
+    r.samples_with_input_noise = whiten_window(model, theta.data(), samples.data(), n, sinkage.data(), whitening.data());
+    r.input_noise_unresolved = with_input_noise - r.samples_with_input_noise;
+  };
+  rewhiten();
   int successful_steps = 0;
   for (int pass = 0;; ++pass) {
     say(settings, "solve " + std::to_string(pass + 1) + " over " + std::to_string(n) + " samples");
     const IterationObserver progress = iteration_progress(settings, pass);
     r.solve = solve_window(model, input.prior, settings.budget, samples.data(), n, theta.data(), sinkage.data(),
-                           nullptr, &progress);
+                           nullptr, &progress, white);
     r.total_iterations += r.solve.iterations;
     successful_steps += r.solve.successful_steps;
     ++r.solves;
-    const ResidualTable res = residual_table(model, theta.data(), samples.data(), n, sinkage.data());
-    if (pass >= settings.robust_noise_passes || !update_robust_sigmas(source, res, &samples)) break;
+    const ResidualTable res = residual_table(model, theta.data(), samples.data(), n, sinkage.data(), nullptr, white);
+    const bool resigma = pass < settings.robust_noise_passes && update_robust_sigmas(source, res, &samples);
+    const bool rewhitened = white != nullptr && pass < settings.input_noise_passes;
+    if (resigma || rewhitened) rewhiten();  // Sigma holds the channel sigmas too
+    if (!resigma && !rewhitened) break;
   }
-  const ResidualTable res = residual_table(model, theta.data(), samples.data(), n, sinkage.data());
+  // The exact reference, from the effective-variance solution.
+  std::vector<LatentInputs> latent;
+  if (settings.input_noise == InputNoiseMethod::kErrorsInVariables && white != nullptr) {
+    say(settings, "errors-in-variables solve over " + std::to_string(n) + " samples");
+    latent = initial_latents(samples.data(), n, sinkage.data());
+    r.solve = solve_errors_in_variables(model, input.prior, settings.budget, samples.data(), n, theta.data(), &latent);
+    r.total_iterations += r.solve.iterations;
+    successful_steps += r.solve.successful_steps;
+    ++r.solves;
+    r.input_noise_method = InputNoiseMethod::kErrorsInVariables;
+  }
+  const bool eiv = !latent.empty();
+  // The channels' residuals at the latent inputs, the input priors' in chi2.
+  std::vector<FitSample> at_latent;
+  if (eiv) {
+    at_latent = samples;
+    for (int i = 0; i < n; ++i) {
+      const LatentInputs& z = latent[static_cast<std::size_t>(i)];
+      sinkage[static_cast<std::size_t>(i)] = z[0];
+      at_latent[static_cast<std::size_t>(i)].slip = z[1];
+      at_latent[static_cast<std::size_t>(i)].slip_angle_rad = z[2];
+      at_latent[static_cast<std::size_t>(i)].load_N = z[3];
+    }
+  }
+  ResidualTable res = residual_table(model, theta.data(), eiv ? at_latent.data() : samples.data(), n, sinkage.data(),
+                                     nullptr, eiv ? nullptr : white);
+  if (eiv) res.chi2 = eiv_chi2(model, samples.data(), n, theta.data(), latent).chi2;
   r.params = model.with(theta.data());
   r.samples_used = n - res.failed;
   r.samples_failed = res.failed;
@@ -189,8 +232,23 @@ FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
   r.chi2_per_dof = res.chi2_per_dof(input.free.size());
   r.dof = res.measurements - input.free.size();
   r.channels = channel_reports(res, samples, source);
-  const MarginalQuadratic q = marginal_quadratic(model, samples.data(), n, theta.data(), sinkage.data());
-  r.posterior = analyse_posterior(q.information, input.prior, settings.identifiable_ratio);
+  const MarginalQuadratic q =
+      eiv ? eiv_marginal_quadratic(model, samples.data(), n, theta.data(), latent)
+          : marginal_quadratic(model, samples.data(), n, theta.data(), sinkage.data(), nullptr, white);
+  const Posterior stated = analyse_posterior(q.information, input.prior, settings.identifiable_ratio);
+  r.posterior = stated;
+  // A covariance says what it rests on.  Residuals wider than the stated
+  // noise allow (outside chi2's central 99.8 %) mean the noise, or the model,
+  // is worse than stated: the data weigh less, by chi2/dof.  Residuals
+  // narrower than stated are left alone (the sigmas stay conservative).
+  const bool estimated = std::any_of(source.begin(), source.end(),
+                                     [](NoiseSource s) { return s == NoiseSource::kRobustEstimate; });
+  if (estimated) r.covariance_kind = CovarianceKind::kResidualScaled;
+  if (r.chi2_per_dof > 1.0 && !chi2_consistent(r.chi2_per_dof * r.dof, r.dof)) {
+    r.covariance_kind = CovarianceKind::kResidualScaled;
+    r.covariance_scale = r.chi2_per_dof;
+    r.posterior = analyse_posterior(q.information / r.covariance_scale, input.prior, settings.identifiable_ratio);
+  }
   fill_ranges(samples, &r);
   r.failure = solve_failure(r.solve);
   // Ceres' CONVERGENCE rests on the relative change of the cost, which one
@@ -199,7 +257,7 @@ FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
   // gradient there says whether the start is an optimum.  (Only then: after
   // steps under a misfit, with many residuals in Huber's linear part, the
   // Gauss-Newton model over-predicts the step a converged solve has left.)
-  const GaussNewtonStep step = gauss_newton_step(q.gradient, r.posterior, input.prior, theta.data());
+  const GaussNewtonStep step = gauss_newton_step(q.gradient, stated, input.prior, theta.data());
   // A solve that ran out of its budget is judged by the same test (as the
   // online estimator's budgeted solves).
   const bool out_of_budget = r.solve.termination == "NO_CONVERGENCE";

@@ -87,6 +87,10 @@ BatchFitSettings read_fit_settings(const ConfigReader& r) {
   s.identifiable_ratio = positive(r, "fit.identifiable_ratio", s.identifiable_ratio);
   s.multi_start = r.boolean_or("fit.multi_start", s.multi_start);
   s.max_rows = positive_int(r, "fit.max_rows", s.max_rows);
+  const std::string method =
+      r.choice_or("fit.input_noise", {"effective_variance", "errors_in_variables"}, "effective_variance");
+  s.input_noise = method == "errors_in_variables" ? InputNoiseMethod::kErrorsInVariables
+                                                  : InputNoiseMethod::kEffectiveVariance;
   return s;
 }
 

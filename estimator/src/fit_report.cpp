@@ -80,7 +80,11 @@ json samples_json(const FitResult& r, const FitReportInputs& in) {
           {"rejected", rejected},
           {"used", r.samples_used},
           {"without_channels", r.samples_without_channels},
-          {"model_failed", r.samples_failed}};
+          {"model_failed", r.samples_failed},
+          {"with_input_noise", r.samples_with_input_noise},
+          {"input_noise_method", r.input_noise_method == InputNoiseMethod::kErrorsInVariables ? "errors_in_variables"
+                                                                                               : "effective_variance"},
+          {"input_noise_unresolved", r.input_noise_unresolved}};
 }
 
 json classification_json(const Classification& c) {
@@ -108,6 +112,8 @@ nlohmann::json fit_report_json(const FitResult& r, const FitReportInputs& in) {
   json free = json::array();
   for (int i = 0; i < r.free.size(); ++i) free.push_back(r.free.path(i));
   out["free"] = free;
+  out["covariance_kind"] = covariance_kind_name(r.covariance_kind);
+  out["covariance_scale"] = r.covariance_scale;
   out["correlation"] = matrix_json(r.posterior.correlation);
   out["information"] = information_json(r);
   out["identifiable"] = r.posterior.all_identifiable();

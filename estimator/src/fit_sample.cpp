@@ -12,6 +12,11 @@ FitSample to_fit_sample(const Measurement& m) {
     s.omega_rad_s = *m.omega_rad_s;
     s.has_omega = true;
   }
+  // The inputs' noise stated in the row itself (the speeds' need the wheel
+  // radius: noise_model.h's overload resolves them).
+  s.input_sigma[static_cast<std::size_t>(Input::kSlip)] = m.input_std.slip.value_or(0.0);
+  s.input_sigma[static_cast<std::size_t>(Input::kSlipAngle)] = m.input_std.slip_angle_rad.value_or(0.0);
+  s.input_sigma[static_cast<std::size_t>(Input::kLoad)] = m.input_std.load_N.value_or(0.0);
   for (int c = 0; c < kNumChannels; ++c) {
     const auto i = static_cast<std::size_t>(c);
     if (!m.value[i]) continue;

@@ -4,16 +4,22 @@
 
 namespace wtim::estimator {
 
+namespace {
+const ResidualWhitening kInactive{};
+}
+
 bool JacobianMemo::matches(const double* theta_in, int k, double sinkage_in,
-                           const std::array<double, kNumChannels>& sigma_in) const {
+                           const std::array<double, kNumChannels>& sigma_in,
+                           const ResidualWhitening* whitening_in) const {
   // Exact equality on purpose: only a bit-identical point may reuse the Jacobian.
   return valid && free_count == k && sinkage_m == sinkage_in && sigma == sigma_in &&
+         whitening == (whitening_in != nullptr ? *whitening_in : kInactive) &&
          std::equal(theta_in, theta_in + k, theta.begin());
 }
 
 MemoisedSampleCost::MemoisedSampleCost(ceres::CostFunction* inner, int free_count, const FitSample& sample,
-                                       JacobianMemo* memo)
-    : inner_(inner), free_count_(free_count), sigma_(sample.sigma), memo_(memo) {
+                                       const ResidualWhitening* whitening, JacobianMemo* memo)
+    : inner_(inner), free_count_(free_count), sigma_(sample.sigma), whitening_(whitening), memo_(memo) {
   set_num_residuals(inner->num_residuals());
   *mutable_parameter_block_sizes() = inner->parameter_block_sizes();
 }
@@ -30,7 +36,7 @@ void MemoisedSampleCost::copy_out(double* residuals, double** jacobians) const {
 }
 
 bool MemoisedSampleCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
-  if (memo_->matches(parameters[0], free_count_, parameters[1][0], sigma_)) {
+  if (memo_->matches(parameters[0], free_count_, parameters[1][0], sigma_, whitening_)) {
     copy_out(residuals, jacobians);
     return true;
   }
@@ -42,15 +48,17 @@ bool MemoisedSampleCost::Evaluate(double const* const* parameters, double* resid
   std::copy_n(parameters[0], free_count_, memo_->theta.begin());
   memo_->sinkage_m = parameters[1][0];
   memo_->sigma = sigma_;
+  memo_->whitening = whitening_ != nullptr ? *whitening_ : kInactive;
   memo_->valid = true;
   copy_out(residuals, jacobians);
   return true;
 }
 
-ceres::CostFunction* make_window_cost(const FitModel& m, const FitSample& sample, JacobianMemo* memo) {
-  ceres::CostFunction* cost = make_sample_cost(m.params, m.options, m.free, sample, m.residual);
+ceres::CostFunction* make_window_cost(const FitModel& m, const FitSample& sample, JacobianMemo* memo,
+                                      const ResidualWhitening* whitening) {
+  ceres::CostFunction* cost = make_sample_cost(m.params, m.options, m.free, sample, m.residual, whitening);
   if (memo == nullptr) return cost;
-  return new MemoisedSampleCost(cost, m.free.size(), sample, memo);
+  return new MemoisedSampleCost(cost, m.free.size(), sample, whitening, memo);
 }
 
 }  // namespace wtim::estimator

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+
+#include "wtim/estimator/input_noise.h"
+#include "wtim/params.h"
 
 namespace wtim::estimator {
 
@@ -28,7 +32,46 @@ NoiseConfig read_noise_config(const ConfigReader& reader) {
     if (!(*v > 0.0)) throw ConfigError(reader.source() + ": key '" + key + "' must be > 0");
     c.std[static_cast<std::size_t>(ch)] = *v;
   }
+  const auto input = [&reader](const char* column) {
+    const std::string key = std::string("noise.") + column;
+    const auto v = reader.optional_number(key);
+    if (v && !(*v > 0.0)) throw ConfigError(reader.source() + ": key '" + key + "' must be > 0");
+    return v.value_or(0.0);
+  };
+  c.input.slip_std = input(kSlipStdColumn);
+  c.input.omega_std_rad_s = input(kOmegaStdColumn);
+  c.input.ground_speed_std_m_s = input(kGroundSpeedStdColumn);
+  c.input.load_std_N = input(kLoadStdColumn);
+  c.input.slip_angle_std_rad = input(kSlipAngleStdColumn) * kDegToRad;
   return c;
+}
+
+namespace {
+/// Slip's std: the row's slip_std, the config's, or the speeds' through eq 20.
+double slip_std(const Measurement& m, const InputNoiseConfig& cfg, double radius_m) {
+  if (m.input_std.slip) return *m.input_std.slip;
+  const double omega_std = m.input_std.omega_rad_s.value_or(cfg.omega_std_rad_s);
+  const double speed_std = m.input_std.ground_speed_m_s.value_or(cfg.ground_speed_std_m_s);
+  if (omega_std > 0.0 || speed_std > 0.0) {
+    if (!m.omega_rad_s || !m.ground_speed_m_s || !(radius_m > 0.0)) {
+      const char* which = omega_std > 0.0 ? kOmegaStdColumn : kGroundSpeedStdColumn;
+      throw std::invalid_argument("line " + std::to_string(m.line) + ": " + which +
+                                  " is stated, but slip noise from the speeds needs omega_rad_s and "
+                                  "ground_speed_m_s in the row (or give slip_std)");
+    }
+    return slip_sigma_from_speeds(*m.omega_rad_s, *m.ground_speed_m_s, radius_m, omega_std, speed_std);
+  }
+  return cfg.slip_std;
+}
+}  // namespace
+
+FitSample to_fit_sample(const Measurement& m, const NoiseConfig& noise, double radius_m) {
+  FitSample s = to_fit_sample(m);
+  s.input_sigma[static_cast<std::size_t>(Input::kSlip)] = slip_std(m, noise.input, radius_m);
+  s.input_sigma[static_cast<std::size_t>(Input::kSlipAngle)] =
+      m.input_std.slip_angle_rad.value_or(noise.input.slip_angle_std_rad);
+  s.input_sigma[static_cast<std::size_t>(Input::kLoad)] = m.input_std.load_N.value_or(noise.input.load_std_N);
+  return s;
 }
 
 std::array<double, kNumChannels> provisional_sigmas(const std::vector<FitSample>& samples) {

@@ -54,6 +54,7 @@ bool OnlineEstimator::init(const ModelConfig& model, const FreeParameters& free,
   sinkage_.assign(cap, 0.0);
   slot_of_.assign(cap, 0);
   memo_of_.assign(cap, nullptr);
+  whitening_.assign(cap, ResidualWhitening{});
   gate_counts_.fill(0);
   changes_ = 0;
   sequence_ = 0;
@@ -117,6 +118,14 @@ void OnlineEstimator::resolve_sigma(FitSample* s) const {
   }
 }
 
+void OnlineEstimator::resolve_input_sigma(FitSample* s) const {
+  const InputNoiseConfig& in = noise_.input;
+  double* sigma = s->input_sigma.data();
+  if (!(sigma[static_cast<int>(Input::kSlip)] > 0.0)) sigma[static_cast<int>(Input::kSlip)] = in.slip_std;
+  if (!(sigma[static_cast<int>(Input::kSlipAngle)] > 0.0)) sigma[static_cast<int>(Input::kSlipAngle)] = in.slip_angle_std_rad;
+  if (!(sigma[static_cast<int>(Input::kLoad)] > 0.0)) sigma[static_cast<int>(Input::kLoad)] = in.load_std_N;
+}
+
 void OnlineEstimator::check_innovations() {
   // Each new sample's innovation against the estimate of the last solve,
   // whose window did not hold it: the detector compares it with that
@@ -131,18 +140,31 @@ void OnlineEstimator::check_innovations() {
     if (slot.sequence < checked_up_to_) continue;
     FitSample s = slot.sample;
     resolve_sigma(&s);
+    resolve_input_sigma(&s);
     EquilibriumResult eq;
     const Status st = solve_equilibrium(p, model_.options, s.load_N, s.slip, s.slip_angle_rad, {}, &eq);
-    if (st.ok()) slot.sinkage_m = eq.output.sinkage_m;  // the warm start of its latent sinkage
+    slot.whitening.active = false;
+    if (st.ok()) {
+      slot.sinkage_m = eq.output.sinkage_m;  // the warm start of its latent sinkage
+      whiten_sample(p, model_.options, s, eq.output.sinkage_m, &slot.whitening);
+      slot.whitening.theta = theta_;
+    }
     if (!detector_.ready()) continue;
     NormalisedResidual nr;
     double d = std::numeric_limits<double>::infinity();  // a sample the estimate cannot carry exceeds
     if (st.ok()) {
       const std::array<double, kNumChannels> pred = predicted_channels(p, model_.options, eq.output, s);
+      std::array<double, kNumChannels> raw{};
+      for (int c = 0; c < kNumChannels; ++c) {
+        const auto k = static_cast<std::size_t>(c);
+        raw[k] = s.has(c) ? pred[k] - s.value[k] : 0.0;
+      }
+      const std::array<double, kNumChannels> white = whiten(slot.whitening, raw);
       for (int c = 0; c < kNumChannels; ++c) {
         if (!s.has(c)) continue;
         const auto k = static_cast<std::size_t>(c);
-        nr.r[k] = (pred[k] - s.value[k]) / s.sigma[k];
+        // Whitened when the inputs are noisy: the innovation's own covariance.
+        nr.r[k] = slot.whitening.active ? white[k] : raw[k] / s.sigma[k];
         nr.present = static_cast<std::uint8_t>(nr.present | (1u << c));
       }
       d = detector_.distance(nr);
@@ -228,12 +250,37 @@ int OnlineEstimator::gather() {
     const auto k = static_cast<std::size_t>(n);
     samples_[k] = slot.sample;
     resolve_sigma(&samples_[k]);
+    resolve_input_sigma(&samples_[k]);
     sinkage_[k] = slot.sinkage_m;
     slot_of_[k] = i;
     memo_of_[k] = &slot.memo;
     ++n;
   }
   return n;
+}
+
+void OnlineEstimator::refresh_whitening(int n) {
+  const Params<double> p = model_.with(theta_.data());
+  const int k_free = model_.free.size();
+  for (int k = 0; k < n; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    const FitSample& s = samples_[i];
+    ResidualWhitening& w = window_.at(slot_of_[i]).whitening;
+    if (!s.has_input_noise()) {
+      w.active = false;
+    } else {
+      bool stale = !w.active || w.sigma != s.sigma;
+      for (int j = 0; j < k_free && !stale; ++j) {
+        const auto jj = static_cast<std::size_t>(j);
+        stale = std::abs(theta_[jj] - w.theta[jj]) > kRewhitenSigmas * estimate_.std_si[jj];
+      }
+      if (stale) {
+        whiten_sample(p, model_.options, s, sinkage_[i], &w);
+        w.theta = theta_;
+      }
+    }
+    whitening_[i] = w;
+  }
 }
 
 void OnlineEstimator::scatter(int n) {
@@ -268,6 +315,7 @@ bool OnlineEstimator::update() {
   }
   ++solves_since_multi_start_;
   initialise_sinkages(model_, theta_.data(), samples_.data(), n, sinkage_.data());
+  refresh_whitening(n);
   const SolveOutcome o = solve(n);
   scatter(n);
   // A rejected step did not move theta: that is not "settled".
@@ -284,7 +332,8 @@ bool OnlineEstimator::step_rejected(const SolveOutcome& o) {
 SolveOutcome OnlineEstimator::solve(int n) {
   const bool tracking = estimate_.valid;
   SolveOutcome o = solve_window(model_, prior_, tracking ? settings_.budget : settings_.acquisition_budget,
-                                samples_.data(), n, theta_.data(), sinkage_.data(), memo_of_.data());
+                                samples_.data(), n, theta_.data(), sinkage_.data(), memo_of_.data(), nullptr,
+                                whitening_.data());
   if (!tracking || !step_rejected(o)) return o;
   // The window's optimum is too far for one Gauss-Newton step of theta and
   // the linearised sinkages (the stiff F_z = W residual bends away from it):
@@ -294,7 +343,7 @@ SolveOutcome OnlineEstimator::solve(int n) {
   ++estimate_.tracking_fallbacks;
   const SolveOutcome tracked = o;
   o = solve_window(model_, prior_, settings_.acquisition_budget, samples_.data(), n, theta_.data(), sinkage_.data(),
-                   memo_of_.data());
+                   memo_of_.data(), nullptr, whitening_.data());
   o.iterations += tracked.iterations;
   o.jacobian_evaluations += tracked.jacobian_evaluations;
   o.residual_evaluations += tracked.residual_evaluations;
@@ -310,10 +359,11 @@ bool OnlineEstimator::near_optimum(const MarginalQuadratic& q, const Posterior& 
 
 void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable) {
   const MarginalQuadratic q =
-      marginal_quadratic(model_, samples_.data(), n, theta_.data(), sinkage_.data(), memo_of_.data());
+      marginal_quadratic(model_, samples_.data(), n, theta_.data(), sinkage_.data(), memo_of_.data(), whitening_.data());
   const Posterior post = analyse_posterior(q.information, prior_, settings_.identifiable_ratio);
   const int iterations = o.iterations;
-  const ResidualTable res = residual_table(model_, theta_.data(), samples_.data(), n, sinkage_.data(), memo_of_.data());
+  const ResidualTable res =
+      residual_table(model_, theta_.data(), samples_.data(), n, sinkage_.data(), memo_of_.data(), whitening_.data());
   const int k = model_.free.size();
   // Optimal for its window is not enough to be called converged.  A fit that
   // misses the data by more than converged_max_chi2_per_dof times the noise

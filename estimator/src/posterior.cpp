@@ -7,6 +7,18 @@
 
 namespace wtim::estimator {
 
+const char* covariance_kind_name(CovarianceKind k) {
+  switch (k) {
+    case CovarianceKind::kStatedNoise:
+      return "stated_noise";
+    case CovarianceKind::kResidualScaled:
+      return "residual_scaled";
+    case CovarianceKind::kSandwich:
+      return "sandwich";
+  }
+  return "stated_noise";
+}
+
 bool Posterior::all_identifiable() const {
   for (bool b : identifiable) {
     if (!b) return false;

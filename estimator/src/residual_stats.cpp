@@ -9,41 +9,63 @@
 namespace wtim::estimator {
 
 namespace {
-/// One sample's residuals, prediction - measurement by channel, into the table.
-void add_sample(int index, const FitSample& s, const std::array<double, kNumChannels>& raw, double equilibrium_error_N,
-                ResidualTable* t) {
+/// One sample's residuals, prediction - measurement by channel, into the
+/// table, with their normalised form (raw / sigma, or whitened).
+void add_sample(int index, const FitSample& s, const std::array<double, kNumChannels>& raw,
+                const std::array<double, kNumChannels>& normalised, double equilibrium_error_N, ResidualTable* t) {
   t->max_equilibrium_error_N = std::max(t->max_equilibrium_error_N, equilibrium_error_N);
   for (int c = 0; c < kNumChannels; ++c) {
     if (!s.has(c)) continue;
     const auto k = static_cast<std::size_t>(c);
     t->raw[k].push_back(raw[k]);
-    t->normalised[k].push_back(raw[k] / s.sigma[k]);
+    t->normalised[k].push_back(normalised[k]);
     t->sample[k].push_back(index);
-    t->chi2 += (raw[k] / s.sigma[k]) * (raw[k] / s.sigma[k]);
+    t->chi2 += normalised[k] * normalised[k];
     ++t->measurements;
   }
 }
 
+std::array<double, kNumChannels> normalise(const FitSample& s, const ResidualWhitening* w,
+                                           const std::array<double, kNumChannels>& raw) {
+  if (w != nullptr && w->active) return whiten(*w, raw);
+  std::array<double, kNumChannels> out{};
+  for (std::size_t k = 0; k < out.size(); ++k) out[k] = s.has(static_cast<int>(k)) ? raw[k] / s.sigma[k] : 0.0;
+  return out;
+}
+
 /// The memo holds the cost's residuals: r_0 = (F_z - W) / (rel_sigma W), and
-/// huber(raw_c / sigma_c), which inverts exactly.
-void add_memoised(int index, const FitModel& m, const FitSample& s, const JacobianMemo& memo, ResidualTable* t) {
-  std::array<double, kNumChannels> raw{};
+/// huber(normalised_c), which inverts exactly; raw = sigma_c normalised_c, or
+/// L normalised when whitened.
+void add_memoised(int index, const FitModel& m, const FitSample& s, const JacobianMemo& memo,
+                  const ResidualWhitening* w, ResidualTable* t) {
+  std::array<double, kNumChannels> normalised{}, raw{};
   for (int c = 0; c < kNumChannels; ++c) {
     const auto k = static_cast<std::size_t>(c);
-    raw[k] = huber_inverse(memo.residual[k + 1], m.residual.huber_threshold) * s.sigma[k];
+    normalised[k] = s.has(c) ? huber_inverse(memo.residual[k + 1], m.residual.huber_threshold) : 0.0;
   }
-  add_sample(index, s, raw, std::abs(memo.residual[0]) * m.residual.equilibrium_rel_sigma * s.load_N, t);
+  const bool whitened = w != nullptr && w->active;
+  for (int c = 0; c < kNumChannels; ++c) {
+    const auto k = static_cast<std::size_t>(c);
+    if (!whitened) {
+      raw[k] = normalised[k] * s.sigma[k];
+      continue;
+    }
+    for (int j = 0; j <= c; ++j) raw[k] += w->chol(c, j) * normalised[static_cast<std::size_t>(j)];
+  }
+  add_sample(index, s, raw, normalised, std::abs(memo.residual[0]) * m.residual.equilibrium_rel_sigma * s.load_N, t);
 }
 }  // namespace
 
 ResidualTable residual_table(const FitModel& m, const double* theta, const FitSample* samples, int n,
-                             const double* sinkage_m, JacobianMemo* const* memo) {
+                             const double* sinkage_m, JacobianMemo* const* memo,
+                             const ResidualWhitening* whitening) {
   ResidualTable t;
   const Params<double> p = m.with(theta);
   for (int i = 0; i < n; ++i) {
     const FitSample& s = samples[i];
-    if (memo != nullptr && memo[i]->matches(theta, m.free.size(), sinkage_m[i], s.sigma)) {
-      add_memoised(i, m, s, *memo[i], &t);
+    const ResidualWhitening* w = whitening != nullptr ? &whitening[i] : nullptr;
+    if (memo != nullptr && memo[i]->matches(theta, m.free.size(), sinkage_m[i], s.sigma, w)) {
+      add_memoised(i, m, s, *memo[i], w, &t);
       continue;
     }
     WheelOutput<double> out;
@@ -53,8 +75,11 @@ ResidualTable residual_table(const FitModel& m, const double* theta, const FitSa
     }
     const std::array<double, kNumChannels> pred = predicted_channels(p, m.options, out, s);
     std::array<double, kNumChannels> raw{};
-    for (int c = 0; c < kNumChannels; ++c) raw[static_cast<std::size_t>(c)] = pred[static_cast<std::size_t>(c)] - s.value[static_cast<std::size_t>(c)];
-    add_sample(i, s, raw, std::abs(out.wrench.force_N.z() - s.load_N), &t);
+    for (int c = 0; c < kNumChannels; ++c) {
+      const auto k = static_cast<std::size_t>(c);
+      raw[k] = s.has(c) ? pred[k] - s.value[k] : 0.0;
+    }
+    add_sample(i, s, raw, normalise(s, w, raw), std::abs(out.wrench.force_N.z() - s.load_N), &t);
   }
   return t;
 }

@@ -96,14 +96,15 @@ int initialise_sinkages(const FitModel& m, const double* theta, const FitSample*
 
 SolveOutcome solve_window(const FitModel& m, const Prior& prior, const SolverBudget& budget, const FitSample* samples,
                           int n, double* theta, double* sinkage_m, JacobianMemo* const* memo,
-                          const IterationObserver* on_iteration) {
+                          const IterationObserver* on_iteration, const ResidualWhitening* whitening) {
   const int k = m.free.size();
   const double r = m.params.radius_m();
   ceres::Problem problem;
   auto* ordering = new ceres::ParameterBlockOrdering;
   for (int i = 0; i < n; ++i) {
-    problem.AddResidualBlock(make_window_cost(m, samples[i], memo != nullptr ? memo[i] : nullptr), nullptr, theta,
-                             &sinkage_m[i]);
+    problem.AddResidualBlock(make_window_cost(m, samples[i], memo != nullptr ? memo[i] : nullptr,
+                                              whitening != nullptr ? &whitening[i] : nullptr),
+                             nullptr, theta, &sinkage_m[i]);
     sinkage_m[i] = std::clamp(sinkage_m[i], kMinSinkageFraction * r, kMaxLatentSinkageFraction * r);
     problem.SetParameterLowerBound(&sinkage_m[i], 0, kMinSinkageFraction * r);
     problem.SetParameterUpperBound(&sinkage_m[i], 0, kMaxLatentSinkageFraction * r);
@@ -140,14 +141,16 @@ SolveOutcome solve_window(const FitModel& m, const Prior& prior, const SolverBud
 }
 
 MarginalQuadratic marginal_quadratic(const FitModel& m, const FitSample* samples, int n, const double* theta,
-                                     const double* sinkage_m, JacobianMemo* const* memo) {
+                                     const double* sinkage_m, JacobianMemo* const* memo,
+                                     const ResidualWhitening* whitening) {
   const int k = m.free.size();
   MarginalQuadratic q{Eigen::MatrixXd::Zero(k, k), Eigen::VectorXd::Zero(k), 0};
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> j_theta(kSampleResiduals, k);
   Eigen::VectorXd j_h(kSampleResiduals);
   Eigen::VectorXd residual(kSampleResiduals);
   for (int i = 0; i < n; ++i) {
-    std::unique_ptr<ceres::CostFunction> cost(make_window_cost(m, samples[i], memo != nullptr ? memo[i] : nullptr));
+    std::unique_ptr<ceres::CostFunction> cost(make_window_cost(m, samples[i], memo != nullptr ? memo[i] : nullptr,
+                                                               whitening != nullptr ? &whitening[i] : nullptr));
     const double* blocks[2] = {theta, &sinkage_m[i]};
     double* jacobians[2] = {j_theta.data(), j_h.data()};
     if (!cost->Evaluate(blocks, residual.data(), jacobians)) {
@@ -169,10 +172,23 @@ MarginalQuadratic marginal_quadratic(const FitModel& m, const FitSample* samples
 }
 
 Eigen::MatrixXd marginal_information(const FitModel& m, const FitSample* samples, int n, const double* theta,
-                                     const double* sinkage_m, int* failed, JacobianMemo* const* memo) {
-  MarginalQuadratic q = marginal_quadratic(m, samples, n, theta, sinkage_m, memo);
+                                     const double* sinkage_m, int* failed, JacobianMemo* const* memo,
+                                     const ResidualWhitening* whitening) {
+  MarginalQuadratic q = marginal_quadratic(m, samples, n, theta, sinkage_m, memo, whitening);
   *failed = q.failed;
   return std::move(q.information);
+}
+
+int whiten_window(const FitModel& m, const double* theta, const FitSample* samples, int n, const double* sinkage_m,
+                  ResidualWhitening* whitening) {
+  const Params<double> p = m.with(theta);
+  int active = 0;
+  for (int i = 0; i < n; ++i) {
+    ResidualWhitening& w = whitening[i];
+    active += whiten_sample(p, m.options, samples[i], sinkage_m[i], &w) ? 1 : 0;
+    std::copy(theta, theta + m.free.size(), w.theta.begin());
+  }
+  return active;
 }
 
 }  // namespace wtim::estimator

@@ -61,7 +61,9 @@ const std::vector<std::string>& known_columns() {
   static const std::vector<std::string> cols = {"slip",          "slip_angle_deg", "load_N",           "drawbar_N",
                                                 "lateral_N",     "torque_Nm",      "sinkage_m",        "omega_rad_s",
                                                 "time_s",        "wheel",          "ground_speed_m_s", "drawbar_std_N",
-                                                "lateral_std_N", "torque_std_Nm",  "sinkage_std_m"};
+                                                "lateral_std_N", "torque_std_Nm",  "sinkage_std_m",
+                                                kSlipStdColumn,  kOmegaStdColumn,  kGroundSpeedStdColumn,
+                                                kLoadStdColumn,  kSlipAngleStdColumn};
   return cols;
 }
 
@@ -101,6 +103,23 @@ void check_sample(const Measurement& m) {
   }
 }
 
+/// The inputs' std columns: each absent, or > 0 (a zero std is no statement
+/// of noise: leave the cell empty for an exact input).
+InputStd parse_input_std(const RowParser& row) {
+  const auto positive = [&row](const char* column) {
+    const std::optional<double> v = row.get(column);
+    if (v && !(*v > 0.0)) throw std::invalid_argument(fmt::format("column '{}' has {}, not > 0", column, *v));
+    return v;
+  };
+  InputStd in;
+  in.slip = positive(kSlipStdColumn);
+  in.omega_rad_s = positive(kOmegaStdColumn);
+  in.ground_speed_m_s = positive(kGroundSpeedStdColumn);
+  in.load_N = positive(kLoadStdColumn);
+  if (const auto deg = positive(kSlipAngleStdColumn)) in.slip_angle_rad = *deg * kDegToRad;
+  return in;
+}
+
 /// The wheel column holds a whole number.  Checked before the cast: casting
 /// an out-of-range double such as 4e10 to int is undefined behaviour (found
 /// by fuzz_measurement_csv).
@@ -131,6 +150,7 @@ Measurement parse_row(const std::vector<std::string>& header, const std::vector<
     m.value[c] = row.get(kChannelColumns[c]);
     m.sigma[c] = row.get(kChannelStdColumns[c]);
   }
+  m.input_std = parse_input_std(row);
   check_sample(m);
   return m;
 }
@@ -211,7 +231,19 @@ MeasurementTable read_measurement_csv(const std::string& path, const SlipDerivat
 void write_measurement_csv(std::ostream& out, const std::vector<Measurement>& rows) {
   std::array<bool, kNumChannels> has_value{}, has_sigma{};
   bool has_time = false, has_omega = false, has_speed = false;
+  std::array<bool, 5> has_input_std{};
+  const auto input_cells = [](const Measurement& m) {
+    const InputStd& in = m.input_std;
+    const std::optional<double> deg =
+        in.slip_angle_rad ? std::optional<double>(*in.slip_angle_rad / kDegToRad) : std::nullopt;
+    return std::array<std::optional<double>, 5>{in.slip, in.omega_rad_s, in.ground_speed_m_s, in.load_N, deg};
+  };
+  static constexpr std::array<const char*, 5> kInputStdColumns = {kSlipStdColumn, kOmegaStdColumn,
+                                                                   kGroundSpeedStdColumn, kLoadStdColumn,
+                                                                   kSlipAngleStdColumn};
   for (const Measurement& m : rows) {
+    const auto in = input_cells(m);
+    for (std::size_t k = 0; k < in.size(); ++k) has_input_std[k] = has_input_std[k] || in[k].has_value();
     for (int c = 0; c < kNumChannels; ++c) {
       has_value[c] = has_value[c] || m.value[c].has_value();
       has_sigma[c] = has_sigma[c] || m.sigma[c].has_value();
@@ -231,6 +263,9 @@ void write_measurement_csv(std::ostream& out, const std::vector<Measurement>& ro
   for (int c = 0; c < kNumChannels; ++c) {
     if (has_sigma[c]) header += std::string(",") + kChannelStdColumns[c];
   }
+  for (std::size_t k = 0; k < has_input_std.size(); ++k) {
+    if (has_input_std[k]) header += std::string(",") + kInputStdColumns[k];
+  }
   out << header << "\n";
   for (const Measurement& m : rows) {
     std::string row = has_time ? cell(m.time_s) + "," : std::string();
@@ -242,6 +277,10 @@ void write_measurement_csv(std::ostream& out, const std::vector<Measurement>& ro
     if (has_speed) row += "," + cell(m.ground_speed_m_s);
     for (int c = 0; c < kNumChannels; ++c) {
       if (has_sigma[c]) row += "," + cell(m.sigma[c]);
+    }
+    const auto in = input_cells(m);
+    for (std::size_t k = 0; k < in.size(); ++k) {
+      if (has_input_std[k]) row += "," + cell(in[k]);
     }
     out << row << "\n";
   }

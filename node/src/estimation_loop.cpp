@@ -109,6 +109,7 @@ void EstimationLoop::on_measurement(const drivers::WheelMeasurement& m) {
   }
   WheelSample block;
   if (!averagers_[w].add(s, &block)) return;
+  set_input_noise(*config_, &block);  // the block's own: its errors average as their sources do
   if (estimator_.push(block.fit) == estimator::PushResult::kAccepted) {
     ++counters_.samples_used;
     // The estimate's age is that of the newest CAN frame it contains.

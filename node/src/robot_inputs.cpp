@@ -107,14 +107,16 @@ bool RobotInputs::wheel_velocity(std::size_t wheel, double time_s, WheelVelocity
       after = i;
       continue;
     }
-    const WheelVelocity a = velocity_of(g.msg, wheel);
+    WheelVelocity a = velocity_of(g.msg, wheel);
+    a.message_time_s = g.time_s;
     if (k == 0) {  // newer than every message: hold the newest for at most tol
       if (time_s - g.time_s > tol) return false;
       *out = a;
       return true;
     }
     const GroundSpeed& h = speeds_[after];
-    const WheelVelocity b = velocity_of(h.msg, wheel);
+    WheelVelocity b = velocity_of(h.msg, wheel);
+    b.message_time_s = h.time_s;
     const double span = h.time_s - g.time_s;
     if (span > 2.0 * tol) {  // a gap in the ground speed: only a near neighbour counts
       if (time_s - g.time_s <= tol) *out = a;
@@ -124,20 +126,23 @@ bool RobotInputs::wheel_velocity(std::size_t wheel, double time_s, WheelVelocity
     }
     const double w = span > 0.0 ? (time_s - g.time_s) / span : 0.0;
     *out = {a.v_x_m_s + w * (b.v_x_m_s - a.v_x_m_s), a.v_y_m_s + w * (b.v_y_m_s - a.v_y_m_s),
-            std::max(a.sigma_m_s, b.sigma_m_s)};
+            std::max(a.sigma_m_s, b.sigma_m_s), g.time_s};
     return true;
   }
   // Older than every message kept.
   const GroundSpeed& oldest = speeds_[after];
   if (oldest.time_s - time_s > tol) return false;
   *out = velocity_of(oldest.msg, wheel);
+  out->message_time_s = oldest.time_s;
   return true;
 }
 
-double RobotInputs::wheel_load_N(std::size_t wheel, double time_s, bool* from_config) const {
+double RobotInputs::wheel_load_N(std::size_t wheel, double time_s, bool* from_config, double* sigma_N) const {
+  if (sigma_N != nullptr) *sigma_N = 0.0;
   if (fresh(loads_time_s_, time_s, config_->timeouts.input_stale_s) && static_cast<int>(wheel) < loads_.num_wheels &&
       loads_.valid[wheel]) {
     *from_config = false;
+    if (sigma_N != nullptr && loads_.sigma_N[wheel] > 0.0) *sigma_N = loads_.sigma_N[wheel];
     return loads_.normal_load_N[wheel];
   }
   *from_config = true;

@@ -35,6 +35,7 @@ void SampleAverager::start(const WheelSample& s) {
   channel_n_.fill(0);
   sigma_sq_sum_.fill(0.0);
   sigma_n_.fill(0);
+  last_speed_message_s_ = -1e300;
 }
 
 bool SampleAverager::add(const WheelSample& s, WheelSample* out) {
@@ -64,6 +65,14 @@ void SampleAverager::accumulate(const WheelSample& s) {
   sum_.velocity.v_x_m_s += s.velocity.v_x_m_s;
   sum_.velocity.v_y_m_s += s.velocity.v_y_m_s;
   sum_.velocity.sigma_m_s += s.velocity.sigma_m_s;
+  sum_.load_sigma_N += s.load_sigma_N;
+  sum_.block_samples = n_;
+  // Samples interpolate between ground-speed messages; a new earlier
+  // message is a new, independent speed error.
+  if (s.velocity.message_time_s != last_speed_message_s_) {
+    sum_.block_speed_messages = n_ == 1 ? 1 : sum_.block_speed_messages + 1;
+    last_speed_message_s_ = s.velocity.message_time_s;
+  }
   estimator::FitSample& f = sum_.fit;
   f.time_s = s.fit.time_s;
   f.slip += s.fit.slip;
@@ -87,6 +96,7 @@ void SampleAverager::finish(WheelSample* out) const {
   m.velocity.v_x_m_s *= inv;
   m.velocity.v_y_m_s *= inv;
   m.velocity.sigma_m_s *= inv;
+  m.load_sigma_N *= inv;
   estimator::FitSample& f = m.fit;
   f.slip *= inv;
   f.slip_angle_rad *= inv;

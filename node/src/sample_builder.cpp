@@ -1,5 +1,8 @@
 #include "wtim/node/sample_builder.h"
 
+#include <cmath>
+
+#include "wtim/estimator/input_noise.h"
 #include "wtim/kinematics.h"
 
 namespace wtim::node {
@@ -34,13 +37,32 @@ WheelSample build_sample(const drivers::WheelMeasurement& m, const RobotInputs& 
   s.slip = slip_from_speeds(m.wheel_speed_rad_s, out.velocity.v_x_m_s, radius_m);
   s.slip_angle_rad = slip_angle_from_velocity(out.velocity.v_x_m_s, out.velocity.v_y_m_s);
   bool load_from_config = false;
-  s.load_N = inputs.wheel_load_N(wheel, m.time_s, &load_from_config);
+  s.load_N = inputs.wheel_load_N(wheel, m.time_s, &load_from_config, &out.load_sigma_N);
   if (load_from_config) out.flags |= kFlagLoadFromConfig;
   s.set(static_cast<int>(Channel::kTorque), m.wheel_torque_Nm);
   add_channel(&s, Channel::kDrawbar, inputs.drawbar_N(wheel, m.time_s));
   add_channel(&s, Channel::kLateral, inputs.lateral_N(wheel, m.time_s));
   add_channel(&s, Channel::kSinkage, inputs.sinkage_m(wheel, m.time_s));
+  set_input_noise(config, &out);
   return out;
+}
+
+void set_input_noise(const NodeConfig& config, WheelSample* s) {
+  using estimator::Input;
+  const estimator::InputNoiseConfig& cfg = config.noise.input;
+  estimator::FitSample& f = s->fit;
+  const double speed_std = s->velocity.sigma_m_s > 0.0 ? s->velocity.sigma_m_s : cfg.ground_speed_std_m_s;
+  const double block_speed_std = speed_std / std::sqrt(static_cast<double>(std::max(s->block_speed_messages, 1)));
+  const double block_omega_std = cfg.omega_std_rad_s / std::sqrt(static_cast<double>(std::max(s->block_samples, 1)));
+  double slip_std = estimator::slip_sigma_from_speeds(f.omega_rad_s, s->velocity.v_x_m_s,
+                                                      config.model.params.radius_m(), block_omega_std, block_speed_std);
+  if (!(slip_std > 0.0) || !std::isfinite(slip_std)) slip_std = cfg.slip_std;
+  double angle_std =
+      estimator::slip_angle_sigma_from_velocity(s->velocity.v_x_m_s, s->velocity.v_y_m_s, block_speed_std);
+  if (!(angle_std > 0.0) || !std::isfinite(angle_std)) angle_std = cfg.slip_angle_std_rad;
+  f.input_sigma[static_cast<std::size_t>(Input::kSlip)] = slip_std;
+  f.input_sigma[static_cast<std::size_t>(Input::kSlipAngle)] = angle_std;
+  f.input_sigma[static_cast<std::size_t>(Input::kLoad)] = s->load_sigma_N > 0.0 ? s->load_sigma_N : cfg.load_std_N;
 }
 
 }  // namespace wtim::node

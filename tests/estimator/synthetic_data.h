@@ -21,6 +21,12 @@ struct SyntheticSpec {
   double drawbar_noise_fraction = 0.05;
   double torque_noise_fraction = 0.02;
   bool state_sigma = true;  ///< write the sigma into each sample
+  /// Input noise (issue 16): the recorded slip and load miss the true ones by
+  /// seeded Gaussian errors; slip's is AR(1) over the run's order with rho.
+  double slip_noise_std = 0.0;
+  double slip_noise_rho = 0.0;
+  double load_noise_std_N = 0.0;
+  bool state_input_sigma = true;  ///< write the input sigmas into each sample
   unsigned seed = 1;
 };
 
@@ -55,11 +61,22 @@ inline SyntheticRun synthetic_run(const ModelConfig& truth, const SyntheticSpec&
   run.torque_sigma_Nm = spec.torque_noise_fraction * max_t;
   std::mt19937_64 rng(spec.seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
+  // Independent streams, so that adding input noise keeps the output noise
+  // (a distribution of its own too: normal_distribution caches a value).
+  std::mt19937_64 input_rng(spec.seed ^ 0x9e3779b97f4a7c15ull);
+  std::normal_distribution<double> input_gauss(0.0, 1.0);
+  double slip_error = 0.0;
   for (std::size_t i = 0; i < outs.size(); ++i) {
     estimator::FitSample s;
     s.time_s = static_cast<double>(i);
-    s.load_N = points[i].first;
-    s.slip = points[i].second;
+    const double innovation = std::sqrt(1.0 - spec.slip_noise_rho * spec.slip_noise_rho) * input_gauss(input_rng);
+    slip_error = i == 0 ? input_gauss(input_rng) : spec.slip_noise_rho * slip_error + innovation;
+    s.load_N = points[i].first + spec.load_noise_std_N * input_gauss(input_rng);
+    s.slip = std::clamp(points[i].second + spec.slip_noise_std * slip_error, -1.0, 1.0);
+    if (spec.state_input_sigma) {
+      s.input_sigma[static_cast<std::size_t>(estimator::Input::kSlip)] = spec.slip_noise_std;
+      s.input_sigma[static_cast<std::size_t>(estimator::Input::kLoad)] = spec.load_noise_std_N;
+    }
     s.slip_angle_rad = spec.slip_angle_rad;
     s.set(static_cast<int>(Channel::kDrawbar), outs[i].wrench.force_N.x() + run.drawbar_sigma_N * gauss(rng));
     s.set(static_cast<int>(Channel::kTorque), outs[i].torque_Nm() + run.torque_sigma_Nm * gauss(rng));

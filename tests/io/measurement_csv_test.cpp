@@ -208,8 +208,10 @@ TEST(MeasurementCsv, ReadsTheRealCmuData) {
     EXPECT_TRUE(m.channel(Channel::kDrawbar).has_value());
     EXPECT_TRUE(m.sigma[static_cast<int>(Channel::kDrawbar)].has_value());
   }
-  // trial, carriage and rim speeds and load_std_N are not used: each gets a note.
-  EXPECT_EQ(t.notes.size(), 4u);
+  // trial, carriage and rim speeds are not used: each gets a note.  The
+  // load's noise is (issue 16): every row states it.
+  EXPECT_EQ(t.notes.size(), 3u);
+  for (const Measurement& m : t.rows) EXPECT_GT(m.input_std.load_N.value_or(0.0), 0.0) << "line " << m.line;
 }
 
 }  // namespace

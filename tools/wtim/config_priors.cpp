@@ -59,4 +59,24 @@ MeasurementTable read_measurements_within_limits(const std::string& path, const 
   return table;
 }
 
+std::vector<estimator::FitSample> fit_samples(MeasurementTable* table, const estimator::NoiseConfig& noise,
+                                              const ModelConfig& model, std::vector<int>* lines) {
+  std::vector<estimator::FitSample> out;
+  out.reserve(table->rows.size());
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < table->rows.size(); ++i) {
+    const Measurement& m = table->rows[i];
+    try {
+      out.push_back(estimator::to_fit_sample(m, noise, model.params.radius_m()));
+    } catch (const std::invalid_argument& e) {
+      table->rejected.push_back({m.line, e.what()});
+      continue;
+    }
+    if (lines != nullptr) lines->push_back(m.line);
+    table->rows[kept++] = m;
+  }
+  table->rows.resize(kept);
+  return out;
+}
+
 }  // namespace wtim::cli

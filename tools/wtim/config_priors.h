@@ -43,4 +43,11 @@ ModelConfig load_model_config_with_estimator_tables(const std::string& path, est
 MeasurementTable read_measurements_within_limits(const std::string& path, const ModelConfig& model,
                                                  const MeasurementLimits& limits);
 
+/// The fit samples of the table's rows with their input noise resolved
+/// (the row's columns, else `noise`'s).  A row whose input noise cannot be
+/// resolved moves to table->rejected with its line and reason; `lines`,
+/// when given, gets the line of each sample.
+std::vector<estimator::FitSample> fit_samples(MeasurementTable* table, const estimator::NoiseConfig& noise,
+                                              const ModelConfig& model, std::vector<int>* lines = nullptr);
+
 }  // namespace wtim::cli

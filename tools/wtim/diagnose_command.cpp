@@ -95,10 +95,9 @@ int run_diagnose(const DiagnoseFlags& f) {
     };
   }
 
-  const MeasurementTable table = read_measurements_within_limits(f.data, model, limits);
+  MeasurementTable table = read_measurements_within_limits(f.data, model, limits);
+  const std::vector<estimator::FitSample> samples = fit_samples(&table, noise, model);
   for (const RejectedRow& row : table.rejected) std::cerr << "wtim diagnose: rejected " << row.reason << "\n";
-  std::vector<estimator::FitSample> samples;
-  for (const Measurement& m : table.rows) samples.push_back(estimator::to_fit_sample(m));
 
   nlohmann::json out;
   int code = 0;

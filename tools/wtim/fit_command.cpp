@@ -91,14 +91,10 @@ int run_fit(const FitFlags& f) {
 
   MeasurementTable table = read_measurements_within_limits(f.data, input.model, limits);
   report.rows_read = static_cast<int>(table.rows.size());
+  report.sample_lines.reserve(table.rows.size());
+  input.samples = fit_samples(&table, input.noise, input.model, &report.sample_lines);
   report.rejected = table.rejected;
   report.notes.insert(report.notes.end(), table.notes.begin(), table.notes.end());
-  input.samples.reserve(table.rows.size());
-  report.sample_lines.reserve(table.rows.size());
-  for (const Measurement& m : table.rows) {
-    input.samples.push_back(to_fit_sample(m));
-    report.sample_lines.push_back(m.line);
-  }
   std::vector<Measurement>().swap(table.rows);  // the samples hold what the fit needs
   for (const RejectedRow& row : table.rejected) std::cerr << "wtim fit: rejected " << row.reason << "\n";
 

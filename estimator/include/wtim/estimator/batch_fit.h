@@ -24,6 +24,12 @@ class FitError : public std::runtime_error {
   explicit FitError(const std::string& what) : std::runtime_error(what) {}
 };
 
+/// How input noise enters the fit (input_noise.h, errors_in_variables.h).
+enum class InputNoiseMethod {
+  kEffectiveVariance,  ///< whitening by the total derivative, first order (default)
+  kErrorsInVariables,  ///< latent inputs per sample, exact; from the first's solution
+};
+
 struct BatchFitSettings {
   /// A fit that runs out of it is a result only when it ended near the
   /// optimum (FitResult::failed).  200 left the lab's baseline fits of data
@@ -34,6 +40,10 @@ struct BatchFitSettings {
   ResidualSettings residual;
   double identifiable_ratio = kIdentifiableStdRatio;
   int robust_noise_passes = 2;  ///< re-solves after re-estimating a robust sigma
+  /// Re-solves after re-evaluating the input-noise whitening at the
+  /// solution (input_noise.h): its G is taken at the start for the first solve.
+  int input_noise_passes = 2;
+  InputNoiseMethod input_noise = InputNoiseMethod::kEffectiveVariance;  ///< [fit] input_noise
   /// Before the full solve, short solves on a subsample from the start and
   /// from a grid of (c, phi) starts pick the basin: cohesion and friction
   /// trade off, and from a poor start the fit can stall at the c = 0 bound.
@@ -83,6 +93,11 @@ struct FitResult {
   Params<double> params;  ///< every parameter, SI, free ones at the solution
   Prior prior;
   Posterior posterior;
+  /// kStatedNoise, or kResidualScaled when a channel's sigma was estimated
+  /// from the residuals or chi2/dof exceeded what the stated sigmas allow
+  /// (then the data information was divided by covariance_scale = chi2/dof).
+  CovarianceKind covariance_kind = CovarianceKind::kStatedNoise;
+  double covariance_scale = 1.0;
   SolveOutcome solve;  ///< the last solve
   int total_iterations = 0;
   int solves = 0;
@@ -90,6 +105,9 @@ struct FitResult {
   int samples_used = 0;
   int samples_without_channels = 0;  ///< skipped: no measured channel
   int samples_failed = 0;            ///< model evaluation failed at the solution
+  int samples_with_input_noise = 0;  ///< whose residuals were whitened for input noise
+  int input_noise_unresolved = 0;    ///< with input noise, but G could not be evaluated: left unwhitened
+  InputNoiseMethod input_noise_method = InputNoiseMethod::kEffectiveVariance;  ///< the one used
   double max_equilibrium_error_N = 0.0;
   double chi2_per_dof = 0.0;
   int dof = 0;

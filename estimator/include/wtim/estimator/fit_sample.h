@@ -10,6 +10,11 @@
 
 namespace wtim::estimator {
 
+/// A sample's inputs that are measured, not exact (issue 16): their noise
+/// enters the residuals through the model's total derivative (input_noise.h).
+enum class Input { kSlip = 0, kSlipAngle = 1, kLoad = 2 };
+constexpr int kNumInputs = 3;
+
 struct FitSample {
   double time_s = 0.0;
   double slip = 0.0;                           ///< eq 20, in [-1, 1]
@@ -23,7 +28,10 @@ struct FitSample {
   /// (has_omega false) the single-wheel nominal of single_wheel_state is used.
   double omega_rad_s = 0.0;
   bool has_omega = false;
+  /// Noise std of slip, slip angle [rad] and load [N], by Input; 0 = exact.
+  std::array<double, kNumInputs> input_sigma{};
 
+  bool has_input_noise() const { return input_sigma[0] > 0.0 || input_sigma[1] > 0.0 || input_sigma[2] > 0.0; }
   bool has(Channel c) const { return (present >> static_cast<int>(c)) & 1u; }
   bool has(int c) const { return (present >> c) & 1u; }
   void set(int c, double v) {

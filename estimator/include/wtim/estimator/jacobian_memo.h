@@ -7,8 +7,9 @@
 // the solution.  With a memo per window slot, the start point's Jacobian of
 // the old samples and the information matrix's pass cost a copy instead of a
 // pass of Jets over the window (profiled: 4 of the 5 passes of a 3-iteration
-// update).  A hit needs the exact same theta, sinkage and noise sigmas, so a
-// memoised solve is bit-identical to one without memo.
+// update).  A hit needs the exact same theta, sinkage, noise sigmas and
+// whitening (input_noise.h), so a memoised solve is bit-identical to one
+// without memo.
 #pragma once
 
 #include <array>
@@ -16,6 +17,7 @@
 #include <ceres/cost_function.h>
 
 #include "wtim/estimator/fit_model.h"
+#include "wtim/estimator/input_noise.h"
 
 namespace wtim::estimator {
 
@@ -25,11 +27,14 @@ struct JacobianMemo {
   std::array<double, kMaxFreeParams> theta{};
   double sinkage_m = 0.0;
   std::array<double, kNumChannels> sigma{};  ///< the sample's resolved noise, part of the residual
+  ResidualWhitening whitening;               ///< and its whitening (inactive without input noise)
   std::array<double, kSampleResiduals> residual{};
   std::array<double, kSampleResiduals * kMaxFreeParams> jacobian_theta{};  ///< row-major, kSampleResiduals x free_count
   std::array<double, kSampleResiduals> jacobian_sinkage{};
 
-  bool matches(const double* theta_in, int k, double sinkage_in, const std::array<double, kNumChannels>& sigma_in) const;
+  /// `whitening_in` null: inactive.
+  bool matches(const double* theta_in, int k, double sinkage_in, const std::array<double, kNumChannels>& sigma_in,
+               const ResidualWhitening* whitening_in) const;
   void invalidate() { valid = false; }
 };
 
@@ -38,7 +43,8 @@ struct JacobianMemo {
 /// when Jacobians are asked for, remembers them.
 class MemoisedSampleCost final : public ceres::CostFunction {
  public:
-  MemoisedSampleCost(ceres::CostFunction* inner, int free_count, const FitSample& sample, JacobianMemo* memo);
+  MemoisedSampleCost(ceres::CostFunction* inner, int free_count, const FitSample& sample,
+                     const ResidualWhitening* whitening, JacobianMemo* memo);
   ~MemoisedSampleCost() override;
   MemoisedSampleCost(const MemoisedSampleCost&) = delete;
   MemoisedSampleCost& operator=(const MemoisedSampleCost&) = delete;
@@ -51,10 +57,13 @@ class MemoisedSampleCost final : public ceres::CostFunction {
   ceres::CostFunction* inner_;
   int free_count_;
   std::array<double, kNumChannels> sigma_;
+  const ResidualWhitening* whitening_;
   JacobianMemo* memo_;
 };
 
-/// One sample's cost for a window solve: memoised when `memo` is non-null.
-ceres::CostFunction* make_window_cost(const FitModel& m, const FitSample& sample, JacobianMemo* memo);
+/// One sample's cost for a window solve: memoised when `memo` is non-null,
+/// whitened when `whitening` is non-null and active (both must outlive it).
+ceres::CostFunction* make_window_cost(const FitModel& m, const FitSample& sample, JacobianMemo* memo,
+                                      const ResidualWhitening* whitening = nullptr);
 
 }  // namespace wtim::estimator

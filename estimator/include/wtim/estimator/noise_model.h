@@ -15,14 +15,37 @@ namespace wtim::estimator {
 enum class NoiseSource { kAbsent, kPerSample, kConfig, kRobustEstimate };
 const char* noise_source_name(NoiseSource s);  ///< "per_sample", "config", "robust_residual", "absent"
 
+/// The inputs' noise in [noise] (the CSV's column names), for rows that do
+/// not state their own; 0 = exact.
+struct InputNoiseConfig {
+  double slip_std = 0.0;
+  double omega_std_rad_s = 0.0;
+  double ground_speed_std_m_s = 0.0;
+  double load_std_N = 0.0;
+  double slip_angle_std_rad = 0.0;  ///< the key is slip_angle_std_deg
+  bool any() const {
+    return slip_std > 0.0 || omega_std_rad_s > 0.0 || ground_speed_std_m_s > 0.0 || load_std_N > 0.0 ||
+           slip_angle_std_rad > 0.0;
+  }
+};
+
 /// The [noise] table: drawbar_std_N, lateral_std_N, torque_std_Nm,
-/// sinkage_std_m; 0 = not given.
+/// sinkage_std_m; 0 = not given.  And the inputs' (InputNoiseConfig).
 struct NoiseConfig {
   std::array<double, kNumChannels> std{};
+  InputNoiseConfig input;
 };
 
 /// Reads [noise] (marking its keys used).  Throws ConfigError for sigma <= 0.
 NoiseConfig read_noise_config(const ConfigReader& reader);
+
+/// The sample of a CSV row with its input noise resolved, each input from
+/// the row's own column, else from `noise.input`: slip from slip_std, else
+/// from the speeds' sigmas through eq 20 at the row's omega_rad_s and
+/// ground_speed_m_s with the wheel radius.  Throws std::invalid_argument
+/// naming the line and the column when a speed sigma is stated for a row
+/// without both speeds (its slip noise cannot be derived).
+FitSample to_fit_sample(const Measurement& m, const NoiseConfig& noise, double radius_m);
 
 /// Gives every present channel of every sample a sigma: its own, else the
 /// config's, else `provisional` (to be replaced by a robust estimate).

@@ -35,6 +35,13 @@ namespace wtim::estimator {
 
 struct ResidualTable;
 
+/// A sample's input-noise whitening is re-evaluated when the estimate has
+/// moved by more than this many posterior sigmas since (input_noise.h): G
+/// is smooth in theta, and over one sigma it changes by far less than the
+/// noise it describes, while re-evaluating every sample each update would
+/// add a pass of Jets over the window.
+constexpr double kRewhitenSigmas = 1.0;
+
 struct OnlineSettings {
   int window_capacity = 200;
   int min_samples = 20;          ///< no solve below this many samples in the window
@@ -133,6 +140,11 @@ class OnlineEstimator {
 
  private:
   void resolve_sigma(FitSample* s) const;
+  /// The config's input sigmas for the inputs the sample states none for.
+  void resolve_input_sigma(FitSample* s) const;
+  /// Re-evaluates the whitening of the gathered samples whose G was taken
+  /// more than kRewhitenSigmas from the estimate, or with other sigmas.
+  void refresh_whitening(int n);
   void check_innovations();
   void restart_after_change(std::uint64_t onset_sequence);
   /// The last solve's window, in-sample, as the detector's reference.
@@ -178,6 +190,7 @@ class OnlineEstimator {
   std::vector<double> sinkage_;
   std::vector<int> slot_of_;
   std::vector<JacobianMemo*> memo_of_;
+  std::vector<ResidualWhitening> whitening_;
   std::vector<NormalisedResidual> reference_;
 };
 

@@ -18,6 +18,15 @@ namespace wtim::estimator {
 /// fraction of the prior's, i.e. they carry >= 15x the prior's information.
 constexpr double kIdentifiableStdRatio = 0.25;
 
+/// What a covariance rests on (issue 16, item 2), the same words in the JSON
+/// and the LCM message.
+enum class CovarianceKind {
+  kStatedNoise,     ///< the stated sigmas, and the residuals agree with them
+  kResidualScaled,  ///< a sigma estimated from the residuals, or inflated by chi2/dof
+  kSandwich,        ///< a sandwich (HAC) estimate from per-sample scores
+};
+const char* covariance_kind_name(CovarianceKind k);  ///< "stated_noise", "residual_scaled", "sandwich"
+
 struct Posterior {
   Eigen::MatrixXd covariance_si;
   Eigen::VectorXd std_si;

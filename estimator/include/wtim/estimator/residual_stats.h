@@ -15,7 +15,7 @@ struct ChannelReport;
 
 struct ResidualTable {
   std::array<std::vector<double>, kNumChannels> raw;         ///< prediction - measurement
-  std::array<std::vector<double>, kNumChannels> normalised;  ///< raw / sigma
+  std::array<std::vector<double>, kNumChannels> normalised;  ///< raw / sigma, or whitened (input_noise.h)
   std::array<std::vector<int>, kNumChannels> sample;         ///< the index of each entry's sample
   int failed = 0;                                            ///< samples whose model evaluation failed
   int measurements = 0;                                      ///< measured values over all channels
@@ -31,8 +31,11 @@ struct ResidualTable {
 /// The model at (theta, sinkage_m[i]) against each sample.  With `memo`
 /// (n pointers, jacobian_memo.h), a sample whose memo is at this point gives
 /// its residuals from there instead of a model evaluation.
+/// With `whitening` (n entries), the normalised residuals of a sample with
+/// active whitening are its whitened ones.
 ResidualTable residual_table(const FitModel& m, const double* theta, const FitSample* samples, int n,
-                             const double* sinkage_m, JacobianMemo* const* memo = nullptr);
+                             const double* sinkage_m, JacobianMemo* const* memo = nullptr,
+                             const ResidualWhitening* whitening = nullptr);
 
 std::array<ChannelReport, kNumChannels> channel_reports(const ResidualTable& res, const std::vector<FitSample>& samples,
                                                         const std::array<NoiseSource, kNumChannels>& source);

@@ -6,6 +6,10 @@
 //   r_0 = (F_z(theta, h) - W) / (equilibrium_rel_sigma * W)
 //   r_c = huber((prediction_c(theta, h) - measured_c) / sigma_c)   c = drawbar, lateral, torque, sinkage
 //
+// With input noise (input_noise.h) the channel residuals are whitened by
+// the sample's own covariance first, r_w = L^-1 (prediction - measured), and
+// Huber applies to the whitened components.
+//
 // The robust loss is applied per channel inside the residual (the square root
 // of Huber's rho, signed), not per block: an outlier in torque must not down-
 // weight the drawbar pull of the same sample, and the equilibrium residual
@@ -18,6 +22,7 @@
 
 #include "wtim/estimator/fit_sample.h"
 #include "wtim/estimator/free_parameters.h"
+#include "wtim/estimator/input_noise.h"
 #include "wtim/evaluator.h"
 #include "wtim/measurement.h"
 
@@ -77,9 +82,15 @@ std::array<T, kNumChannels> predicted_channels(const Params<T>& p, const ModelOp
 template <int N>
 class SampleCost {
  public:
+  /// `whitening`, when given and active, must outlive the cost too.
   SampleCost(const Params<double>& fixed, const ModelOptions& options, const std::array<Param, N>& ids,
-             const FitSample& sample, const ResidualSettings& settings)
-      : fixed_(fixed), options_(options), ids_(ids), sample_(sample), settings_(settings) {}
+             const FitSample& sample, const ResidualSettings& settings, const ResidualWhitening* whitening)
+      : fixed_(fixed),
+        options_(options),
+        ids_(ids),
+        sample_(sample),
+        settings_(settings),
+        whitening_(whitening != nullptr && whitening->active ? whitening : nullptr) {}
 
   template <typename T>
   bool operator()(const T* theta, const T* sinkage_m, T* residual) const {
@@ -90,6 +101,19 @@ class SampleCost {
     if (!st.ok()) return false;  // Ceres rejects the step and shrinks the trust region
     residual[0] = (out.wrench.force_N.z() - T(sample_.load_N)) / T(settings_.equilibrium_rel_sigma * sample_.load_N);
     const std::array<T, kNumChannels> pred = predicted_channels(p, options_, out, sample_);
+    if (whitening_ != nullptr) {
+      std::array<T, kNumChannels> raw{};
+      for (int c = 0; c < kNumChannels; ++c) {
+        const auto i = static_cast<std::size_t>(c);
+        raw[i] = sample_.has(c) ? T(pred[i] - T(sample_.value[i])) : T(0.0);
+      }
+      const std::array<T, kNumChannels> w = whiten(*whitening_, raw);
+      for (int c = 0; c < kNumChannels; ++c) {
+        residual[c + 1] =
+            sample_.has(c) ? huber_residual(w[static_cast<std::size_t>(c)], settings_.huber_threshold) : T(0.0);
+      }
+      return true;
+    }
     for (int c = 0; c < kNumChannels; ++c) {
       const auto i = static_cast<std::size_t>(c);
       residual[c + 1] = sample_.has(c) ? huber_residual(T((pred[i] - T(sample_.value[i])) / T(sample_.sigma[i])),
@@ -105,12 +129,14 @@ class SampleCost {
   std::array<Param, N> ids_;
   const FitSample& sample_;
   ResidualSettings settings_;
+  const ResidualWhitening* whitening_;
 };
 
 /// The autodiff cost of one sample for `free.size()` parameters
-/// (1..kMaxFreeParams).  `fixed`, `options` and `sample` must outlive it.
+/// (1..kMaxFreeParams).  `fixed`, `options`, `sample` and `whitening` (may be
+/// null: no input noise) must outlive it.
 ceres::CostFunction* make_sample_cost(const Params<double>& fixed, const ModelOptions& options,
                                       const FreeParameters& free, const FitSample& sample,
-                                      const ResidualSettings& settings);
+                                      const ResidualSettings& settings, const ResidualWhitening* whitening = nullptr);
 
 }  // namespace wtim::estimator

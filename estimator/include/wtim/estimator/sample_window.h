@@ -17,6 +17,7 @@ struct WindowSlot {
   bool outlier = false;        ///< gated by its innovation: kept for change recovery, not solved
   std::uint64_t sequence = 0;  ///< push count at arrival, unique and increasing
   JacobianMemo memo;           ///< its cost's last Jacobian, reused by the next solve
+  ResidualWhitening whitening;  ///< its input noise in the residuals, refreshed when stale
 };
 
 class SampleWindow {

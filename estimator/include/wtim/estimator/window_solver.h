@@ -45,10 +45,14 @@ int initialise_sinkages(const FitModel& m, const double* theta, const FitSample*
 /// Jacobian is reused where the point is unchanged and remembered for the next.
 /// `on_iteration`, when given and set, is called after each iteration with
 /// its number and cost (the batch fit's progress; the online update passes none).
+/// `whitening` (n entries, or null for none) whitens the residuals of the
+/// samples with input noise (input_noise.h); the same goes for the
+/// functions below.
 using IterationObserver = std::function<void(int iteration, double cost)>;
 SolveOutcome solve_window(const FitModel& m, const Prior& prior, const SolverBudget& budget, const FitSample* samples,
                           int n, double* theta, double* sinkage_m, JacobianMemo* const* memo = nullptr,
-                          const IterationObserver* on_iteration = nullptr);
+                          const IterationObserver* on_iteration = nullptr,
+                          const ResidualWhitening* whitening = nullptr);
 
 /// The Gauss-Newton model of the data cost in theta at a point, the sinkages
 /// marginalised: information J^T J and gradient J^T r, both Schur
@@ -59,13 +63,21 @@ struct MarginalQuadratic {
   int failed = 0;  ///< samples whose model evaluation failed (left out)
 };
 MarginalQuadratic marginal_quadratic(const FitModel& m, const FitSample* samples, int n, const double* theta,
-                                     const double* sinkage_m, JacobianMemo* const* memo = nullptr);
+                                     const double* sinkage_m, JacobianMemo* const* memo = nullptr,
+                                     const ResidualWhitening* whitening = nullptr);
 
 /// The data's information about theta with the sinkages marginalised
 /// (Schur complement of each sample's 1-D sinkage block), J^T J in SI units.
 /// Samples whose model evaluation fails are skipped and counted.  With
 /// `memo`, the solve's last Jacobians are used where they are at this point.
 Eigen::MatrixXd marginal_information(const FitModel& m, const FitSample* samples, int n, const double* theta,
-                                     const double* sinkage_m, int* failed, JacobianMemo* const* memo = nullptr);
+                                     const double* sinkage_m, int* failed, JacobianMemo* const* memo = nullptr,
+                                     const ResidualWhitening* whitening = nullptr);
+
+/// Refreshes whitening[i] of every sample with input noise at (theta,
+/// sinkage_m[i]); a sample whose G cannot be evaluated keeps inactive
+/// whitening (its input noise is then left out).  Returns how many are active.
+int whiten_window(const FitModel& m, const double* theta, const FitSample* samples, int n, const double* sinkage_m,
+                  ResidualWhitening* whitening);
 
 }  // namespace wtim::estimator

@@ -3,7 +3,9 @@
 //
 //   slip, slip_angle_deg, load_N, drawbar_N, lateral_N, torque_Nm, sinkage_m, omega_rad_s
 //   optional: time_s, wheel, ground_speed_m_s, drawbar_std_N, lateral_std_N,
-//             torque_std_Nm, sinkage_std_m
+//             torque_std_Nm, sinkage_std_m,
+//             and the inputs' noise: slip_std, omega_std_rad_s,
+//             ground_speed_std_m_s, load_std_N, slip_angle_std_deg
 //
 // A row without slip (absent column or empty cell) gets it from omega_rad_s,
 // ground_speed_m_s and the wheel radius of SlipDerivation (row_slip.h).
@@ -30,6 +32,24 @@ inline constexpr std::array<const char*, kNumChannels> kChannelStdColumns = {
     kChannelInfo[0].std_column, kChannelInfo[1].std_column, kChannelInfo[2].std_column, kChannelInfo[3].std_column};
 static_assert(kNumChannels == 4, "a new channel needs its column here");
 
+/// The noise std of a row's inputs, where the row states it (each > 0).
+/// Slip's comes from slip_std, or from the speeds' through eq 20
+/// (estimator/input_noise.h).
+struct InputStd {
+  std::optional<double> slip;
+  std::optional<double> omega_rad_s;
+  std::optional<double> ground_speed_m_s;
+  std::optional<double> load_N;
+  std::optional<double> slip_angle_rad;  ///< the CSV has slip_angle_std_deg
+};
+
+/// The columns of InputStd, as they are spelled in the CSV and in [noise].
+inline constexpr const char* kSlipStdColumn = "slip_std";
+inline constexpr const char* kOmegaStdColumn = "omega_std_rad_s";
+inline constexpr const char* kGroundSpeedStdColumn = "ground_speed_std_m_s";
+inline constexpr const char* kLoadStdColumn = "load_std_N";
+inline constexpr const char* kSlipAngleStdColumn = "slip_angle_std_deg";
+
 struct Measurement {
   int line = 0;  ///< line in the source file (1 = header)
   std::optional<double> time_s;
@@ -42,6 +62,7 @@ struct Measurement {
   std::optional<double> ground_speed_m_s;
   std::array<std::optional<double>, kNumChannels> value;  ///< by Channel
   std::array<std::optional<double>, kNumChannels> sigma;  ///< per-sample noise std, by Channel
+  InputStd input_std;                                     ///< per-sample noise std of the inputs
 
   std::optional<double>& channel(Channel c) { return value[static_cast<int>(c)]; }
   const std::optional<double>& channel(Channel c) const { return value[static_cast<int>(c)]; }

@@ -28,6 +28,9 @@ struct WheelVelocity {
   double v_x_m_s = 0.0;  ///< along the heading
   double v_y_m_s = 0.0;  ///< across it, positive left
   double sigma_m_s = 0.0;
+  /// The (earlier) ground-speed message it came from: samples of one block
+  /// that share it share its error (sample_builder.h, set_input_noise).
+  double message_time_s = -1e300;
 };
 
 /// A scalar measurement of one wheel with its time and sigma (<= 0: unknown).
@@ -66,8 +69,9 @@ class RobotInputs {
   /// the alignment tolerance.
   bool wheel_velocity(std::size_t wheel, double time_s, WheelVelocity* out) const;
   /// Load on `wheel` [N]: WTIM_WHEEL_LOAD when fresh, else the static load
-  /// corrected by the attitude.  `from_config` says which.
-  double wheel_load_N(std::size_t wheel, double time_s, bool* from_config) const;
+  /// corrected by the attitude.  `from_config` says which; `sigma_N`, when
+  /// given, gets the message's sigma (0: unknown or from the config).
+  double wheel_load_N(std::size_t wheel, double time_s, bool* from_config, double* sigma_N = nullptr) const;
   /// Drawbar pull / lateral force / sinkage of `wheel` measured within the
   /// alignment tolerance of `time_s`, if any.
   const TimedValue* drawbar_N(std::size_t wheel, double time_s) const;

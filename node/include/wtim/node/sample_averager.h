@@ -37,6 +37,7 @@ class SampleAverager {
   std::array<int, kNumChannels> channel_n_{};
   std::array<double, kNumChannels> sigma_sq_sum_{};
   std::array<int, kNumChannels> sigma_n_{};
+  double last_speed_message_s_ = -1e300;
 };
 
 }  // namespace wtim::node

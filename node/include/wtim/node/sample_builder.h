@@ -27,6 +27,9 @@ struct WheelSample {
   drivers::WheelMeasurement measurement;
   WheelVelocity velocity;
   std::int32_t flags = 0;
+  double load_sigma_N = 0.0;     ///< WTIM_WHEEL_LOAD's sigma, 0 when unknown or from the config
+  int block_samples = 1;         ///< CAN samples in this (block mean) sample
+  int block_speed_messages = 1;  ///< distinct ground-speed messages they came from
   /// True when `fit` may go to the estimator (aligned, not stale).
   bool usable() const { return (flags & (kFlagStale | kFlagMisaligned)) == 0; }
 };
@@ -35,5 +38,16 @@ struct WheelSample {
 /// cannot be used says why in `flags`.
 WheelSample build_sample(const drivers::WheelMeasurement& m, const RobotInputs& inputs, const NodeConfig& config,
                          bool wheel_stale);
+
+/// The inputs' noise of a sample or block mean (issue 16), into
+/// s->fit.input_sigma:
+/// - slip through eq 20 from the ground speed's sigma (the message's, else
+///   [noise] ground_speed_std_m_s), divided by the square root of the
+///   distinct messages in the block, and the encoder's ([noise]
+///   omega_std_rad_s), white per CAN sample; else [noise] slip_std;
+/// - the slip angle from the same velocity sigma;
+/// - the load from WTIM_WHEEL_LOAD's sigma, else [noise] load_std_N (a held
+///   or static load is one error for the whole block).
+void set_input_noise(const NodeConfig& config, WheelSample* s);
 
 }  // namespace wtim::node
