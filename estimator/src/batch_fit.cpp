@@ -235,7 +235,7 @@ FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
   const MarginalQuadratic q =
       eiv ? eiv_marginal_quadratic(model, samples.data(), n, theta.data(), latent)
           : marginal_quadratic(model, samples.data(), n, theta.data(), sinkage.data(), nullptr, white);
-  const Posterior stated = analyse_posterior(q.information, input.prior, settings.identifiable_ratio);
+  const Posterior stated = analyse_posterior(q.information, input.prior, input.free, theta.data(), settings.accuracy);
   r.posterior = stated;
   // A covariance says what it rests on.  Residuals wider than the stated
   // noise allow (outside chi2's central 99.8 %) mean the noise, or the model,
@@ -247,7 +247,8 @@ FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
   if (r.chi2_per_dof > 1.0 && !chi2_consistent(r.chi2_per_dof * r.dof, r.dof)) {
     r.covariance_kind = CovarianceKind::kResidualScaled;
     r.covariance_scale = r.chi2_per_dof;
-    r.posterior = analyse_posterior(q.information / r.covariance_scale, input.prior, settings.identifiable_ratio);
+    r.posterior =
+        analyse_posterior(q.information / r.covariance_scale, input.prior, input.free, theta.data(), settings.accuracy);
   }
   fill_ranges(samples, &r);
   r.failure = solve_failure(r.solve);

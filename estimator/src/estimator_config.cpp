@@ -84,7 +84,8 @@ BatchFitSettings read_fit_settings(const ConfigReader& r) {
   s.residual.huber_threshold = r.number_or("fit.huber_threshold", s.residual.huber_threshold);
   if (s.residual.huber_threshold < 0.0) throw ConfigError(r.source() + ": key 'fit.huber_threshold' must be >= 0");
   s.residual.equilibrium_rel_sigma = positive(r, "fit.equilibrium_rel_sigma", s.residual.equilibrium_rel_sigma);
-  s.identifiable_ratio = positive(r, "fit.identifiable_ratio", s.identifiable_ratio);
+  s.accuracy = read_accuracy_targets(r);
+  s.accuracy.prior_ratio = positive(r, "fit.identifiable_ratio", s.accuracy.prior_ratio);
   s.multi_start = r.boolean_or("fit.multi_start", s.multi_start);
   s.max_rows = positive_int(r, "fit.max_rows", s.max_rows);
   const std::string method =
@@ -94,8 +95,28 @@ BatchFitSettings read_fit_settings(const ConfigReader& r) {
   return s;
 }
 
+AccuracyTargets read_accuracy_targets(const ConfigReader& r) {
+  AccuracyTargets t = AccuracyTargets::from_parameter_table();
+  for (int i = 0; i < kNumParams; ++i) {
+    const ParamInfo& info = param_info(static_cast<Param>(i));
+    const std::string key = std::string("accuracy.") + info.path;
+    const auto v = r.optional_numbers<2>(key);
+    if (!v) continue;
+    const double absolute = (*v)[0], relative = (*v)[1];
+    if (!(absolute >= 0.0 && relative >= 0.0 && absolute + relative > 0.0 && std::isfinite(absolute) &&
+          std::isfinite(relative))) {
+      throw ConfigError(r.source() + ": key '" + key + "' = [" + std::to_string(absolute) + ", " +
+                        std::to_string(relative) + "] must be [2-sigma in " + info.unit +
+                        " >= 0, relative >= 0], not both 0");
+    }
+    t.two_sigma[static_cast<std::size_t>(i)] = AccuracyTarget{absolute * info.config_to_si, relative};
+  }
+  return t;
+}
+
 OnlineSettings read_online_settings(const ConfigReader& r) {
   OnlineSettings s;
+  s.accuracy = read_accuracy_targets(r);
   s.window_capacity = positive_int(r, "online.window", s.window_capacity);
   s.min_samples = positive_int(r, "online.min_samples", s.min_samples);
   s.min_samples_after_change = positive_int(r, "online.min_samples_after_change", s.min_samples_after_change);

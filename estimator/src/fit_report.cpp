@@ -42,7 +42,9 @@ json information_json(const FitResult& r) {
   }
   return {{"normalisation",
            "D (H_data + P^-1) D with D = diag(prior std): eigenvalue 1 = the data add nothing to the prior"},
-          {"identifiable_rule", "posterior std <= identifiable_ratio * prior std, from V diag(1/lambda) V^T"},
+          {"identifiable_rule",
+           "2 posterior std <= the parameter's accuracy target ([accuracy], default the parameter table's: phi 1.5 deg, "
+           "K 15 %, c max(0.3 kPa, 30 %)); without a target, posterior std <= identifiable_ratio * prior std"},
           {"directions", dirs}};
 }
 

@@ -360,7 +360,7 @@ bool OnlineEstimator::near_optimum(const MarginalQuadratic& q, const Posterior& 
 void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable) {
   const MarginalQuadratic q =
       marginal_quadratic(model_, samples_.data(), n, theta_.data(), sinkage_.data(), memo_of_.data(), whitening_.data());
-  const Posterior post = analyse_posterior(q.information, prior_, settings_.identifiable_ratio);
+  const Posterior post = analyse_posterior(q.information, prior_, model_.free, theta_.data(), settings_.accuracy);
   const int iterations = o.iterations;
   const ResidualTable res =
       residual_table(model_, theta_.data(), samples_.data(), n, sinkage_.data(), memo_of_.data(), whitening_.data());

@@ -19,6 +19,18 @@ const char* covariance_kind_name(CovarianceKind k) {
   return "stated_noise";
 }
 
+AccuracyTargets AccuracyTargets::from_parameter_table() {
+  AccuracyTargets t;
+  for (int i = 0; i < kNumParams; ++i) t.two_sigma[static_cast<std::size_t>(i)] = param_info(static_cast<Param>(i)).accuracy;
+  return t;
+}
+
+bool identifiable(const AccuracyTargets& targets, Param id, double value_si, double std_si, double std_ratio) {
+  const AccuracyTarget& t = targets.two_sigma[static_cast<std::size_t>(id)];
+  if (!t.stated()) return std_ratio <= targets.prior_ratio;
+  return 2.0 * std_si <= t.two_sigma_at(value_si);
+}
+
 bool Posterior::all_identifiable() const {
   for (bool b : identifiable) {
     if (!b) return false;
@@ -60,6 +72,16 @@ Posterior analyse_posterior(const Eigen::MatrixXd& data_information, const Prior
   post.well_posed = post.well_posed && post.std_si.allFinite();
   for (Eigen::Index i = 0; i < k; ++i) {
     post.identifiable.push_back(post.well_posed && post.std_ratio[i] <= identifiable_ratio);
+  }
+  return post;
+}
+
+Posterior analyse_posterior(const Eigen::MatrixXd& data_information, const Prior& prior, const FreeParameters& free,
+                            const double* theta, const AccuracyTargets& targets) {
+  Posterior post = analyse_posterior(data_information, prior, targets.prior_ratio);
+  for (int i = 0; i < free.size(); ++i) {
+    post.identifiable[static_cast<std::size_t>(i)] =
+        post.well_posed && identifiable(targets, free.id(i), theta[i], post.std_si[i], post.std_ratio[i]);
   }
   return post;
 }

@@ -46,7 +46,16 @@ TEST(BatchFit, RecoversFjs1WithinTheIssueBoundsFromAPerturbedStart) {
   const ModelConfig truth = paper_config("table4_fjs1_wheel_a.toml");
   const FitResult r = fit_batch(input_for(perturbed_fjs1(), test::synthetic_run(truth, fjs1_spec()).samples));
   EXPECT_TRUE(r.solve.converged) << r.solve.message;
-  EXPECT_TRUE(r.posterior.all_identifiable());
+  // Identifiable means 2 sigma within the accuracy target (issue 16): c and
+  // K are; phi's sigma from 48 rows is 1.0 deg, 2 sigma above its 1.5 deg.
+  const AccuracyTargets targets = AccuracyTargets::from_parameter_table();
+  for (int i = 0; i < r.free.size(); ++i) {
+    const Param id = r.free.id(i);
+    const double two_sigma = targets.two_sigma[static_cast<std::size_t>(id)].two_sigma_at(r.params[id]);
+    EXPECT_EQ(r.posterior.identifiable[static_cast<std::size_t>(i)], 2.0 * std_of(r, id) <= two_sigma) << r.free.path(i);
+  }
+  EXPECT_TRUE(r.posterior.identifiable[static_cast<std::size_t>(r.free.index_of(Param::kCohesion))]);
+  EXPECT_TRUE(r.posterior.identifiable[static_cast<std::size_t>(r.free.index_of(Param::kShearModulus))]);
   EXPECT_NEAR(value(r, Param::kFrictionAngle) / kDegToRad, 37.2, test::kPhiBound_deg);
   EXPECT_NEAR(value(r, Param::kShearModulus), 0.020, test::kShearModulusBoundRel * 0.020);
   EXPECT_TRUE(test::cohesion_within(value(r, Param::kCohesion), 800.0)) << value(r, Param::kCohesion);
@@ -158,6 +167,28 @@ TEST(BatchFit, IsDeterministic) {
   EXPECT_EQ(a.total_iterations, b.total_iterations);
 }
 
+TEST(BatchFit, IdentifiableFollowsTheAccuracyTargetNotThePrior) {
+  // The same data under a prior 100 times tighter or wider: the verdict is
+  // about the data's 2 sigma against the target, whatever the prior's width
+  // (as long as the prior adds little to the data).
+  const ModelConfig truth = paper_config("table4_fjs1_wheel_a.toml");
+  const std::vector<FitSample> samples = test::synthetic_run(truth, fjs1_spec()).samples;
+  std::vector<bool> verdict;
+  for (double scale : {0.1, 1.0, 10.0}) {
+    FitInput in = input_for(truth, samples);
+    for (double& s : in.prior.std_si) s *= scale * 10.0;
+    const FitResult r = fit_batch(in);
+    ASSERT_FALSE(r.failed) << r.failure;
+    if (verdict.empty()) verdict = r.posterior.identifiable;
+    EXPECT_EQ(r.posterior.identifiable, verdict) << "prior x " << scale * 10.0;
+  }
+  // A tighter target turns a verdict: K to 1 %.
+  BatchFitSettings strict;
+  strict.accuracy.two_sigma[static_cast<std::size_t>(Param::kShearModulus)] = AccuracyTarget{0.0, 0.01};
+  const FitResult r = fit_batch(input_for(truth, samples), strict);
+  EXPECT_FALSE(r.posterior.identifiable[static_cast<std::size_t>(r.free.index_of(Param::kShearModulus))]);
+}
+
 TEST(BatchFit, AnUnusedParameterIsReportedNotIdentifiable) {
   // Janosi shear: Wong's K_w does not enter the model, so the data say nothing about it.
   const ModelConfig truth = paper_config("table4_fjs1_wheel_a.toml");
@@ -168,7 +199,7 @@ TEST(BatchFit, AnUnusedParameterIsReportedNotIdentifiable) {
   const int kw = r.free.index_of(Param::kPeakShearDisplacement);
   EXPECT_FALSE(r.posterior.identifiable[static_cast<std::size_t>(kw)]);
   EXPECT_NEAR(r.posterior.std_ratio[kw], 1.0, 1e-6);  // exactly the prior
-  EXPECT_TRUE(r.posterior.identifiable[static_cast<std::size_t>(r.free.index_of(Param::kFrictionAngle))]);
+  EXPECT_TRUE(r.posterior.identifiable[static_cast<std::size_t>(r.free.index_of(Param::kShearModulus))]);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "node_test_support.h"
+#include "wtim/estimator/input_noise.h"
 #include "wtim/node/robot_inputs.h"
 #include "wtim/node/sample_averager.h"
 #include "wtim/node/sample_builder.h"
@@ -144,6 +145,63 @@ TEST(SampleAverager, MeansTheBlockAndShrinksStatedSigmaBySqrtN) {
   SampleAverager passthrough;
   EXPECT_TRUE(passthrough.add(s, &out));
   EXPECT_EQ(out.fit.slip, s.fit.slip);
+}
+
+TEST_F(RobotInputsTest, TheSampleCarriesItsInputNoiseFromTheMessagesAndTheConfig) {
+  // Issue 16: the ground speed's sigma reaches slip (eq 20) and slip angle;
+  // the encoder's from [noise]; the load's from WTIM_WHEEL_LOAD.
+  config.noise.input.omega_std_rad_s = 0.05;
+  ground_speed_t g = vehicle_speed(3.0, 0.1);
+  g.sigma_m_s = 0.002;
+  inputs.on_ground_speed(g);
+  wheel_load_t load{};
+  load.utime = s_to_utime(3.0);
+  load.num_wheels = static_cast<std::int8_t>(config.wheels.num_wheels);
+  for (std::size_t w = 0; w < config.wheels.num_wheels; ++w) {
+    load.normal_load_N[w] = 60.0;
+    load.sigma_N[w] = 1.5;
+    load.valid[w] = true;
+  }
+  ASSERT_EQ(inputs.on_wheel_load(load), InputReject::kNone);
+  drivers::WheelMeasurement m;
+  m.wheel_index = 0;
+  m.time_s = 3.0;
+  const double r = config.model.params.radius_m();
+  m.wheel_speed_rad_s = 0.1 / (r * (1.0 - 0.3));
+  const WheelSample s = build_sample(m, inputs, config, false);
+  using estimator::Input;
+  EXPECT_NEAR(s.fit.input_sigma[static_cast<std::size_t>(Input::kSlip)],
+              estimator::slip_sigma_from_speeds(m.wheel_speed_rad_s, 0.1, r, 0.05, 0.002), kTol);
+  EXPECT_NEAR(s.fit.input_sigma[static_cast<std::size_t>(Input::kSlipAngle)], 0.002 / 0.1, kTol);
+  EXPECT_EQ(s.fit.input_sigma[static_cast<std::size_t>(Input::kLoad)], 1.5);
+  EXPECT_FALSE(s.flags & kFlagLoadFromConfig);
+}
+
+TEST(SampleAverager, ABlocksInputNoiseAveragesAsItsSourcesDo) {
+  // Ten CAN samples on two ground-speed messages: the encoder's noise is
+  // white per sample (/ sqrt 10), the speed's per message (/ sqrt 2).
+  NodeConfig config = test::sim_config();
+  config.noise.input.omega_std_rad_s = 0.05;
+  const double r = config.model.params.radius_m();
+  SampleAverager avg(0.1);
+  WheelSample s, out;
+  constexpr int kSamples = 10;
+  int emitted = 0;
+  for (int i = 0; i <= kSamples; ++i) {
+    s = WheelSample{};
+    s.fit.time_s = s.measurement.time_s = 0.01 * i;
+    s.fit.load_N = 60.0;
+    s.fit.omega_rad_s = 1.5;
+    s.velocity = {0.1, 0.0, 0.002, i < 5 ? 0.0 : 0.05};
+    s.fit.set(static_cast<int>(Channel::kTorque), 1.0);
+    emitted += avg.add(s, &out) ? 1 : 0;
+  }
+  ASSERT_EQ(emitted, 1);
+  EXPECT_EQ(out.block_samples, kSamples);
+  EXPECT_EQ(out.block_speed_messages, 2);
+  set_input_noise(config, &out);
+  EXPECT_NEAR(out.fit.input_sigma[static_cast<std::size_t>(estimator::Input::kSlip)],
+              estimator::slip_sigma_from_speeds(1.5, 0.1, r, 0.05 / std::sqrt(10.0), 0.002 / std::sqrt(2.0)), kTol);
 }
 
 }  // namespace

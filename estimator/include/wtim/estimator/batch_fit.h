@@ -38,7 +38,7 @@ struct BatchFitSettings {
   /// sooner is not slowed.
   SolverBudget budget{1000, 1e6};
   ResidualSettings residual;
-  double identifiable_ratio = kIdentifiableStdRatio;
+  AccuracyTargets accuracy = AccuracyTargets::from_parameter_table();  ///< identifiable; [accuracy], [fit] identifiable_ratio
   int robust_noise_passes = 2;  ///< re-solves after re-estimating a robust sigma
   /// Re-solves after re-evaluating the input-noise whitening at the
   /// solution (input_noise.h): its G is taken at the start for the first solve.

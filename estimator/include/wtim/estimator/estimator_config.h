@@ -8,6 +8,9 @@
 //   [fit]      max_iterations, max_solver_time_s, huber_threshold,
 //              equilibrium_rel_sigma, identifiable_ratio, multi_start, max_rows
 //   [online]   see OnlineSettings
+//   [accuracy] per parameter <dotted path> = [2-sigma in config units, relative]:
+//              what "identifiable" and LOW_EXCITATION ask (default: the
+//              parameter table's accuracy targets)
 //
 // The tool calls reject_unknown() after every reader has run.
 #pragma once
@@ -23,6 +26,9 @@
 #include "wtim/estimator/soil_library.h"
 
 namespace wtim::estimator {
+
+/// The [accuracy] table over the parameter table's defaults.
+AccuracyTargets read_accuracy_targets(const ConfigReader& r);
 
 /// `base` with the entries of `free` that class `c` gives replaced by the
 /// class's values and spreads (the others keep their base prior).

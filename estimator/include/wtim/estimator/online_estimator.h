@@ -67,7 +67,8 @@ struct OnlineSettings {
   ResidualSettings residual;
   GateSettings gate;
   ChangeSettings change;
-  double identifiable_ratio = 0.25;
+  /// What excitation_sufficient (LOW_EXCITATION) asks of each free parameter.
+  AccuracyTargets accuracy = AccuracyTargets::from_parameter_table();
   /// A budgeted solve that stops on its iteration limit still counts as
   /// converged when one more Gauss-Newton step, predicted from the Jacobian
   /// at the solution, would lower the cost (1/2 chi^2) by at most this much:

@@ -10,13 +10,31 @@
 
 #include <Eigen/Core>
 
+#include "wtim/estimator/free_parameters.h"
 #include "wtim/estimator/prior.h"
+#include "wtim/params.h"
 
 namespace wtim::estimator {
 
-/// A parameter is identifiable when the data shrink its sigma to at most this
-/// fraction of the prior's, i.e. they carry >= 15x the prior's information.
+/// A parameter without an accuracy target is identifiable when the data
+/// shrink its sigma to at most this fraction of the prior's, i.e. they carry
+/// >= 15x the prior's information.
 constexpr double kIdentifiableStdRatio = 0.25;
+
+/// The 2-sigma accuracy each parameter must reach to be called identifiable
+/// (issue 16, item 5), by Param: the parameter table's (params.h: phi
+/// 1.5 deg, K 15 %, c the larger of 0.3 kPa and 30 %) unless [accuracy]
+/// says otherwise.  What a controller needs, not how wide the prior was: a
+/// class prior cannot make a parameter identifiable, nor a weak one hide it.
+struct AccuracyTargets {
+  std::array<AccuracyTarget, kNumParams> two_sigma{};
+  double prior_ratio = kIdentifiableStdRatio;  ///< for parameters without a target
+  static AccuracyTargets from_parameter_table();
+};
+
+/// Whether free parameter i, at value_si with posterior sigma std_si and
+/// prior-normalised sigma std_ratio, is identifiable under `targets`.
+bool identifiable(const AccuracyTargets& targets, Param id, double value_si, double std_si, double std_ratio);
 
 /// What a covariance rests on (issue 16, item 2), the same words in the JSON
 /// and the LCM message.
@@ -44,8 +62,13 @@ struct Posterior {
   bool well_posed = true;
 };
 
+/// With the prior rule only (no accuracy targets): for tests and analyses
+/// that do not name their parameters.
 Posterior analyse_posterior(const Eigen::MatrixXd& data_information, const Prior& prior,
                             double identifiable_ratio = kIdentifiableStdRatio);
+/// With the accuracy targets of the free parameters at theta.
+Posterior analyse_posterior(const Eigen::MatrixXd& data_information, const Prior& prior, const FreeParameters& free,
+                            const double* theta, const AccuracyTargets& targets);
 
 /// A solve ended at its optimum when one more Gauss-Newton step would move
 /// no parameter by more than this many posterior sigmas ...
