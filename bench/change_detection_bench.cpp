@@ -15,14 +15,9 @@
 // prints one markdown row per cell as it finishes, then the totals of its
 // cells; cells split across processes (--cells A:B) add up.
 //
-// The drive: two wheels, alternately sampled at 10 Hz (5 Hz each, the HIL
-// rig's block means), at the soil's lightest and heaviest accuracy-case
-// loads, slip a triangle 0.05 -> 0.6 -> 0.05 every 20 s, the second wheel
-// half a period behind.  Drawbar pull and torque carry Gaussian noise of 5 %
-// and 2 % of their largest value (the accuracy cases'); the stated sigma is
-// that times the cell's factor.  The measured slip is the true one plus a
-// white or AR(1) error.  A glitch adds 10-50 sigma to one channel; half of
-// them come in pairs (the next sample too).
+// The drive is tests/estimator/sweep_drive.h: two wheels at 10 Hz, a slip
+// triangle 0.05 -> 0.6 -> 0.05 every 20 s, 5 % drawbar and 2 % torque noise,
+// the cell's slip error, stated-sigma factor and glitches.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -34,6 +29,7 @@
 
 #include "accuracy_case.h"
 #include "online_stream.h"
+#include "sweep_drive.h"
 #include "wtim/estimator/online_estimator.h"
 #include "wtim/estimator/prior.h"
 
@@ -42,10 +38,7 @@ namespace {
 using namespace wtim;
 using namespace wtim::estimator;
 
-constexpr double kDt_s = 0.1;
-constexpr double kSweepPeriod_s = 20.0, kSlipLow = 0.05, kSlipHigh = 0.6;
 constexpr double kWarmup_s = 60.0, kAfterStep_s = 20.0, kDetectWithin_s = 10.0;
-constexpr double kGlitchPairShare = 0.5;
 
 struct Cell {
   int soil = 0;  ///< index into accuracy_cases()
@@ -68,76 +61,16 @@ std::vector<Cell> all_cells() {
   return cells;
 }
 
-/// The sample generator of one run: truth soil(s), noise, glitches.
-class Drive {
- public:
-  Drive(const test::AccuracyCase& c, const Cell& cell, unsigned seed)
-      : cell_(cell), rng_(seed), loads_{c.loads_N.front(), c.loads_N.back()} {
-    (void)c;
-  }
-  void set_truth(const ModelConfig& truth) {
-    truth_ = truth;
-    if (sigma_[0] > 0.0) return;  // the noise is set by the first soil
-    double max_dp = 0.0, max_t = 0.0;
-    for (double load : loads_) {
-      for (double s = kSlipLow; s <= kSlipHigh + 1e-9; s += 0.05) {
-        EquilibriumResult eq;
-        if (!solve_equilibrium(truth.params, truth.options, load, s, 0.0, {}, &eq).ok()) continue;
-        max_dp = std::max(max_dp, std::abs(eq.output.wrench.force_N.x()));
-        max_t = std::max(max_t, std::abs(eq.output.torque_Nm()));
-      }
-    }
-    sigma_ = {0.05 * max_dp, 0.02 * max_t};
-  }
-  /// The next sample, or false when the truth cannot carry the load.
-  bool next(FitSample* out) {
-    const int wheel = static_cast<int>(n_ % 2);
-    const double t = static_cast<double>(n_) * kDt_s;
-    const double phase = std::fmod(t / kSweepPeriod_s + 0.5 * wheel, 1.0);
-    const double tri = phase < 0.5 ? 2.0 * phase : 2.0 - 2.0 * phase;
-    const double slip_true = kSlipLow + (kSlipHigh - kSlipLow) * tri;
-    double& e = slip_error_[static_cast<std::size_t>(wheel)];
-    e = cell_.rho * e + std::sqrt(1.0 - cell_.rho * cell_.rho) * cell_.slip_noise * gauss_(rng_);
-    ++n_;
-    EquilibriumResult eq;
-    if (!solve_equilibrium(truth_.params, truth_.options, loads_[static_cast<std::size_t>(wheel)], slip_true, 0.0, {},
-                           &eq)
-             .ok()) {
-      return false;
-    }
-    FitSample s;
-    s.time_s = t;
-    s.slip = std::clamp(slip_true + e, -1.0, 1.0);
-    s.load_N = loads_[static_cast<std::size_t>(wheel)];
-    const std::array<double, 2> value = {eq.output.wrench.force_N.x(), eq.output.torque_Nm()};
-    const std::array<int, 2> channel = {static_cast<int>(Channel::kDrawbar), static_cast<int>(Channel::kTorque)};
-    const bool glitch = pair_pending_ || unit_(rng_) < cell_.glitch_rate;
-    pair_pending_ = glitch && !pair_pending_ && unit_(rng_) < kGlitchPairShare;
-    const int glitched = glitch ? static_cast<int>(unit_(rng_) * 2.0) : -1;
-    for (std::size_t k = 0; k < 2; ++k) {
-      double v = value[k] + sigma_[k] * gauss_(rng_);
-      if (static_cast<int>(k) == glitched) v += (unit_(rng_) < 0.5 ? -1.0 : 1.0) * sigma_[k] * (10.0 + 40.0 * unit_(rng_));
-      s.set(channel[k], v);
-      s.sigma[static_cast<std::size_t>(channel[k])] = cell_.sigma_factor * sigma_[k];
-      s.has_sigma[static_cast<std::size_t>(channel[k])] = true;
-    }
-    *out = s;
-    return true;
-  }
-  double time_s() const { return static_cast<double>(n_) * kDt_s; }
-
- private:
-  Cell cell_;
-  ModelConfig truth_;
-  std::mt19937_64 rng_;
-  std::normal_distribution<double> gauss_{0.0, 1.0};
-  std::uniform_real_distribution<double> unit_{0.0, 1.0};
-  std::array<double, 2> loads_;
-  std::array<double, 2> sigma_{};
-  std::array<double, 2> slip_error_{};
-  bool pair_pending_ = false;
-  long n_ = 0;
-};
+/// The drive of one cell (sweep_drive.h): the input noise is not stated,
+/// as when these figures were measured.
+test::SweepDrive make_drive(const test::AccuracyCase& c, const Cell& cell, unsigned seed) {
+  test::DriveNoise noise;
+  noise.slip_std = cell.slip_noise;
+  noise.rho = cell.rho;
+  noise.sigma_factor = cell.sigma_factor;
+  noise.glitch_rate = cell.glitch_rate;
+  return test::SweepDrive(c, noise, seed);
+}
 
 struct Estimator {
   OnlineEstimator est;
@@ -182,7 +115,7 @@ struct Tally {
 
 /// Feeds one sample, updates when due; counts converged estimates outside
 /// the bounds of both `a` and `b`.
-void step_once(Estimator* e, Drive* d, const test::AccuracyCase& c, const Params<double>& a, const Params<double>& b,
+void step_once(Estimator* e, test::SweepDrive* d, const test::AccuracyCase& c, const Params<double>& a, const Params<double>& b,
                Tally* t) {
   FitSample s;
   if (!d->next(&s)) return;
@@ -198,11 +131,11 @@ void step_once(Estimator* e, Drive* d, const test::AccuracyCase& c, const Params
 Tally false_alarm_run(const Cell& cell, double hours, unsigned seed) {
   const test::AccuracyCase c = test::accuracy_cases()[static_cast<std::size_t>(cell.soil)];
   const ModelConfig truth = test::paper_config(c.file);
-  Drive d(c, cell, seed);
+  test::SweepDrive d = make_drive(c, cell, seed);
   d.set_truth(truth);
   Estimator e(c, truth);
   Tally t;
-  const long n = static_cast<long>(hours * 3600.0 / kDt_s);
+  const long n = static_cast<long>(hours * 3600.0 / test::SweepDrive::kDt_s);
   for (long i = 0; i < n; ++i) step_once(&e, &d, c, truth.params, truth.params, &t);
   t.hours = hours;
   t.false_alarms = static_cast<long>(e.est.changes_detected());
@@ -228,7 +161,7 @@ Tally step_run(const Cell& cell, int kind, unsigned seed) {
   const test::AccuracyCase c = test::accuracy_cases()[static_cast<std::size_t>(cell.soil)];
   const ModelConfig a = test::paper_config(c.file);
   const ModelConfig b = stepped(c, a, kind);
-  Drive d(c, cell, seed);
+  test::SweepDrive d = make_drive(c, cell, seed);
   d.set_truth(a);
   Estimator e(c, a);
   Tally t;

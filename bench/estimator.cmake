@@ -18,3 +18,10 @@ target_link_libraries(bench_fit_memory PRIVATE wtim::estimator)
 target_include_directories(bench_fit_memory PRIVATE ${PROJECT_SOURCE_DIR}/tests/support
                                                     ${PROJECT_SOURCE_DIR}/tests/estimator)
 target_compile_definitions(bench_fit_memory PRIVATE WTIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Sigma calibration (issue 16, item 3): coverage of the truth by 1 and 2
+# sigma, batch and online, over input-noise cells; run by hand (README).
+wtim_add_benchmark(bench_calibration calibration_bench.cpp)
+target_link_libraries(bench_calibration PRIVATE wtim::estimator)
+target_include_directories(bench_calibration PRIVATE ${PROJECT_SOURCE_DIR}/tests/support
+                                                     ${PROJECT_SOURCE_DIR}/tests/estimator)
+target_compile_definitions(bench_calibration PRIVATE WTIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -15,6 +15,7 @@ wtim_add_library(estimator
     src/errors_in_variables.cpp
     src/window_solver.cpp
     src/posterior.cpp
+    src/sandwich.cpp
     src/residual_stats.cpp
     src/batch_fit.cpp
     src/multi_start.cpp

@@ -9,6 +9,7 @@
 #include "wtim/estimator/input_noise.h"
 #include "wtim/estimator/multi_start.h"
 #include "wtim/estimator/residual_stats.h"
+#include "wtim/estimator/sandwich.h"
 #include "wtim/evaluator.h"
 #include "wtim/io/status_message.h"
 
@@ -234,7 +235,8 @@ FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
   r.channels = channel_reports(res, samples, source);
   const MarginalQuadratic q =
       eiv ? eiv_marginal_quadratic(model, samples.data(), n, theta.data(), latent)
-          : marginal_quadratic(model, samples.data(), n, theta.data(), sinkage.data(), nullptr, white);
+          : marginal_quadratic(model, samples.data(), n, theta.data(), sinkage.data(), nullptr, white,
+                               settings.sandwich);
   const Posterior stated = analyse_posterior(q.information, input.prior, input.free, theta.data(), settings.accuracy);
   r.posterior = stated;
   // A covariance says what it rests on.  Residuals wider than the stated
@@ -249,6 +251,18 @@ FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
     r.covariance_scale = r.chi2_per_dof;
     r.posterior =
         analyse_posterior(q.information / r.covariance_scale, input.prior, input.free, theta.data(), settings.accuracy);
+  }
+  // Errors shared by neighbouring rows (a slip error that drifts along the
+  // sweep) make the information overstate the data: the sandwich says so.
+  if (q.scores.rows() == n) {
+    const Sandwich hac = sandwich_covariance(r.posterior.covariance_si, input.prior, q.scores.data(), n, input.free.size());
+    r.sandwich_bandwidth = hac.bandwidth;
+    r.sandwich_ratio = hac.largest_ratio;
+    if (hac.used) {
+      r.covariance_kind = CovarianceKind::kSandwich;
+      r.posterior = with_covariance(r.posterior, hac.covariance_si, input.prior, input.free, theta.data(),
+                                    settings.accuracy);
+    }
   }
   fill_ranges(samples, &r);
   r.failure = solve_failure(r.solve);

@@ -87,6 +87,7 @@ BatchFitSettings read_fit_settings(const ConfigReader& r) {
   s.accuracy = read_accuracy_targets(r);
   s.accuracy.prior_ratio = positive(r, "fit.identifiable_ratio", s.accuracy.prior_ratio);
   s.multi_start = r.boolean_or("fit.multi_start", s.multi_start);
+  s.sandwich = r.boolean_or("fit.sandwich", s.sandwich);
   s.max_rows = positive_int(r, "fit.max_rows", s.max_rows);
   const std::string method =
       r.choice_or("fit.input_noise", {"effective_variance", "errors_in_variables"}, "effective_variance");
@@ -143,6 +144,7 @@ OnlineSettings read_online_settings(const ConfigReader& r) {
   // Off where an update must stay short (e.g. under emulation): the
   // multi-start's short solves have no time budget of their own.
   s.multi_start = r.boolean_or("online.multi_start", s.multi_start);
+  s.sandwich = r.boolean_or("online.sandwich", s.sandwich);
   return s;
 }
 

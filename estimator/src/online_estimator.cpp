@@ -8,6 +8,7 @@
 #include "wtim/estimator/multi_start.h"
 #include "wtim/estimator/posterior.h"
 #include "wtim/estimator/residual_stats.h"
+#include "wtim/estimator/sandwich.h"
 #include "wtim/estimator/window_solver.h"
 
 namespace wtim::estimator {
@@ -359,8 +360,21 @@ bool OnlineEstimator::near_optimum(const MarginalQuadratic& q, const Posterior& 
 
 void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable) {
   const MarginalQuadratic q =
-      marginal_quadratic(model_, samples_.data(), n, theta_.data(), sinkage_.data(), memo_of_.data(), whitening_.data());
+      marginal_quadratic(model_, samples_.data(), n, theta_.data(), sinkage_.data(), memo_of_.data(), whitening_.data(),
+                         settings_.sandwich);
   const Posterior post = analyse_posterior(q.information, prior_, model_.free, theta_.data(), settings_.accuracy);
+  // What is reported: the sandwich where it exceeds the model-based
+  // covariance.  The convergence tests below keep the model-based one: it is
+  // the Gauss-Newton model of this window's cost.
+  Posterior reported = post;
+  estimate_.covariance_kind = CovarianceKind::kStatedNoise;
+  if (q.scores.rows() == n) {
+    const Sandwich hac = sandwich_covariance(post.covariance_si, prior_, q.scores.data(), n, model_.free.size());
+    if (hac.used) {
+      reported = with_covariance(post, hac.covariance_si, prior_, model_.free, theta_.data(), settings_.accuracy);
+      estimate_.covariance_kind = CovarianceKind::kSandwich;
+    }
+  }
   const int iterations = o.iterations;
   const ResidualTable res =
       residual_table(model_, theta_.data(), samples_.data(), n, sinkage_.data(), memo_of_.data(), whitening_.data());
@@ -380,11 +394,11 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
       post.well_posed && detector_.ready() && fits && (o.converged || (usable && near_optimum(q, post)));
   estimate_.value_si = theta_;
   estimate_.covariance_si.setZero();
-  estimate_.covariance_si.topLeftCorner(k, k) = post.covariance_si;
-  for (int i = 0; i < k; ++i) estimate_.std_si[static_cast<std::size_t>(i)] = post.std_si[i];
+  estimate_.covariance_si.topLeftCorner(k, k) = reported.covariance_si;
+  for (int i = 0; i < k; ++i) estimate_.std_si[static_cast<std::size_t>(i)] = reported.std_si[i];
   estimate_.valid = true;
   estimate_.converged = converged;
-  estimate_.excitation_sufficient = post.all_identifiable();
+  estimate_.excitation_sufficient = reported.all_identifiable();
   estimate_.chi2_per_dof = res.chi2_per_dof(k);
   estimate_.residual_consistent = chi2_consistent(res.chi2, res.measurements - k);
   estimate_.window_samples = n;

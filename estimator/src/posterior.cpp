@@ -86,6 +86,23 @@ Posterior analyse_posterior(const Eigen::MatrixXd& data_information, const Prior
   return post;
 }
 
+Posterior with_covariance(Posterior post, const Eigen::MatrixXd& covariance_si, const Prior& prior,
+                          const FreeParameters& free, const double* theta, const AccuracyTargets& targets) {
+  const auto k = covariance_si.rows();
+  post.covariance_si = covariance_si;
+  post.std_si = covariance_si.diagonal().cwiseSqrt();
+  for (Eigen::Index i = 0; i < k; ++i) {
+    post.std_ratio[i] = post.std_si[i] / prior.std_si[static_cast<std::size_t>(i)];
+    for (Eigen::Index j = 0; j < k; ++j) post.correlation(i, j) = covariance_si(i, j) / (post.std_si[i] * post.std_si[j]);
+  }
+  post.well_posed = post.well_posed && post.std_si.allFinite();
+  for (int i = 0; i < free.size(); ++i) {
+    post.identifiable[static_cast<std::size_t>(i)] =
+        post.well_posed && identifiable(targets, free.id(i), theta[i], post.std_si[i], post.std_ratio[i]);
+  }
+  return post;
+}
+
 GaussNewtonStep gauss_newton_step(const Eigen::VectorXd& data_gradient, const Posterior& post, const Prior& prior,
                                   const double* theta) {
   const auto k = data_gradient.size();

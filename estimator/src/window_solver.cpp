@@ -142,9 +142,10 @@ SolveOutcome solve_window(const FitModel& m, const Prior& prior, const SolverBud
 
 MarginalQuadratic marginal_quadratic(const FitModel& m, const FitSample* samples, int n, const double* theta,
                                      const double* sinkage_m, JacobianMemo* const* memo,
-                                     const ResidualWhitening* whitening) {
+                                     const ResidualWhitening* whitening, bool with_scores) {
   const int k = m.free.size();
-  MarginalQuadratic q{Eigen::MatrixXd::Zero(k, k), Eigen::VectorXd::Zero(k), 0};
+  MarginalQuadratic q{Eigen::MatrixXd::Zero(k, k), Eigen::VectorXd::Zero(k), 0, {}};
+  if (with_scores) q.scores.setZero(n, k);
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> j_theta(kSampleResiduals, k);
   Eigen::VectorXd j_h(kSampleResiduals);
   Eigen::VectorXd residual(kSampleResiduals);
@@ -167,6 +168,7 @@ MarginalQuadratic marginal_quadratic(const FitModel& m, const FitSample* samples
     if (hh > 0.0) j_theta -= j_h * (j_h.transpose() * j_theta) / hh;
     q.information += j_theta.transpose() * j_theta;
     q.gradient += j_theta.transpose() * residual;
+    if (with_scores) q.scores.row(i) = (j_theta.transpose() * residual).transpose();
   }
   return q;
 }

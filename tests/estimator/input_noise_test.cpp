@@ -180,7 +180,7 @@ test::SyntheticSpec fjs1_slip_noise_spec(double slip_std, bool state, unsigned s
 struct Coverage {
   double rms_z = 0.0;         ///< over seeds and over c, phi and K of (estimate - truth) / sigma
   double mean_chi2_per_dof = 0.0;
-  int residual_scaled = 0;    ///< fits whose covariance had to be inflated
+  int not_stated = 0;         ///< fits whose covariance does not rest on the stated noise
 };
 
 Coverage coverage(double slip_std, bool state, int seeds) {
@@ -201,7 +201,7 @@ Coverage coverage(double slip_std, bool state, int seeds) {
       EXPECT_EQ(r.samples_with_input_noise, r.samples_used);
     }
     out.mean_chi2_per_dof += r.chi2_per_dof / seeds;
-    out.residual_scaled += r.covariance_kind == CovarianceKind::kResidualScaled ? 1 : 0;
+    out.not_stated += r.covariance_kind != CovarianceKind::kStatedNoise ? 1 : 0;
     for (int i = 0; i < free.size(); ++i) {
       const double z = (r.params[free.id(i)] - truth.params[free.id(i)]) / r.posterior.std_si[i];
       sum += z * z;
@@ -234,10 +234,11 @@ TEST(InputNoise, StatedSlipNoiseGivesSigmasThatCoverTheTruth) {
 TEST(InputNoise, UnstatedSlipNoiseShowsInChiSquareAndTheCovarianceSaysSo) {
   // The same data with the slip noise left out: the residuals are wider
   // than the stated output noise allows, and the report says that its
-  // covariance was scaled by chi2/dof rather than resting on the noise.
+  // covariance was scaled by chi2/dof (or replaced by the sandwich) rather
+  // than resting on the noise.
   const Coverage c = coverage(0.02, false, kCoverageSeeds);
   EXPECT_GT(c.mean_chi2_per_dof, 1.0 + 3.0 * kMeanChi2Tolerance);
-  EXPECT_GT(c.residual_scaled, kCoverageSeeds / 2);
+  EXPECT_GT(c.not_stated, kCoverageSeeds / 2);
 }
 
 // The effective-variance whitening is the first-order, profile form of the

@@ -44,6 +44,9 @@ struct BatchFitSettings {
   /// solution (input_noise.h): its G is taken at the start for the first solve.
   int input_noise_passes = 2;
   InputNoiseMethod input_noise = InputNoiseMethod::kEffectiveVariance;  ///< [fit] input_noise
+  /// The sandwich (HAC) covariance over the rows in their order (sandwich.h),
+  /// used where it exceeds the model-based one ([fit] sandwich).
+  bool sandwich = true;
   /// Before the full solve, short solves on a subsample from the start and
   /// from a grid of (c, phi) starts pick the basin: cohesion and friction
   /// trade off, and from a poor start the fit can stall at the c = 0 bound.
@@ -95,9 +98,12 @@ struct FitResult {
   Posterior posterior;
   /// kStatedNoise, or kResidualScaled when a channel's sigma was estimated
   /// from the residuals or chi2/dof exceeded what the stated sigmas allow
-  /// (then the data information was divided by covariance_scale = chi2/dof).
+  /// (then the data information was divided by covariance_scale = chi2/dof),
+  /// or kSandwich when the HAC estimate replaced it.
   CovarianceKind covariance_kind = CovarianceKind::kStatedNoise;
   double covariance_scale = 1.0;
+  int sandwich_bandwidth = 0;   ///< the HAC's L, in rows
+  double sandwich_ratio = 1.0;  ///< its largest variance over the model-based (used above kSandwichZ sds)
   SolveOutcome solve;  ///< the last solve
   int total_iterations = 0;
   int solves = 0;

@@ -67,6 +67,10 @@ struct OnlineSettings {
   ResidualSettings residual;
   GateSettings gate;
   ChangeSettings change;
+  /// The sandwich (HAC) covariance over the window in time order, where it
+  /// exceeds the model-based one (sandwich.h): block means and slowly
+  /// drifting slip errors are shared by neighbouring samples.
+  bool sandwich = true;
   /// What excitation_sufficient (LOW_EXCITATION) asks of each free parameter.
   AccuracyTargets accuracy = AccuracyTargets::from_parameter_table();
   /// A budgeted solve that stops on its iteration limit still counts as
@@ -97,6 +101,7 @@ struct OnlineEstimate {
   bool converged = false;              ///< the last solve converged, or ended near the window's optimum
   bool excitation_sufficient = false;  ///< every free parameter identifiable from the window
   bool residual_consistent = false;    ///< chi-square of the window matches the noise
+  CovarianceKind covariance_kind = CovarianceKind::kStatedNoise;  ///< what covariance_si rests on
   double chi2_per_dof = 0.0;
   int window_samples = 0;        ///< samples in the last solve
   int iterations = 0;            ///< of the last update (tracking + acquisition after a rejected step)

@@ -77,6 +77,11 @@ constexpr double kConvergedStepSigmas = 0.5;
 /// lowers it by d^2 / 2, so 0.1 is within about half a sigma.
 constexpr double kConvergedCostChange = 0.1;
 
+/// `post` with another covariance (e.g. the sandwich): std, std_ratio,
+/// correlation and identifiable follow it; the eigen-analysis stays.
+Posterior with_covariance(Posterior post, const Eigen::MatrixXd& covariance_si, const Prior& prior,
+                          const FreeParameters& free, const double* theta, const AccuracyTargets& targets);
+
 /// One more Gauss-Newton step from theta: delta = -(H + P^-1)^-1 (g + P^-1
 /// (theta - mu)), from the data gradient g = J^T r and the posterior.
 struct GaussNewtonStep {

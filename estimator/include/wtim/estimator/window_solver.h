@@ -61,10 +61,13 @@ struct MarginalQuadratic {
   Eigen::MatrixXd information;
   Eigen::VectorXd gradient;
   int failed = 0;  ///< samples whose model evaluation failed (left out)
+  /// With `with_scores`: n x k, row-major, each sample's own A^T r (0 for a
+  /// failed one), in sample order, for the sandwich covariance (sandwich.h).
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> scores;
 };
 MarginalQuadratic marginal_quadratic(const FitModel& m, const FitSample* samples, int n, const double* theta,
                                      const double* sinkage_m, JacobianMemo* const* memo = nullptr,
-                                     const ResidualWhitening* whitening = nullptr);
+                                     const ResidualWhitening* whitening = nullptr, bool with_scores = false);
 
 /// The data's information about theta with the sinkages marginalised
 /// (Schur complement of each sample's 1-D sinkage block), J^T J in SI units.
