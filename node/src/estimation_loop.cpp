@@ -39,19 +39,20 @@ double ResidualTracker::rms_Nm(std::size_t num_wheels) const {
   return n > 0 ? std::sqrt(sum / n) : 0.0;
 }
 
-bool ResidualTracker::wheel_disagrees(std::size_t num_wheels) const {
+std::int32_t ResidualTracker::disagreeing_wheels(std::size_t num_wheels) const {
   double sum = 0.0;
   int n = 0;
   for (std::size_t w = 0; w < num_wheels; ++w) {
     if (seen[w]) sum += mean_Nm[w], ++n;
   }
-  if (n < 2) return false;
+  if (n < 2) return 0;
   const double fleet = sum / n;
   const double standard_error = rms_Nm(num_wheels) / std::sqrt(kSamples);
+  std::int32_t mask = 0;
   for (std::size_t w = 0; w < num_wheels; ++w) {
-    if (seen[w] && std::abs(mean_Nm[w] - fleet) > kDisagreeSigmas * standard_error) return true;
+    if (seen[w] && std::abs(mean_Nm[w] - fleet) > kDisagreeSigmas * standard_error) mask |= std::int32_t{1} << w;
   }
-  return false;
+  return mask;
 }
 
 bool EstimationLoop::init(const NodeConfig& config, MessageSink* sink, std::string* error) {
@@ -203,7 +204,8 @@ void EstimationLoop::publish_estimate(double now_s) {
   std::int32_t q = 0;
   if (inputs_->stale_inputs(now_s) != 0 || any_wheel_stale()) q |= soil_estimate_t::QUALITY_STALE_INPUT;
   if (reset_flag_) q |= soil_estimate_t::QUALITY_RESET;
-  if (residuals_.wheel_disagrees(config_->wheels.num_wheels)) q |= soil_estimate_t::QUALITY_WHEEL_DISAGREES;
+  c.disagreeing_wheels = residuals_.disagreeing_wheels(config_->wheels.num_wheels);
+  if (c.disagreeing_wheels != 0) q |= soil_estimate_t::QUALITY_WHEEL_DISAGREES;
   c.extra_quality_flags = q;
   int used = 0;
   for (std::size_t w = 0; w < config_->wheels.num_wheels; ++w) used += residuals_.seen[w] && !stale_[w] ? 1 : 0;

@@ -97,6 +97,8 @@ soil_estimate_t make_soil_estimate(const EstimateContext& c, std::int64_t sequen
   if (e.converged) q |= soil_estimate_t::QUALITY_CONVERGED;
   if (!e.excitation_sufficient) q |= soil_estimate_t::QUALITY_LOW_EXCITATION;
   m.quality_flags = q;
+  m.covariance_kind = static_cast<std::int8_t>(e.covariance_kind);  // CovarianceKind's order is the message's
+  m.disagreeing_wheels = c.disagreeing_wheels;
   m.wheels_used = c.wheels_used;
   m.residual_rms_Nm = c.residual_rms_Nm;
   m.terrain_class_id = c.terrain_class_id;

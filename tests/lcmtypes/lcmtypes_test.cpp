@@ -29,6 +29,7 @@
 #include "wtim/params.h"
 #include "wtim/sinkage_t.hpp"
 #include "wtim/soil_estimate_t.hpp"
+#include "wtim/soil_estimate_v1_t.hpp"
 #include "wtim/traction_ff_t.hpp"
 #include "wtim/wheel_load_t.hpp"
 #include "wtim/wheel_state_t.hpp"
@@ -192,13 +193,38 @@ TEST(LcmTypes, TheInterfacesDocumentListsTheGeneratedIds) {
   EXPECT_EQ(static_cast<int>(listed.size()), wtim::param_id::kCount) << "every id is listed once";
 }
 
-// Moving the PARAM_* constants out of soil_estimate_t.lcm must not change its
-// fingerprint: LCM hashes fields, not constants, so logs recorded before
-// still decode.  The value is the fingerprint of the message as it was with
-// the constants (main at dbd2bca); a field change must change this test on
+// LCM hashes fields, not constants or the struct's name: version 1 of
+// soil_estimate_t (main at dbd2bca .. 2026-12-23) keeps its fingerprint as
+// the legacy soil_estimate_v1_t.  A field change must change this test on
 // purpose, with a legacy definition kept (docs/interfaces.md).
-TEST(LcmTypes, SoilEstimateFingerprintIsThatOfTheLoggedMessage) {
-  EXPECT_EQ(static_cast<std::uint64_t>(wtim::soil_estimate_t::getHash()), 0xc17ba0c30527499aULL);
+TEST(LcmTypes, SoilEstimateFingerprintsOfBothVersions) {
+  EXPECT_EQ(static_cast<std::uint64_t>(wtim::soil_estimate_v1_t::getHash()), 0xc17ba0c30527499aULL);
+  EXPECT_NE(wtim::soil_estimate_t::getHash(), wtim::soil_estimate_v1_t::getHash());
+}
+
+// soil_estimate_t gained covariance_kind and disagreeing_wheels (version 2).
+// A log recorded with version 1 (tests/lcmtypes/data/soil_estimate_t_v1.lcmlog:
+// three estimates of wtim-node --sim, written by the tree of 0bd43cc)
+// decodes as the legacy type and is refused by the new one.
+TEST(LcmTypes, ASoilEstimateLogRecordedBeforeVersion2DecodesAsTheLegacyType) {
+  wtim::LcmLogReader log;
+  std::string error;
+  ASSERT_TRUE(log.open(std::string(WTIM_SOURCE_DIR) + "/tests/lcmtypes/data/soil_estimate_t_v1.lcmlog", &error))
+      << error;
+  wtim::LcmLogEvent e;
+  int n = 0;
+  while (log.next(&e)) {
+    ASSERT_EQ(e.channel, "WTIM_SOIL_ESTIMATE");
+    wtim::soil_estimate_v1_t old{};
+    ASSERT_EQ(old.decode(e.data.data(), 0, static_cast<int>(e.data.size())), static_cast<int>(e.data.size()));
+    EXPECT_EQ(old.sequence, 10 + n);
+    EXPECT_GT(old.cohesion_Pa, 700.0);
+    EXPECT_LT(old.cohesion_Pa, 900.0);
+    wtim::soil_estimate_t now{};
+    EXPECT_LT(now.decode(e.data.data(), 0, static_cast<int>(e.data.size())), 0) << "a version 1 event is not version 2";
+    ++n;
+  }
+  EXPECT_EQ(n, 3);
 }
 
 // health_t gained the replay counters (version 2).  A log recorded with

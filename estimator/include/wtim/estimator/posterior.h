@@ -37,7 +37,8 @@ struct AccuracyTargets {
 bool identifiable(const AccuracyTargets& targets, Param id, double value_si, double std_si, double std_ratio);
 
 /// What a covariance rests on (issue 16, item 2), the same words in the JSON
-/// and the LCM message.
+/// and the LCM message (soil_estimate_t::COVARIANCE_*, the same order: a
+/// test checks it).
 enum class CovarianceKind {
   kStatedNoise,     ///< the stated sigmas, and the residuals agree with them
   kResidualScaled,  ///< a sigma estimated from the residuals, or inflated by chi2/dof

@@ -46,9 +46,10 @@ struct ResidualTracker {
   std::array<bool, drivers::kMaxWheels> seen{};
   void add(std::size_t wheel, double residual_Nm);
   double rms_Nm(std::size_t num_wheels) const;
-  /// One wheel's mean residual stands out from the fleet's by more than
-  /// kSigmas standard errors of a mean over kSamples.
-  bool wheel_disagrees(std::size_t num_wheels) const;
+  /// Bit w set: wheel w's mean residual stands out from the fleet's by more
+  /// than kSigmas standard errors of a mean over kSamples.
+  std::int32_t disagreeing_wheels(std::size_t num_wheels) const;
+  bool wheel_disagrees(std::size_t num_wheels) const { return disagreeing_wheels(num_wheels) != 0; }
   void reset() { *this = ResidualTracker{}; }
 };
 
