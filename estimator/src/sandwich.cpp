@@ -13,18 +13,36 @@ using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::Ro
 // with alpha(1) from an AR(1) fitted to each score component.  rho is held
 // below 1 so that a near-unit-root score cannot ask for an infinite window.
 constexpr double kMaxRho = 0.97;
+// Samples of several wheels interleave in a window: a wheel's own slip error
+// is correlated at lag = the number of wheels, not at lag 1.  The AR(1) is
+// fitted at the first lag up to kMaxLag whose autocorrelation is significant
+// (kSandwichZ / sqrt(n)), as rho = acf(l)^(1/l); at lag 1 when none is.
+constexpr int kMaxLag = 8;
+
+double autocorrelation(const Eigen::Map<const RowMajor>& s, Eigen::Index a, int lag) {
+  double xy = 0.0, xx = 0.0;
+  for (Eigen::Index t = lag; t < s.rows(); ++t) xy += s(t, a) * s(t - lag, a);
+  for (Eigen::Index t = 0; t < s.rows(); ++t) xx += s(t, a) * s(t, a);
+  return xx > 0.0 ? xy / xx : 0.0;
+}
+
+double ar1_coefficient(const Eigen::Map<const RowMajor>& s, Eigen::Index a) {
+  const double significant = kSandwichZ / std::sqrt(static_cast<double>(s.rows()));
+  for (int lag = 1; lag <= kMaxLag && lag < s.rows(); ++lag) {
+    const double r = autocorrelation(s, a, lag);
+    if (r > significant) return std::pow(r, 1.0 / lag);
+  }
+  return autocorrelation(s, a, 1);
+}
 
 int andrews_bandwidth(const Eigen::Map<const RowMajor>& s) {
   const Eigen::Index n = s.rows();
   double num = 0.0, den = 0.0;
   for (Eigen::Index a = 0; a < s.cols(); ++a) {
-    double xy = 0.0, xx = 0.0;
-    for (Eigen::Index t = 1; t < n; ++t) {
-      xy += s(t, a) * s(t - 1, a);
-      xx += s(t - 1, a) * s(t - 1, a);
-    }
+    double xx = 0.0;
+    for (Eigen::Index t = 0; t < n; ++t) xx += s(t, a) * s(t, a);
     if (!(xx > 0.0)) continue;
-    const double rho = std::clamp(xy / xx, -kMaxRho, kMaxRho);
+    const double rho = std::clamp(ar1_coefficient(s, a), -kMaxRho, kMaxRho);
     double e2 = 0.0;
     for (Eigen::Index t = 1; t < n; ++t) e2 += std::pow(s(t, a) - rho * s(t - 1, a), 2);
     const double sigma4 = std::pow(e2 / static_cast<double>(n - 1), 2);
