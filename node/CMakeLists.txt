@@ -24,7 +24,8 @@ set(WTIM_NODE_SOURCES
   src/can_source.cpp
   src/node.cpp
   src/replay.cpp
-  src/drivetrain_calibration.cpp)
+  src/drivetrain_calibration.cpp
+  src/bus_probe.cpp)
 wtim_add_library(node
   SOURCES ${WTIM_NODE_SOURCES}
   PUBLIC wtim::firmware wtim::config wtim::estimator wtim::drivers wtim::lcmtypes wtim::lcm_inputs Boost::headers

@@ -4,6 +4,7 @@
 //   wtim-node --config robot.toml --replay bus.log --replay-lcm inputs.lcmlog
 //   wtim-node --sim --calibrate-drivetrain   (wheels lifted!)
 //   wtim-node --check-config robot.toml      validate a config without a bus
+//   wtim-node --config robot.toml --probe 5  what is on the bus, and what the config misses
 // See --help and node/README.md.
 #include <memory>
 #include <csignal>
@@ -15,6 +16,7 @@
 #include "wtim/sim/sim_can_source.h"
 #include "wtim/config/config_reader.h"
 #include "wtim/estimator/solver_logging.h"
+#include "wtim/node/bus_probe.h"
 #include "wtim/node/can_source.h"
 #include "wtim/node/drivetrain_calibration.h"
 #include "wtim/node/node.h"
@@ -98,6 +100,13 @@ int main(int argc, char** argv) {
       ->needs(calibrate_opt)
       ->delimiter(',');
   replay_opt->excludes(calibrate_opt);
+  double probe_s = 0.0;
+  auto* probe_opt = app.add_option("--probe", probe_s,
+                                   "listen to the bus for this many seconds, send nothing, and print JSON: the node "
+                                   "ids and message types seen with their rates, what the config needs and what is "
+                                   "missing, the bus state and error counters (exit 0, or 6 when something is missing)")
+                        ->check(CLI::PositiveNumber);
+  probe_opt->excludes(replay_opt)->excludes(calibrate_opt);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -139,6 +148,7 @@ int main(int argc, char** argv) {
       const std::unique_ptr<wtim::node::CanSource> can =
           sim ? wtim::sim::open_sim(config_path, std::cerr) : wtim::node::open_socket_can(config, std::cerr);
       if (!can) return 1;
+      if (probe_s > 0.0) return wtim::node::run_probe(config, probe_s, *can, std::cout, &g_stop);
       if (calibrate) return wtim::node::run_calibration(config, calibration, *can, std::cout, std::cerr);
       code = wtim::node::run_node(config, options, *can, std::cout, std::cerr, &summary);
     }

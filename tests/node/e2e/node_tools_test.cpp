@@ -18,6 +18,9 @@
 
 #include "shell_support.h"
 #include "wtim/config/config_reader.h"
+#include <nlohmann/json.hpp>
+
+#include "wtim/node/bus_probe.h"
 #include "wtim/node/replay.h"
 #include "wtim/plant/plant_config.h"
 
@@ -166,6 +169,42 @@ TEST(NodeCalibration, TheLiftedPlantsDrivetrainLossIsRecovered) {
   // The printed table is a valid config fragment.
   const ConfigReader fragment = ConfigReader::from_string(r.out, "calibration");
   EXPECT_TRUE(fragment.has("effects.drivetrain_friction.coulomb_Nm"));
+}
+
+/// data/node/sim.toml with `from` replaced by `to`, and its plant by an
+/// absolute path, so that the copy works from a scratch directory.
+std::string sim_toml_with(const std::string& from, const std::string& to) {
+  std::ifstream in(kData + "node/sim.toml");
+  std::stringstream s;
+  s << in.rdbuf();
+  std::string t = s.str();
+  const auto swap = [&t](const std::string& a, const std::string& b) {
+    const auto at = t.find(a);
+    EXPECT_NE(at, std::string::npos) << a;
+    if (at != std::string::npos) t.replace(at, a.size(), b);
+  };
+  swap(from, to);
+  swap("plant = \"../plant/rover4_rear_heavy.toml\"", "plant = \"" + kData + "plant/rover4_rear_heavy.toml\"");
+  return t;
+}
+
+TEST(NodeProbe, TheSimulatedBusCarriesWhatTheConfigNeedsAndAMissingNodeIsNamed) {
+  // --probe listens and prints JSON; exit 0 when every needed message came.
+  const fs::path dir = scratch("probe");
+  const ShellResult ok = shell(kBin + "wtim-node --sim --probe 1", dir);
+  ASSERT_EQ(ok.exit_code, 0) << ok.out;
+  const auto r = nlohmann::json::parse(ok.out.substr(ok.out.find('{')));
+  EXPECT_TRUE(r["complete"].get<bool>());
+  EXPECT_TRUE(r["missing"].empty());
+  EXPECT_EQ(r["protocol"], "odrive");
+  // A config naming a node the bus does not have: exit 6, the node named.
+  const fs::path config = dir / "extra_node.toml";
+  std::ofstream(config) << sim_toml_with("node_ids      = [1, 2, 3, 4]", "node_ids      = [1, 2, 3, 9]");
+  const ShellResult missing = shell(kBin + "wtim-node --sim --config " + config.string() + " --probe 1", dir);
+  EXPECT_EQ(missing.exit_code, kProbeIncomplete) << missing.out;
+  const auto m = nlohmann::json::parse(missing.out.substr(missing.out.find('{')));
+  ASSERT_FALSE(m["missing"].empty()) << missing.out;
+  EXPECT_EQ(m["missing"][0]["node_id"], 9);
 }
 
 }  // namespace
