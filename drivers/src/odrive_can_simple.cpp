@@ -125,6 +125,16 @@ bool encode_set_input_vel(std::uint8_t node_id, float velocity_rev_s, float torq
   return true;
 }
 
+bool encode_set_axis_state(std::uint8_t node_id, std::uint32_t state, CanFrame& out) {
+  if (node_id > kMaxNodeId) return false;
+  CanFrame frame;
+  frame.id = static_cast<std::uint32_t>(node_id) << 5 | kSetAxisStateCommand;
+  frame.len = kPayloadBytes;
+  store_u32_le(&frame.data[0], state);
+  out = frame;
+  return true;
+}
+
 CanFrame encode_heartbeat(std::uint8_t node_id, const Heartbeat& heartbeat) {
   CanFrame frame = make_frame(node_id, Command::kHeartbeat);
   store_u32_le(&frame.data[0], heartbeat.axis_error);

@@ -3,9 +3,11 @@
 #include <chrono>
 #include <cmath>
 #include <iomanip>
+#include <istream>
 #include <memory>
 #include <optional>
 #include <ostream>
+#include <string>
 #include <thread>
 
 #include <Eigen/Dense>
@@ -29,13 +31,48 @@ void command_speed(const NodeConfig& config, CanReader* reader, double wheel_spe
   }
 }
 
+/// Zero velocity, then idle, to every drive; and time for the reader thread
+/// to put them on the bus before it is stopped.
+void stop_drives(const NodeConfig& config, CanReader* reader) {
+  constexpr auto kFlush = std::chrono::milliseconds(100);
+  command_speed(config, reader, 0.0);
+  for (std::size_t w = 0; w < config.wheels.num_wheels; ++w) {
+    drivers::CanFrame f;
+    if (drivers::odrive::encode_set_axis_state(config.wheels.wheels[w].node_id, drivers::odrive::kAxisStateIdle, f)) {
+      reader->send(f);
+    }
+  }
+  std::this_thread::sleep_for(kFlush);
+}
+
+bool stopped(const CalibrationOptions& c) { return c.stop != nullptr && c.stop->load(); }
+
+/// On a robot: what the sweep will command, and a "yes" before it starts.
+bool confirm(const NodeConfig& config, const CalibrationOptions& c, std::istream& in, std::ostream& err) {
+  if (c.confirmed) return true;
+  err << "wtim-node --calibrate-drivetrain will SPIN EVERY WHEEL: the wheels must be off the ground.\n"
+      << "  drives (ODrive node ids):";
+  for (std::size_t w = 0; w < config.wheels.num_wheels; ++w) err << " " << int(config.wheels.wheels[w].node_id);
+  err << "\n  Set_Input_Vel at wheel speeds [rad/s]:";
+  for (double s : c.wheel_speeds_rad_s) err << " " << s;
+  err << "\n  each for " << c.settle_s + c.measure_s << " s, then 0 and idle (Set_Axis_State).\n"
+      << "  The drives' own velocity and current limits apply; the node sets none.\n"
+      << "Type yes to start (anything else, or --yes next time): " << std::flush;
+  std::string answer;
+  std::getline(in, answer);
+  if (answer == "yes") return true;
+  err << "wtim-node: not confirmed: nothing was sent to the drives\n";
+  return false;
+}
+
 /// Drains the reader for `seconds`; the means of what arrived, per wheel.
-void measure(CanReader* reader, double seconds, bool keep, std::size_t num_wheels, Points* points) {
+void measure(CanReader* reader, double seconds, bool keep, std::size_t num_wheels, Points* points,
+             const CalibrationOptions& c) {
   std::array<double, drivers::kMaxWheels> speed{}, torque{};
   std::array<int, drivers::kMaxWheels> n{};
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   drivers::WheelMeasurement m;
-  while (std::chrono::steady_clock::now() < end) {
+  while (std::chrono::steady_clock::now() < end && !stopped(c)) {
     while (reader->pop(m)) {
       speed[m.wheel_index] += m.wheel_speed_rad_s;
       torque[m.wheel_index] += m.wheel_torque_Nm;
@@ -87,13 +124,14 @@ FrictionFit fit_friction(const std::vector<FrictionPoint>& points) {
 }
 
 int run_calibration(const NodeConfig& config, const CalibrationOptions& calibration, CanSource& can,
-                    std::ostream& out, std::ostream& err, FrictionFit* pooled_out) {
+                    std::istream& in, std::ostream& out, std::ostream& err, FrictionFit* pooled_out) {
   if (config.can.protocol != Protocol::kOdrive) {
     err << "wtim-node: --calibrate-drivetrain drives the wheels with ODrive Set_Input_Vel; [can] protocol is not "
            "odrive\n";
     return 1;
   }
-  can.lift_wheels();  // a simulator lifts its own; on a robot the user has
+  // A simulator lifts its own wheels; on a robot the user must have, and says so.
+  if (!can.lift_wheels() && !confirm(config, calibration, in, err)) return 1;
   CanReader reader(config, &can.transport());
   if (!reader.start()) {
     err << "wtim-node: cannot start the CAN reader thread\n";
@@ -101,15 +139,28 @@ int run_calibration(const NodeConfig& config, const CalibrationOptions& calibrat
   }
   can.start();
   Points points;
-  for (double speed : calibration.wheel_speeds_rad_s) {
-    command_speed(config, &reader, speed);
-    measure(&reader, calibration.settle_s, false, config.wheels.num_wheels, &points);
-    measure(&reader, calibration.measure_s, true, config.wheels.num_wheels, &points);
+  try {
+    for (double speed : calibration.wheel_speeds_rad_s) {
+      if (stopped(calibration)) break;
+      command_speed(config, &reader, speed);
+      measure(&reader, calibration.settle_s, false, config.wheels.num_wheels, &points, calibration);
+      measure(&reader, calibration.measure_s, true, config.wheels.num_wheels, &points, calibration);
+    }
+    command_speed(config, &reader, 0.0);
+    measure(&reader, calibration.settle_s, false, config.wheels.num_wheels, &points, calibration);
+  } catch (...) {
+    stop_drives(config, &reader);  // whatever went wrong, the wheels stop
+    can.stop();
+    reader.stop();
+    throw;
   }
-  command_speed(config, &reader, 0.0);
-  measure(&reader, calibration.settle_s, false, config.wheels.num_wheels, &points);
+  stop_drives(config, &reader);
   can.stop();
   reader.stop();
+  if (stopped(calibration)) {
+    err << "wtim-node: --calibrate-drivetrain stopped: every drive was commanded 0 and idle; no fit\n";
+    return 1;
+  }
 
   std::vector<FrictionPoint> all;
   out << "# wtim-node --calibrate-drivetrain: lifted wheels at";

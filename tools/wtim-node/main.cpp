@@ -99,6 +99,10 @@ int main(int argc, char** argv) {
   app.add_option("--calibration-speeds", calibration.wheel_speeds_rad_s, "wheel speeds of the sweep [rad/s]")
       ->needs(calibrate_opt)
       ->delimiter(',');
+  app.add_flag("--yes", calibration.confirmed,
+               "with --calibrate-drivetrain on a robot: start without asking (it prints what it will command and "
+               "waits for 'yes' otherwise)")
+      ->needs(calibrate_opt);
   replay_opt->excludes(calibrate_opt);
   double probe_s = 0.0;
   auto* probe_opt = app.add_option("--probe", probe_s,
@@ -149,7 +153,10 @@ int main(int argc, char** argv) {
           sim ? wtim::sim::open_sim(config_path, std::cerr) : wtim::node::open_socket_can(config, std::cerr);
       if (!can) return 1;
       if (probe_s > 0.0) return wtim::node::run_probe(config, probe_s, *can, std::cout, &g_stop);
-      if (calibrate) return wtim::node::run_calibration(config, calibration, *can, std::cout, std::cerr);
+      if (calibrate) {
+        calibration.stop = &g_stop;
+        return wtim::node::run_calibration(config, calibration, *can, std::cin, std::cout, std::cerr);
+      }
       code = wtim::node::run_node(config, options, *can, std::cout, std::cerr, &summary);
     }
   } catch (const std::exception& e) {

@@ -137,6 +137,15 @@ CanFrame encode_request(std::uint8_t node_id, Command command);
 /// bits or a non-finite value, which must never reach a motor.
 bool encode_set_input_vel(std::uint8_t node_id, float velocity_rev_s, float torque_ff_Nm, CanFrame& out);
 
+/// Set_Axis_State (command 0x07), which the drivetrain calibration sends to
+/// leave the drives idle.  Not a member of Command: that enum lists what the
+/// decoder reads and the plant serves, and this is neither.
+constexpr std::uint8_t kSetAxisStateCommand = 0x07;
+/// Set_Axis_State with the requested state (e.g. kAxisStateIdle) in bytes
+/// 0..3 (little-endian).
+/// False (frame untouched) for a node id beyond 6 bits.
+bool encode_set_axis_state(std::uint8_t node_id, std::uint32_t state, CanFrame& out);
+
 /// Encoders for the cyclic messages, used by the simulated plant and tests.
 CanFrame encode_heartbeat(std::uint8_t node_id, const Heartbeat& heartbeat);
 CanFrame encode_encoder_estimates(std::uint8_t node_id, const EncoderEstimates& encoder);

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <iosfwd>
 #include <vector>
 
@@ -19,6 +20,12 @@ struct CalibrationOptions {
   std::vector<double> wheel_speeds_rad_s = {-6.0, -4.0, -2.0, 2.0, 4.0, 6.0};
   double settle_s = 0.5;   ///< after each speed change, before measuring
   double measure_s = 1.0;  ///< averaging time per speed
+  /// --yes: on a robot, start without asking.  Without it the plan is
+  /// printed and the sweep starts only when `in` answers "yes".
+  bool confirmed = false;
+  /// Set (SIGINT, SIGTERM): the sweep stops at once, and the drives are
+  /// commanded to zero velocity and idle.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 /// One point of the speed sweep: mean speed and torque of one wheel.
@@ -43,9 +50,12 @@ FrictionFit fit_friction(const std::vector<FrictionPoint>& points);
 
 /// Runs the sweep on `can` (the config's interface, or a simulator, which
 /// lifts its own wheels), prints the fit of all wheels as a TOML table to
-/// `out`, and each wheel's fit as comments.  Returns 0 on a fit, 1 when the
-/// sweep or the fit failed.
+/// `out`, and each wheel's fit as comments.  On a robot it first prints what
+/// it will command and waits for "yes" on `in` (unless confirmed).  However
+/// it ends (done, stopped, an error), every drive is commanded zero velocity,
+/// then idle (Set_Axis_State).  Returns 0 on a fit; 1 when not confirmed,
+/// stopped, or the sweep or the fit failed.
 int run_calibration(const NodeConfig& config, const CalibrationOptions& calibration, CanSource& can,
-                    std::ostream& out, std::ostream& err, FrictionFit* pooled = nullptr);
+                    std::istream& in, std::ostream& out, std::ostream& err, FrictionFit* pooled = nullptr);
 
 }  // namespace wtim::node
