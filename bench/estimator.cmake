@@ -25,3 +25,9 @@ target_link_libraries(bench_calibration PRIVATE wtim::estimator)
 target_include_directories(bench_calibration PRIVATE ${PROJECT_SOURCE_DIR}/tests/support
                                                      ${PROJECT_SOURCE_DIR}/tests/estimator)
 target_compile_definitions(bench_calibration PRIVATE WTIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Class-confidence calibration (issue 16, item 6): run by hand (README).
+wtim_add_benchmark(bench_class_calibration class_calibration_bench.cpp)
+target_link_libraries(bench_class_calibration PRIVATE wtim::estimator)
+target_include_directories(bench_class_calibration PRIVATE ${PROJECT_SOURCE_DIR}/tests/support
+                                                           ${PROJECT_SOURCE_DIR}/tests/estimator)
+target_compile_definitions(bench_class_calibration PRIVATE WTIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

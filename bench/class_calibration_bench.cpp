@@ -1,0 +1,128 @@
+// Class-confidence calibration (issue 16, item 6): when the classifier says
+// "class X with confidence p", X should be right with a frequency near p.
+// Not a test: a minute of CPU.
+//
+// Each run draws a truth soil from one class of data/soils.toml as the
+// classifier models it (each of c, phi, K from the class's mean and spread,
+// Gaussian, the rest of the soil the class's or FJS-1's), sweeps FJS-1's
+// wheel A over it (the accuracy case: 3 loads x 16 slips, 5 % drawbar and
+// 2 % torque noise), fits c, phi, K and classifies the estimate with its
+// covariance.  Only classes that give c, phi and K take part.
+//   build/bin/bench_class_calibration [--seeds N]
+// prints, per confidence bin, how often the class was right, and the runs
+// answered "unknown".
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "accuracy_case.h"
+#include "wtim/estimator/batch_fit.h"
+#include "wtim/estimator/classifier.h"
+#include "wtim/estimator/soil_library.h"
+
+namespace {
+
+using namespace wtim;
+using namespace wtim::estimator;
+
+constexpr int kBins = 5;  // confidence [0.5, 0.6), ..., [0.9, 1.0]
+
+bool gives_c_phi_k(const SoilClass& c) {
+  return c.find(Param::kCohesion) != nullptr && c.find(Param::kFrictionAngle) != nullptr &&
+         c.find(Param::kShearModulus) != nullptr;
+}
+
+struct Tally {
+  std::array<int, kBins> n{}, right{};
+  int low = 0, low_right = 0;  ///< confidence below 0.5
+  int unknown = 0, failed = 0, runs = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int seeds = 50;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--seeds" && i + 1 < argc) {
+      seeds = std::atoi(argv[++i]);
+    } else {
+      std::fprintf(stderr, "usage: %s [--seeds N]\n", argv[0]);
+      return 64;
+    }
+  }
+  const SoilLibrary library = SoilLibrary::load(std::string(WTIM_SOURCE_DIR) + "/data/soils.toml");
+  const ModelConfig base = test::paper_config("table4_fjs1_wheel_a.toml");
+  const test::AccuracyCase fjs1 = test::accuracy_cases()[0];
+  const FreeParameters free = FreeParameters::parse("c,phi,K");
+  Tally t;
+  std::mt19937_64 rng(20261223);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  for (const SoilClass& cls : library.classes()) {
+    if (!gives_c_phi_k(cls)) continue;
+    for (int s = 0; s < seeds; ++s) {
+      ModelConfig truth = base;
+      for (const SoilValue& v : cls.values) truth.params[v.id] = v.value_si;
+      for (Param p : {Param::kCohesion, Param::kFrictionAngle, Param::kShearModulus}) {
+        const SoilValue* v = cls.find(p);
+        const Bounds b = physical_bounds(p);
+        truth.params[p] = std::clamp(v->value_si + v->std_si * gauss(rng), b.lower, b.upper);
+      }
+      FitInput in;
+      in.model = test::generic_start(truth, Param::kShearModulus);
+      in.free = free;
+      in.prior = weak_prior(free, in.model.params);
+      in.samples = test::synthetic_run(truth, test::accuracy_spec(fjs1, 100u + static_cast<unsigned>(s))).samples;
+      ++t.runs;
+      if (in.samples.size() < 10) {
+        ++t.failed;
+        continue;
+      }
+      FitResult r;
+      try {
+        r = fit_batch(in);
+      } catch (const FitError&) {
+        ++t.failed;
+        continue;
+      }
+      if (r.failed) {
+        ++t.failed;
+        continue;
+      }
+      Eigen::VectorXd x(free.size());
+      for (int i = 0; i < free.size(); ++i) x[i] = r.params[free.id(i)];
+      const Classification c = classify(library, free, x, r.posterior.covariance_si);
+      if (c.id == kUnknownSoil) {
+        ++t.unknown;
+        continue;
+      }
+      const bool right = c.id == cls.id;
+      if (c.confidence < 0.5) {
+        ++t.low;
+        t.low_right += right ? 1 : 0;
+        continue;
+      }
+      const int bin = std::min(kBins - 1, static_cast<int>((c.confidence - 0.5) / 0.1));
+      ++t.n[static_cast<std::size_t>(bin)];
+      t.right[static_cast<std::size_t>(bin)] += right ? 1 : 0;
+    }
+  }
+  std::printf("| confidence | runs | right | goal (bin centre +- 0.05) |\n|---|---|---|---|\n");
+  if (t.low > 0) std::printf("| < 0.5 | %d | %.2f | |\n", t.low, static_cast<double>(t.low_right) / t.low);
+  for (int b = 0; b < kBins; ++b) {
+    const int n = t.n[static_cast<std::size_t>(b)];
+    const double centre = 0.55 + 0.1 * b;
+    if (n == 0) {
+      std::printf("| %.1f-%.1f | 0 | - | %.2f |\n", 0.5 + 0.1 * b, 0.6 + 0.1 * b, centre);
+      continue;
+    }
+    std::printf("| %.1f-%.1f | %d | %.2f | %.2f |\n", 0.5 + 0.1 * b, 0.6 + 0.1 * b, n,
+                static_cast<double>(t.right[static_cast<std::size_t>(b)]) / n, centre);
+  }
+  std::printf("\n%d runs: %d unknown, %d failed or unfittable\n", t.runs, t.unknown, t.failed);
+  return 0;
+}
