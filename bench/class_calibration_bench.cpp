@@ -1,5 +1,7 @@
-// Class-confidence calibration (issue 16, item 6): when the classifier says
-// "class X with confidence p", X should be right with a frequency near p.
+// Class-confidence and feed-forward calibration (issue 16, item 6): when the
+// classifier says "class X with confidence p", X should be right with a
+// frequency near p; and the true slip of maximum drawbar pull should lie
+// within the reported one's 1 sigma in 68 % of runs (goal 68 +- 7 %).
 // Not a test: a minute of CPU.
 //
 // Each run draws a truth soil from one class of data/soils.toml as the
@@ -7,7 +9,9 @@
 // Gaussian, the rest of the soil the class's or FJS-1's), sweeps FJS-1's
 // wheel A over it (the accuracy case: 3 loads x 16 slips, 5 % drawbar and
 // 2 % torque noise), fits c, phi, K and classifies the estimate with its
-// covariance.  Only classes that give c, phi and K take part.
+// covariance, and computes the feed-forward's maximum drawbar pull at the
+// middle load against the truth's (find_max_drawbar), where neither lies at
+// the edge of the slip range.  Only classes that give c, phi and K take part.
 //   build/bin/bench_class_calibration [--seeds N]
 // prints, per confidence bin, how often the class was right, and the runs
 // answered "unknown".
@@ -22,6 +26,8 @@
 #include "accuracy_case.h"
 #include "wtim/estimator/batch_fit.h"
 #include "wtim/estimator/classifier.h"
+#include "wtim/estimator/feed_forward.h"
+#include "wtim/max_drawbar.h"
 #include "wtim/estimator/soil_library.h"
 
 namespace {
@@ -40,7 +46,32 @@ struct Tally {
   std::array<int, kBins> n{}, right{};
   int low = 0, low_right = 0;  ///< confidence below 0.5
   int unknown = 0, failed = 0, runs = 0;
+  int ff = 0, ff_slip_within = 0, ff_drawbar_within = 0, ff_edge = 0;
 };
+
+constexpr double kSlipFrom = 0.02, kSlipTo = 0.9;
+
+/// The feed-forward's maximum drawbar pull against the truth's, in sigmas.
+void score_feed_forward(const ModelConfig& truth, const FitResult& r, const FreeParameters& free, double load_N,
+                        Tally* t) {
+  const FitModel model{r.params, truth.options, free, {}};
+  std::array<double, kMaxFreeParams> theta{};
+  for (int i = 0; i < free.size(); ++i) theta[static_cast<std::size_t>(i)] = r.params[free.id(i)];
+  EstimateView e{&model, theta.data(), r.posterior.covariance_si, {r.slip_min, r.slip_max, r.load_min_N, r.load_max_N}};
+  MaxDrawbar est;
+  DrawbarPeak real;
+  if (!max_drawbar(e, load_N, kSlipFrom, kSlipTo, 0.0, &est).ok() ||
+      !find_max_drawbar(truth.params, truth.options, load_N, kSlipFrom, kSlipTo, 0.0, {}, &real).ok()) {
+    return;
+  }
+  if (est.at_range_edge || real.at_range_edge || !(est.slip.sigma > 0.0)) {
+    ++t->ff_edge;
+    return;
+  }
+  ++t->ff;
+  t->ff_slip_within += std::abs(est.slip.value - real.slip) <= est.slip.sigma ? 1 : 0;
+  t->ff_drawbar_within += std::abs(est.drawbar_N.value - real.drawbar_N) <= est.drawbar_N.sigma ? 1 : 0;
+}
 
 }  // namespace
 
@@ -93,6 +124,7 @@ int main(int argc, char** argv) {
         ++t.failed;
         continue;
       }
+      score_feed_forward(truth, r, free, fjs1.loads_N[1], &t);
       Eigen::VectorXd x(free.size());
       for (int i = 0; i < free.size(); ++i) x[i] = r.params[free.id(i)];
       const Classification c = classify(library, free, x, r.posterior.covariance_si);
@@ -124,5 +156,9 @@ int main(int argc, char** argv) {
                 static_cast<double>(t.right[static_cast<std::size_t>(b)]) / n, centre);
   }
   std::printf("\n%d runs: %d unknown, %d failed or unfittable\n", t.runs, t.unknown, t.failed);
+  std::printf("feed-forward at %.2f N, %d runs (%d with a maximum at the range's edge left out): the true slip of "
+              "maximum drawbar pull within 1 sigma in %.1f %% (goal 68 +- 7 %%), the maximum itself in %.1f %%\n",
+              fjs1.loads_N[1], t.ff, t.ff_edge, t.ff > 0 ? 100.0 * t.ff_slip_within / t.ff : 0.0,
+              t.ff > 0 ? 100.0 * t.ff_drawbar_within / t.ff : 0.0);
   return 0;
 }
