@@ -6,8 +6,8 @@
 #include <Eigen/QR>
 #include <ceres/ceres.h>
 #include <ceres/manifold.h>
-#include <ceres/normal_prior.h>
 
+#include "solver_setup.h"
 #include "wtim/estimator/sample_cost.h"
 #include "wtim/evaluator.h"
 
@@ -79,22 +79,6 @@ std::vector<int> exact_components(const FitSample& s) {
   return fixed;
 }
 
-ceres::Solver::Options eiv_options(const SolverBudget& budget) {
-  ceres::Solver::Options o;
-  o.linear_solver_type = ceres::DENSE_SCHUR;
-  o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  o.max_num_iterations = budget.max_iterations;
-  o.max_solver_time_in_seconds = budget.max_solver_time_s;
-  o.initial_trust_region_radius = budget.initial_trust_region_radius;
-  o.function_tolerance = budget.function_tolerance;
-  o.gradient_tolerance = 1e-12;
-  o.parameter_tolerance = 1e-10;
-  o.num_threads = 1;
-  o.max_num_line_search_step_size_iterations = 0;  // as window_solver.cpp
-  o.logging_type = ceres::SILENT;
-  return o;
-}
-
 }  // namespace
 
 std::vector<LatentInputs> initial_latents(const FitSample* samples, int n, const double* sinkage_m) {
@@ -107,7 +91,6 @@ std::vector<LatentInputs> initial_latents(const FitSample* samples, int n, const
 
 SolveOutcome solve_errors_in_variables(const FitModel& m, const Prior& prior, const SolverBudget& budget,
                                        const FitSample* samples, int n, double* theta, std::vector<LatentInputs>* z) {
-  const int k = m.free.size();
   const double r = m.params.radius_m();
   ceres::Problem problem;
   auto* ordering = new ceres::ParameterBlockOrdering;
@@ -124,35 +107,13 @@ SolveOutcome solve_errors_in_variables(const FitModel& m, const Prior& prior, co
     if (!fixed.empty()) problem.SetManifold(zi, new ceres::SubsetManifold(kLatent, fixed));
     ordering->AddElementToGroup(zi, 0);
   }
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(k, k);
-  Eigen::VectorXd b(k);
-  for (int i = 0; i < k; ++i) {
-    a(i, i) = 1.0 / prior.std_si[static_cast<std::size_t>(i)];
-    b[i] = prior.mean_si[static_cast<std::size_t>(i)];
-  }
-  problem.AddResidualBlock(new ceres::NormalPrior(a, b), nullptr, theta);
+  detail::add_prior_and_bounds(m, prior, &problem, theta);
   ordering->AddElementToGroup(theta, 1);
-  for (int i = 0; i < k; ++i) {
-    const Bounds bd = physical_bounds(m.free.id(i));
-    theta[i] = std::clamp(theta[i], bd.lower, bd.upper);
-    problem.SetParameterLowerBound(theta, i, bd.lower);
-    problem.SetParameterUpperBound(theta, i, bd.upper);
-  }
-  ceres::Solver::Options options = eiv_options(budget);
+  ceres::Solver::Options options = detail::solver_options(budget);  // the latent blocks are eliminated
   options.linear_solver_ordering.reset(ordering);
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
-  SolveOutcome out;
-  out.iterations = static_cast<int>(summary.iterations.size()) - 1;
-  out.successful_steps = std::max(summary.num_successful_steps - 1, 0);  // Ceres counts the start point
-  out.converged = summary.termination_type == ceres::CONVERGENCE;
-  out.usable = summary.IsSolutionUsable();
-  out.termination = ceres::TerminationTypeToString(summary.termination_type);
-  out.message = summary.message;
-  out.initial_cost = summary.initial_cost;
-  out.final_cost = summary.final_cost;
-  out.solver_time_s = summary.total_time_in_seconds;
-  return out;
+  return detail::outcome_of(summary);
 }
 
 MarginalQuadratic eiv_marginal_quadratic(const FitModel& m, const FitSample* samples, int n, const double* theta,

@@ -76,13 +76,21 @@ Posterior analyse_posterior(const Eigen::MatrixXd& data_information, const Prior
   return post;
 }
 
+namespace {
+/// Each free parameter's verdict from the posterior's sigmas.
+void judge_identifiable(const FreeParameters& free, const double* theta, const AccuracyTargets& targets,
+                        Posterior* post) {
+  for (int i = 0; i < free.size(); ++i) {
+    post->identifiable[static_cast<std::size_t>(i)] =
+        post->well_posed && identifiable(targets, free.id(i), theta[i], post->std_si[i], post->std_ratio[i]);
+  }
+}
+}  // namespace
+
 Posterior analyse_posterior(const Eigen::MatrixXd& data_information, const Prior& prior, const FreeParameters& free,
                             const double* theta, const AccuracyTargets& targets) {
   Posterior post = analyse_posterior(data_information, prior, targets.prior_ratio);
-  for (int i = 0; i < free.size(); ++i) {
-    post.identifiable[static_cast<std::size_t>(i)] =
-        post.well_posed && identifiable(targets, free.id(i), theta[i], post.std_si[i], post.std_ratio[i]);
-  }
+  judge_identifiable(free, theta, targets, &post);
   return post;
 }
 
@@ -96,10 +104,7 @@ Posterior with_covariance(Posterior post, const Eigen::MatrixXd& covariance_si, 
     for (Eigen::Index j = 0; j < k; ++j) post.correlation(i, j) = covariance_si(i, j) / (post.std_si[i] * post.std_si[j]);
   }
   post.well_posed = post.well_posed && post.std_si.allFinite();
-  for (int i = 0; i < free.size(); ++i) {
-    post.identifiable[static_cast<std::size_t>(i)] =
-        post.well_posed && identifiable(targets, free.id(i), theta[i], post.std_si[i], post.std_ratio[i]);
-  }
+  judge_identifiable(free, theta, targets, &post);
   return post;
 }
 

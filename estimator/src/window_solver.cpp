@@ -7,13 +7,14 @@
 #include <ceres/ceres.h>
 #include <ceres/normal_prior.h>
 
+#include "solver_setup.h"
 #include "wtim/equilibrium.h"
 
 namespace wtim::estimator {
 
-namespace {
-constexpr double kGuessSinkageFraction = 0.2;
+namespace detail {
 
+namespace {
 Eigen::MatrixXd prior_sqrt_information(const Prior& prior, int n) {
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
   for (int i = 0; i < n; ++i) a(i, i) = 1.0 / prior.std_si[static_cast<std::size_t>(i)];
@@ -25,6 +26,15 @@ Eigen::VectorXd prior_mean(const Prior& prior, int n) {
   for (int i = 0; i < n; ++i) b[i] = prior.mean_si[static_cast<std::size_t>(i)];
   return b;
 }
+
+// Not summary.num_successful_steps: Ceres counts the start point (entry 0 of
+// the iterations) as successful, so a solve whose one step was rejected says 1.
+int accepted_steps(const ceres::Solver::Summary& summary) {
+  if (summary.iterations.empty()) return 0;  // stopped before the start point was evaluated
+  return static_cast<int>(std::count_if(summary.iterations.begin() + 1, summary.iterations.end(),
+                                        [](const ceres::IterationSummary& it) { return it.step_is_successful; }));
+}
+}  // namespace
 
 ceres::Solver::Options solver_options(const SolverBudget& budget) {
   ceres::Solver::Options o;
@@ -47,13 +57,38 @@ ceres::Solver::Options solver_options(const SolverBudget& budget) {
   return o;
 }
 
-// Not summary.num_successful_steps: Ceres counts the start point (entry 0 of
-// the iterations) as successful, so a solve whose one step was rejected says 1.
-int accepted_steps(const ceres::Solver::Summary& summary) {
-  if (summary.iterations.empty()) return 0;  // stopped before the start point was evaluated
-  return static_cast<int>(std::count_if(summary.iterations.begin() + 1, summary.iterations.end(),
-                                        [](const ceres::IterationSummary& it) { return it.step_is_successful; }));
+void add_prior_and_bounds(const FitModel& m, const Prior& prior, ceres::Problem* problem, double* theta) {
+  const int k = m.free.size();
+  problem->AddResidualBlock(new ceres::NormalPrior(prior_sqrt_information(prior, k), prior_mean(prior, k)), nullptr,
+                            theta);
+  for (int i = 0; i < k; ++i) {
+    const Bounds b = physical_bounds(m.free.id(i));
+    theta[i] = std::clamp(theta[i], b.lower, b.upper);
+    problem->SetParameterLowerBound(theta, i, b.lower);
+    problem->SetParameterUpperBound(theta, i, b.upper);
+  }
 }
+
+SolveOutcome outcome_of(const ceres::Solver::Summary& summary) {
+  SolveOutcome out;
+  out.iterations = static_cast<int>(summary.iterations.size()) - 1;  // entry 0 is the start point
+  out.successful_steps = accepted_steps(summary);
+  out.converged = summary.termination_type == ceres::CONVERGENCE;
+  out.usable = summary.IsSolutionUsable();
+  out.termination = ceres::TerminationTypeToString(summary.termination_type);
+  out.message = summary.message;
+  out.initial_cost = summary.initial_cost;
+  out.final_cost = summary.final_cost;
+  out.solver_time_s = summary.total_time_in_seconds;
+  out.jacobian_evaluations = summary.num_jacobian_evaluations;
+  out.residual_evaluations = summary.num_residual_evaluations;
+  return out;
+}
+
+}  // namespace detail
+
+namespace {
+constexpr double kGuessSinkageFraction = 0.2;
 
 /// An IterationObserver as a Ceres callback.
 class IterationReporter : public ceres::IterationCallback {
@@ -67,15 +102,6 @@ class IterationReporter : public ceres::IterationCallback {
  private:
   const IterationObserver& f_;
 };
-
-void bound_theta(const FitModel& m, ceres::Problem* problem, double* theta) {
-  for (int i = 0; i < m.free.size(); ++i) {
-    const Bounds b = physical_bounds(m.free.id(i));
-    theta[i] = std::clamp(theta[i], b.lower, b.upper);
-    problem->SetParameterLowerBound(theta, i, b.lower);
-    problem->SetParameterUpperBound(theta, i, b.upper);
-  }
-}
 }  // namespace
 
 int initialise_sinkages(const FitModel& m, const double* theta, const FitSample* samples, int n, double* sinkage_m) {
@@ -97,7 +123,6 @@ int initialise_sinkages(const FitModel& m, const double* theta, const FitSample*
 SolveOutcome solve_window(const FitModel& m, const Prior& prior, const SolverBudget& budget, const FitSample* samples,
                           int n, double* theta, double* sinkage_m, JacobianMemo* const* memo,
                           const IterationObserver* on_iteration, const ResidualWhitening* whitening) {
-  const int k = m.free.size();
   const double r = m.params.radius_m();
   ceres::Problem problem;
   auto* ordering = new ceres::ParameterBlockOrdering;
@@ -110,12 +135,10 @@ SolveOutcome solve_window(const FitModel& m, const Prior& prior, const SolverBud
     problem.SetParameterUpperBound(&sinkage_m[i], 0, kMaxLatentSinkageFraction * r);
     ordering->AddElementToGroup(&sinkage_m[i], 0);
   }
-  problem.AddResidualBlock(new ceres::NormalPrior(prior_sqrt_information(prior, k), prior_mean(prior, k)), nullptr,
-                           theta);
+  detail::add_prior_and_bounds(m, prior, &problem, theta);
   ordering->AddElementToGroup(theta, 1);
-  bound_theta(m, &problem, theta);
 
-  ceres::Solver::Options options = solver_options(budget);
+  ceres::Solver::Options options = detail::solver_options(budget);
   options.linear_solver_ordering.reset(ordering);
   std::unique_ptr<IterationReporter> reporter;
   if (on_iteration != nullptr && *on_iteration) {
@@ -124,20 +147,7 @@ SolveOutcome solve_window(const FitModel& m, const Prior& prior, const SolverBud
   }
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
-
-  SolveOutcome out;
-  out.iterations = static_cast<int>(summary.iterations.size()) - 1;  // entry 0 is the start point
-  out.successful_steps = accepted_steps(summary);
-  out.converged = summary.termination_type == ceres::CONVERGENCE;
-  out.usable = summary.IsSolutionUsable();
-  out.termination = ceres::TerminationTypeToString(summary.termination_type);
-  out.message = summary.message;
-  out.initial_cost = summary.initial_cost;
-  out.final_cost = summary.final_cost;
-  out.solver_time_s = summary.total_time_in_seconds;
-  out.jacobian_evaluations = summary.num_jacobian_evaluations;
-  out.residual_evaluations = summary.num_residual_evaluations;
-  return out;
+  return detail::outcome_of(summary);
 }
 
 MarginalQuadratic marginal_quadratic(const FitModel& m, const FitSample* samples, int n, const double* theta,

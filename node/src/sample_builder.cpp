@@ -43,7 +43,6 @@ WheelSample build_sample(const drivers::WheelMeasurement& m, const RobotInputs& 
   add_channel(&s, Channel::kDrawbar, inputs.drawbar_N(wheel, m.time_s));
   add_channel(&s, Channel::kLateral, inputs.lateral_N(wheel, m.time_s));
   add_channel(&s, Channel::kSinkage, inputs.sinkage_m(wheel, m.time_s));
-  set_input_noise(config, &out);
   return out;
 }
 

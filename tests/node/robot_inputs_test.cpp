@@ -168,7 +168,8 @@ TEST_F(RobotInputsTest, TheSampleCarriesItsInputNoiseFromTheMessagesAndTheConfig
   m.time_s = 3.0;
   const double r = config.model.params.radius_m();
   m.wheel_speed_rad_s = 0.1 / (r * (1.0 - 0.3));
-  const WheelSample s = build_sample(m, inputs, config, false);
+  WheelSample s = build_sample(m, inputs, config, false);
+  set_input_noise(config, &s);  // a block of one sample
   using estimator::Input;
   EXPECT_NEAR(s.fit.input_sigma[static_cast<std::size_t>(Input::kSlip)],
               estimator::slip_sigma_from_speeds(m.wheel_speed_rad_s, 0.1, r, 0.05, 0.002), kTol);

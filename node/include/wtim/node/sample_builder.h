@@ -35,7 +35,8 @@ struct WheelSample {
 };
 
 /// Builds the sample of `m` at its own time.  Never fails: a sample that
-/// cannot be used says why in `flags`.
+/// cannot be used says why in `flags`.  Its input noise is left to
+/// set_input_noise, which the estimation loop runs on each block mean.
 WheelSample build_sample(const drivers::WheelMeasurement& m, const RobotInputs& inputs, const NodeConfig& config,
                          bool wheel_stale);
 
