@@ -21,7 +21,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(firmware_lib)
 # Host parts, in dependency order.  Each folder is one responsibility.
-foreach(part config io estimator lab drivers lcmtypes lcm_inputs plant node sim vehicle hil tools)
+foreach(part config io estimator lab api drivers lcmtypes lcm_inputs plant node sim vehicle hil tools python)
   if(WTIM_BUILD_HOST AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
     add_subdirectory(${part})
   endif()

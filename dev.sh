@@ -7,6 +7,8 @@
 #   ./dev.sh hil        only the HIL tests (ctest -L hil): on vcan0, natively or in a QEMU guest
 #   ./dev.sh fuzz       build the libFuzzer targets with clang (build-fuzz) and run each for a
 #                       bounded time (WTIM_FUZZ_SECONDS, default 20 s each)
+#   ./dev.sh python     build, then /usr/bin/python3 with the wtim package importable
+#                       (./dev.sh python examples/notebook.py --out notebook_out)
 #   ./dev.sh deps       only install the Debian packages
 # Running any of them twice is harmless: packages already present are not
 # reinstalled, and builds are incremental.
@@ -27,6 +29,9 @@ PACKAGES=(
   libboost-dev
   # plots
   python3 python3-matplotlib python3-numpy
+  # the Python package (python/): pybind11 and the headers for /usr/bin/python3, pandas,
+  # pytest for its tests, Dask (distributed) for its batch jobs
+  python3-dev pybind11-dev python3-pandas python3-pytest python3-distributed
   # drivers: can-utils for candump-log interoperability tests
   can-utils
   # node: ip(8) for a private network namespace with a multicast route (LCM udpm)
@@ -122,6 +127,14 @@ case "${1:-}" in
     ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       ctest --test-dir "$asan_dir" "${selection[@]}" -j"$JOBS" --output-on-failure --timeout 1200
     ;;
+  python)
+    # The Python package from the build tree: ./dev.sh python [SCRIPT ARGS...]
+    # (no arguments: an interactive interpreter with `import wtim` ready).
+    install_packages
+    configure_and_build "$BUILD_DIR"
+    shift
+    PYTHONPATH="$PWD/$BUILD_DIR/python${PYTHONPATH:+:$PYTHONPATH}" exec /usr/bin/python3 "$@"
+    ;;
   hil)
     install_packages
     configure_and_build "$BUILD_DIR"
@@ -136,7 +149,7 @@ case "${1:-}" in
     tests/fuzz/run_fuzzers.sh "${BUILD_DIR}-fuzz" "${WTIM_FUZZ_SECONDS:-20}"
     ;;
   *)
-    sed -n '2,13p' "$0"
+    sed -n '2,15p' "$0"
     exit 64
     ;;
 esac

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -114,6 +115,12 @@ const SoilClass* SoilLibrary::find(const std::string& id) const {
 namespace wtim::estimator {
 
 std::string default_soil_library_path() {
+  // An installed tree that was moved (cmake --install --prefix, the Python
+  // package) says where its share/wtim is.
+  if (const char* dir = std::getenv("WTIM_DATA_DIR")) {
+    const std::string p = std::string(dir) + "/soils.toml";
+    if (std::ifstream(p).good()) return p;
+  }
   for (const char* p : {WTIM_SOILS_SOURCE_PATH, WTIM_SOILS_INSTALL_PATH}) {
     if (std::ifstream(p).good()) return p;
   }

@@ -6,6 +6,10 @@
 namespace wtim::lab {
 
 std::string report_script_path() {
+  if (const char* dir = std::getenv("WTIM_DATA_DIR")) {  // a moved install (soil_library.cpp)
+    const std::string p = std::string(dir) + "/make_report.py";
+    if (std::filesystem::exists(p)) return p;
+  }
   for (const char* p : {WTIM_LAB_REPORT_SOURCE_PATH, WTIM_LAB_REPORT_INSTALL_PATH}) {
     if (std::filesystem::exists(p)) return p;
   }

@@ -4,8 +4,8 @@ file(READ "${PROJECT_SOURCE_DIR}/data/paper/table4_fjs1_wheel_a.toml" WTIM_EMBED
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/data/paper/table4_fjs1_wheel_a.toml")
 configure_file(embedded_default.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/embedded_default.cpp" @ONLY)
 
-add_executable(wtim main.cpp cli_values.cpp config_priors.cpp eval_command.cpp sweep_command.cpp bench_command.cpp fit_command.cpp compare_command.cpp diagnose_command.cpp soil_tests_command.cpp
+add_executable(wtim main.cpp cli_values.cpp eval_command.cpp sweep_command.cpp bench_command.cpp fit_command.cpp compare_command.cpp diagnose_command.cpp soil_tests_command.cpp
                     "${CMAKE_CURRENT_BINARY_DIR}/embedded_default.cpp")
 target_include_directories(wtim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(wtim PRIVATE wtim::config wtim::io wtim::estimator wtim::lab CLI11::CLI11 wtim_warnings)
+target_link_libraries(wtim PRIVATE wtim::api CLI11::CLI11 wtim_warnings)
 install(TARGETS wtim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
-#include "config_priors.h"
+#include "wtim/api/config_priors.h"
 #include "wtim/io/provenance.h"
 #include "embedded_default.h"
 #include "wtim/adaptive_reference.h"
@@ -56,7 +56,7 @@ double relative_difference(const Wrench<double>& a, const Wrench<double>& ref, d
 
 nlohmann::json run_bench(const BenchFlags& f) {
   const ModelConfig cfg =
-      f.config.empty() ? embedded_default_config() : load_model_config_with_estimator_tables(f.config);
+      f.config.empty() ? embedded_default_config() : api::load_model_config_with_estimator_tables(f.config);
   const Params<double>& p = cfg.params;
   const ModelOptions& opt = cfg.options;
   const double beta = f.slip_angle_deg * kDegToRad;

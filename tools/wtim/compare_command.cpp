@@ -5,12 +5,9 @@
 #include <iostream>
 #include <memory>
 
-#include "wtim/io/provenance.h"
 #include "commands.h"
-#include "config_priors.h"
-#include "wtim/config/model_config.h"
-#include "wtim/estimator/estimator_config.h"
-#include "wtim/io/measurement_csv.h"
+#include "wtim/api/compare_job.h"
+#include "wtim/io/provenance.h"
 #include "wtim/lab/report_json.h"
 
 namespace wtim::cli {
@@ -22,30 +19,21 @@ struct CompareFlags {
 };
 
 int run_compare(const CompareFlags& f) {
-  estimator::NoiseConfig noise;
-  MeasurementLimits limits;
-  const ModelConfig model = load_model_config_with_estimator_tables(f.config, &noise, &limits);  // [priors] etc. checked
-
-  const MeasurementTable table = read_measurements_within_limits(f.data, model, limits);
-  for (const RejectedRow& row : table.rejected) std::cerr << "wtim compare: rejected " << row.reason << "\n";
-  std::vector<estimator::FitSample> samples;
-  for (const Measurement& m : table.rows) samples.push_back(estimator::to_fit_sample(m));
-  if (samples.empty()) {
+  const api::CompareJob job = api::run_compare_job(ConfigReader::from_file(f.config), {f.data, std::nullopt});
+  for (const RejectedRow& row : job.rejected) std::cerr << "wtim compare: rejected " << row.reason << "\n";
+  if (job.samples.empty()) {
     std::cerr << "wtim compare: no usable rows in '" << f.data << "'\n";
     return 2;
   }
-  lab::resolve_sigmas_without_fit(noise, &samples);
-  const std::vector<lab::SampleEvaluation> eval = lab::evaluate_samples(model, samples);
-  const lab::ResidualAnalysis a = lab::analyse_residuals(samples, eval, model.params.radius_m());
   if (f.json) {
-    nlohmann::json out = lab::analysis_json(a);
-    out["rejected_rows"] = table.rejected.size();
+    nlohmann::json out = lab::analysis_json(job.analysis);
+    out["rejected_rows"] = job.rejected.size();
     out["provenance"] = provenance_json({f.config, {f.data}, std::nullopt});
     std::cout << out.dump(2) << "\n";
   } else {
-    lab::print_error_table(std::cout, a);
+    lab::print_error_table(std::cout, job.analysis);
   }
-  return a.evaluated > 0 ? 0 : 2;
+  return job.analysis.evaluated > 0 ? 0 : 2;
 }
 }  // namespace
 

@@ -11,14 +11,9 @@
 #include <memory>
 #include <sstream>
 
-#include "wtim/io/provenance.h"
 #include "commands.h"
-#include "config_priors.h"
-#include "wtim/config/model_config.h"
-#include "wtim/estimator/estimator_config.h"
-#include "wtim/io/measurement_csv.h"
-#include "wtim/lab/html_report.h"
-#include "wtim/lab/report_json.h"
+#include "wtim/api/diagnose_job.h"
+#include "wtim/io/provenance.h"
 
 namespace wtim::cli {
 
@@ -29,31 +24,6 @@ struct DiagnoseFlags {
   unsigned seed = 1;
   bool quiet = false;
 };
-
-/// One row per sample: inputs, measured, baseline and after predictions.
-void write_residuals_csv(const std::string& path, const lab::DiagnoseResult& r) {
-  std::ofstream o(path);
-  o << "slip,slip_angle_deg,load_N,status_baseline,status_after";
-  for (const char* c : kChannelColumns) o << ",measured_" << c << ",sigma_" << c << ",baseline_" << c << ",after_" << c;
-  o << "\n";
-  for (std::size_t i = 0; i < r.samples_used.size(); ++i) {
-    const estimator::FitSample& s = r.samples_used[i];
-    o << s.slip << "," << s.slip_angle_rad / kDegToRad << "," << s.load_N << "," << r.baseline_eval[i].status << ","
-      << r.after_eval[i].status;
-    for (int c = 0; c < kNumChannels; ++c) {
-      const auto k = static_cast<std::size_t>(c);
-      if (!s.has(c)) {
-        o << ",,,,";
-        continue;
-      }
-      o << "," << s.value[k] << "," << s.sigma[k] << ",";
-      if (r.baseline_eval[i].ok()) o << r.baseline_eval[i].predicted[k];
-      o << ",";
-      if (r.after_eval[i].ok()) o << r.after_eval[i].predicted[k];
-    }
-    o << "\n";
-  }
-}
 
 /// --out DIR is created and written to before the run, not found unwritable
 /// after a minute of fits (issue 14, item 7).
@@ -67,65 +37,48 @@ void check_out_dir(const std::string& dir) {
   std::filesystem::remove(probe, ec);
 }
 
-int run_diagnose(const DiagnoseFlags& f) {
-  check_out_dir(f.out);
-  const ConfigReader reader = ConfigReader::from_file(f.config);
-  const ModelConfig model = read_model_config(reader);
-  const estimator::NoiseConfig noise = estimator::read_noise_config(reader);
-  lab::DiagnoseSettings settings;
-  std::vector<std::string> notes;
-  settings.prior = read_config_priors(reader, model.params, &notes);  // as wtim fit reads [priors]
-  settings.fit = estimator::read_fit_settings(reader);
-  estimator::read_online_settings(reader);
-  const MeasurementLimits limits = estimator::read_measurement_limits(reader);
-  reader.reject_unknown();
-  settings.free_list = f.free;
-  settings.folds = f.folds;
-  settings.seed = f.seed;
+api::DiagnoseRequest request_of(const DiagnoseFlags& f) {
+  api::DiagnoseRequest request;
+  request.data = {f.data, std::nullopt};
+  request.free = f.free;
+  request.folds = f.folds;
+  request.seed = f.seed;
+  request.argument_prefix = "--";
   std::istringstream names(f.candidates);
-  for (std::string name; std::getline(names, name, ',');) {
-    if (!lab::find_effect(name)) throw CLI::ValidationError("--candidates", "unknown effect '" + name + "'");
-    settings.candidates.push_back(name);
-  }
-  const auto t0 = std::chrono::steady_clock::now();
+  for (std::string name; std::getline(names, name, ',');) request.candidates.push_back(name);
   if (!f.quiet) {
-    settings.progress = [t0](const std::string& what) {
+    const auto t0 = std::chrono::steady_clock::now();
+    request.progress = [t0](const std::string& what) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::cerr << "wtim diagnose [" << static_cast<int>(s) << " s]: " << what << "\n";
     };
   }
+  return request;
+}
 
-  MeasurementTable table = read_measurements_within_limits(f.data, model, limits);
-  const std::vector<estimator::FitSample> samples = fit_samples(&table, noise, model);
-  for (const RejectedRow& row : table.rejected) std::cerr << "wtim diagnose: rejected " << row.reason << "\n";
-
-  nlohmann::json out;
-  int code = 0;
-  lab::DiagnoseResult result;
+int run_diagnose(const DiagnoseFlags& f) {
+  check_out_dir(f.out);
+  api::DiagnoseJob job;
   try {
-    result = lab::diagnose(model, noise, samples, settings);
-    out = lab::diagnose_json(result);
-    out["rejected_rows"] = table.rejected.size();
-    out["notes"] = notes;
-  } catch (const estimator::FitError& e) {
-    out = {{"error", e.what()}, {"rows_read", table.rows.size()}, {"rejected_rows", table.rejected.size()}};
-    std::cerr << "wtim diagnose: " << e.what() << "\n";
-    code = 2;
+    job = api::run_diagnose_job(ConfigReader::from_file(f.config), request_of(f));
+  } catch (const api::RequestError& e) {
+    throw CLI::ValidationError(e.what());
   }
-  out["provenance"] = provenance_json({f.config, {f.data}, static_cast<unsigned long long>(f.seed)});
-  std::cout << out.dump(2) << "\n";
-  if (!f.out.empty() && code == 0) {
-    if (!(std::ofstream(f.out + "/report.json") << out.dump(2) << "\n")) {
-      std::cerr << "wtim diagnose: --out: writing '" << f.out << "/report.json' failed\n";
+  for (const RejectedRow& r : job.rejections) std::cerr << "wtim diagnose: rejected " << r.reason << "\n";
+  if (job.failed) std::cerr << "wtim diagnose: " << job.report["error"].get<std::string>() << "\n";
+  job.report["provenance"] = provenance_json({f.config, {f.data}, static_cast<unsigned long long>(f.seed)});
+  std::cout << job.report.dump(2) << "\n";
+  if (job.failed) return 2;
+  if (!f.out.empty()) {
+    std::string error, note;
+    if (!api::write_diagnose_report(f.out, job, f.python, &error, &note)) {
+      std::cerr << "wtim diagnose: --out: " << error << "\n";
       return 1;
     }
-    write_residuals_csv(f.out + "/residuals.csv", result);
-    std::string error;
-    if (!lab::write_html_report(f.out, f.python, &error))
-      std::cerr << "wtim diagnose: no HTML report: " << error << "\n";
+    if (!note.empty()) std::cerr << "wtim diagnose: " << note << "\n";
     if (!f.quiet) std::cerr << "wtim diagnose: report in " << f.out << "\n";
   }
-  return code;
+  return 0;
 }
 }  // namespace
 
@@ -141,7 +94,8 @@ void add_diagnose_command(CLI::App& app, int* exit_code) {
       ->capture_default_str()
       ->check(CLI::Range(2, 20));
   cmd->add_option("--seed", f->seed, "seed of the fold assignment")->capture_default_str();
-  cmd->add_option("--candidates", f->candidates, "comma-separated effects to try (default: all not enabled)");
+  cmd->add_option("--candidates", f->candidates,
+                  "comma-separated effects to try (default: all not enabled): " + api::candidate_names());
   cmd->add_option("--out", f->out, "folder for report.json, residuals.csv and report.html");
   cmd->add_option("--python", f->python, "Python with matplotlib for the HTML report")->capture_default_str();
   cmd->add_flag("--quiet", f->quiet, "no progress on stderr");

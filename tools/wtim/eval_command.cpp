@@ -5,7 +5,7 @@
 #include "wtim/io/provenance.h"
 #include "cli_values.h"
 #include "commands.h"
-#include "config_priors.h"
+#include "wtim/api/config_priors.h"
 #include "wtim/config/model_config.h"
 #include "wtim/equilibrium.h"
 #include "wtim/io/wheel_record.h"
@@ -22,7 +22,7 @@ struct EvalFlags {
 };
 
 int run_eval(const EvalFlags& f, bool by_load) {
-  const ModelConfig cfg = load_model_config_with_estimator_tables(f.config);
+  const ModelConfig cfg = api::load_model_config_with_estimator_tables(f.config);
   WheelOutput<double> out;
   Status st;
   if (by_load) {

@@ -9,7 +9,7 @@
 
 #include "cli_values.h"
 #include "commands.h"
-#include "config_priors.h"
+#include "wtim/api/config_priors.h"
 #include "wtim/config/model_config.h"
 #include "wtim/equilibrium.h"
 #include "wtim/io/measurement_csv.h"
@@ -143,7 +143,7 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
     for (double s : {f->drawbar_sigma_N, f->lateral_sigma_N, f->torque_sigma_Nm, f->sinkage_sigma_m}) {
       if (!(s >= 0.0)) throw CLI::ValidationError("--*-sigma", "noise sigma must be >= 0");
     }
-    const ModelConfig cfg = load_model_config_with_estimator_tables(f->config);
+    const ModelConfig cfg = api::load_model_config_with_estimator_tables(f->config);
     const std::vector<SweepPoint> points = run_points(cfg, *f);
     if (f->as_measurements) {
       print_measurements(points, *f, cfg);

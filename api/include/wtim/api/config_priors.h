@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,7 +18,7 @@
 #include "wtim/io/measurement_csv.h"
 #include "wtim/io/measurement_limits.h"
 
-namespace wtim::cli {
+namespace wtim::api {
 
 /// The soils.toml of [priors] library (default data/soils.toml), or null with
 /// a note when it is absent and no [priors] class needs it.
@@ -37,10 +38,20 @@ PriorFunction read_config_priors(const ConfigReader& reader, const Params<double
 /// ConfigError naming an unknown or bad key.
 ModelConfig load_model_config_with_estimator_tables(const std::string& path, estimator::NoiseConfig* noise = nullptr,
                                                    MeasurementLimits* limits = nullptr);
+/// The same for a config already parsed (a string, a Python dict).
+ModelConfig model_config_with_estimator_tables(const ConfigReader& reader, estimator::NoiseConfig* noise = nullptr,
+                                              MeasurementLimits* limits = nullptr);
+
+/// Where a measurement table comes from: a CSV file, or the CSV's text
+/// (a pandas DataFrame written with to_csv), named for messages.
+struct MeasurementSource {
+  std::string name;                 ///< the path, or e.g. "DataFrame"
+  std::optional<std::string> text;  ///< the CSV itself; absent: read the file `name`
+};
 
 /// The measurement CSV, its slip derived with the config's wheel radius, and
 /// rows outside `limits` ([limits]) rejected with their line and value.
-MeasurementTable read_measurements_within_limits(const std::string& path, const ModelConfig& model,
+MeasurementTable read_measurements_within_limits(const MeasurementSource& source, const ModelConfig& model,
                                                  const MeasurementLimits& limits);
 
 /// The fit samples of the table's rows with their input noise resolved
@@ -50,4 +61,4 @@ MeasurementTable read_measurements_within_limits(const std::string& path, const 
 std::vector<estimator::FitSample> fit_samples(MeasurementTable* table, const estimator::NoiseConfig& noise,
                                               const ModelConfig& model, std::vector<int>* lines = nullptr);
 
-}  // namespace wtim::cli
+}  // namespace wtim::api

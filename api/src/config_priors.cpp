@@ -1,11 +1,12 @@
-#include "config_priors.h"
+#include "wtim/api/config_priors.h"
 
 #include <algorithm>
 #include <fstream>
+#include <sstream>
 
 #include "wtim/estimator/estimator_config.h"
 
-namespace wtim::cli {
+namespace wtim::api {
 
 std::shared_ptr<const estimator::SoilLibrary> load_prior_library(const ConfigReader& reader,
                                                                  std::vector<std::string>* notes) {
@@ -38,7 +39,11 @@ PriorFunction read_config_priors(const ConfigReader& reader, const Params<double
 
 ModelConfig load_model_config_with_estimator_tables(const std::string& path, estimator::NoiseConfig* noise,
                                                    MeasurementLimits* limits) {
-  const ConfigReader reader = ConfigReader::from_file(path);
+  return model_config_with_estimator_tables(ConfigReader::from_file(path), noise, limits);
+}
+
+ModelConfig model_config_with_estimator_tables(const ConfigReader& reader, estimator::NoiseConfig* noise,
+                                              MeasurementLimits* limits) {
   const ModelConfig model = read_model_config(reader);
   const estimator::NoiseConfig n = estimator::read_noise_config(reader);
   if (noise != nullptr) *noise = n;
@@ -52,10 +57,17 @@ ModelConfig load_model_config_with_estimator_tables(const std::string& path, est
   return model;
 }
 
-MeasurementTable read_measurements_within_limits(const std::string& path, const ModelConfig& model,
+MeasurementTable read_measurements_within_limits(const MeasurementSource& source, const ModelConfig& model,
                                                  const MeasurementLimits& limits) {
-  MeasurementTable table = read_measurement_csv(path, SlipDerivation{model.params.radius_m()});
-  apply_limits(limits, model.params.radius_m(), path, &table);
+  const SlipDerivation slip{model.params.radius_m()};
+  MeasurementTable table;
+  if (source.text) {
+    std::istringstream in(*source.text);
+    table = parse_measurement_csv(in, source.name, slip);
+  } else {
+    table = read_measurement_csv(source.name, slip);
+  }
+  apply_limits(limits, model.params.radius_m(), source.name, &table);
   return table;
 }
 
@@ -79,4 +91,4 @@ std::vector<estimator::FitSample> fit_samples(MeasurementTable* table, const est
   return out;
 }
 
-}  // namespace wtim::cli
+}  // namespace wtim::api
