@@ -15,7 +15,7 @@ target_include_directories(wtim_mujoco INTERFACE ${WTIM_MUJOCO_INCLUDE_DIR})
 target_link_libraries(wtim_mujoco INTERFACE ${WTIM_MUJOCO_LIBRARY})
 
 add_library(wtim_vehicle src/terrain.cpp src/wheel_force.cpp src/vehicle_spec.cpp src/simulation.cpp
-                         src/drawbar_pull.cpp src/run_outputs.cpp)
+                         src/drawbar_pull.cpp src/run_outputs.cpp src/progress_monitor.cpp)
 add_library(wtim::vehicle ALIAS wtim_vehicle)
 set_target_properties(wtim_vehicle PROPERTIES EXPORT_NAME vehicle POSITION_INDEPENDENT_CODE ON)
 target_include_directories(wtim_vehicle PUBLIC

@@ -3,7 +3,7 @@ if(NOT TARGET wtim::vehicle)
   return()
 endif()
 
-wtim_add_gtest(NAME vehicle_test SOURCES terrain_test.cpp wheel_force_test.cpp simulation_test.cpp
+wtim_add_gtest(NAME vehicle_test SOURCES terrain_test.cpp wheel_force_test.cpp simulation_test.cpp progress_monitor_test.cpp
   LIBS wtim::vehicle)
 
 wtim_add_gtest(NAME vehicle_scenario_test SOURCES scenario_test.cpp LIBS wtim::vehicle LABELS slow)

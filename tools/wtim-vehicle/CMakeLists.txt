@@ -18,3 +18,9 @@ if(TARGET wtim::vehicle_hil)
   target_link_libraries(wtim-vehicle PRIVATE wtim::vehicle_hil)
   target_compile_definitions(wtim-vehicle PRIVATE WTIM_VEHICLE_HIL=1)
 endif()
+# Installed with its scenarios and the paper's wheel configs they name
+# (relative paths: vehicle/ -> ../paper/), for the Python package's mobility
+# Monte Carlo, which passes --config itself.
+install(TARGETS wtim-vehicle RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/vehicle ${PROJECT_SOURCE_DIR}/data/paper
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/wtim FILES_MATCHING PATTERN "*.toml")

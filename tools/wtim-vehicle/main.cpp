@@ -3,7 +3,7 @@
 //   wtim-vehicle --scenario ugv8|rover4-slope|rover4-hil --duration S --out DIR
 //
 // writes DIR/trajectory.csv, DIR/wheel_forces.csv, DIR/summary.txt,
-// DIR/model.xml (the MJCF as loaded) and DIR/*.png (python3-matplotlib).
+// DIR/summary.json (stalled, stall_slope_deg, final_distance_m), DIR/model.xml (the MJCF as loaded) and DIR/*.png (python3-matplotlib).
 // A scenario with a [hil] table (rover4-hil) also writes what the rover's
 // drives and sensors would send the onboard node: DIR/bus.log (candump -L)
 // and DIR/inputs.lcmlog (LCM log), for `wtim-node --replay`.
@@ -23,7 +23,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include "wtim/io/provenance.h"
+#include "wtim/vehicle/progress_monitor.h"
 #include "wtim/vehicle/run_outputs.h"
 #include "wtim/vehicle/simulation.h"
 #ifdef WTIM_VEHICLE_HIL
@@ -31,6 +34,32 @@
 #endif
 
 namespace {
+
+bool driving(const wtim::vehicle::Simulation& sim) {
+  for (int i = 0; i < sim.num_wheels(); ++i) {
+    if (sim.wheel_command_rad_s(i) != 0.0) return true;
+  }
+  return false;
+}
+
+/// summary.json: the outcome as numbers, for scripts (the Python package's
+/// mobility Monte Carlo); summary.txt says the same in prose.
+nlohmann::json summary_json(const wtim::vehicle::Simulation& sim, const wtim::vehicle::VehicleSpec& spec,
+                            const wtim::vehicle::ProgressMonitor& progress, const std::string& scenario,
+                            const std::string& config) {
+  // A climb stalls where it got furthest, whatever it slid back after.
+  const double stall_slope_deg = spec.terrain.slope_deg_at(progress.x_at_max_distance_m());
+  nlohmann::json j = {{"scenario", scenario},
+                      {"simulated_s", sim.time_s()},
+                      {"stalled", progress.stalled()},
+                      {"stall_slope_deg", progress.stalled() ? nlohmann::json(stall_slope_deg) : nlohmann::json(nullptr)},
+                      {"final_distance_m", progress.distance_m()},
+                      {"max_distance_m", progress.max_distance_m()},
+                      {"final_x_m", progress.x_m()},
+                      {"ground_slope_deg_at_end", spec.terrain.slope_deg_at(progress.x_m())}};
+  j["provenance"] = wtim::provenance_json({config, {}, std::nullopt});
+  return j;
+}
 
 std::string shell_quote(const std::string& s) {
   std::string q = "'";
@@ -79,9 +108,12 @@ int main(int argc, char** argv) {
     const long steps = std::lround(duration_s / dt);
     const long every = std::max(1L, std::lround(log_interval_s / dt));
     sim.set_timing(true);
+    wtim::vehicle::ProgressMonitor progress;
     const auto wall0 = std::chrono::steady_clock::now();
     for (long k = 1; k <= steps; ++k) {
       sim.step();
+      const wtim::vehicle::ChassisState c = sim.chassis();
+      progress.record(sim.time_s(), c.position_m, c.R_0c.col(0), driving(sim));
 #ifdef WTIM_VEHICLE_HIL
       if (hil) hil->record(sim);
 #endif
@@ -101,6 +133,7 @@ int main(int argc, char** argv) {
 #endif
     const std::string summary = wtim::vehicle::run_summary(sim, spec, {scenario, config, wall_s}, hil_text.str());
     std::ofstream(out_dir + "/summary.txt") << summary;
+    std::ofstream(out_dir + "/summary.json") << summary_json(sim, spec, progress, scenario, config).dump(2) << "\n";
     std::cout << summary;
     csv.close();
 
