@@ -28,7 +28,7 @@ set(_pkg "${WTIM_PYTHON_DIR}/wtim")
 pybind11_add_module(_wtim MODULE
   src/module.cpp src/errors.cpp src/model_bindings.cpp src/job_bindings.cpp src/io_bindings.cpp src/soil_bindings.cpp
   src/lcm_bindings.cpp)
-target_link_libraries(_wtim PRIVATE wtim::api wtim::drivers lcm::lcm fmt::fmt wtim_warnings)
+target_link_libraries(_wtim PRIVATE wtim::api wtim::drivers wtim::node lcm::lcm fmt::fmt wtim_warnings)
 set_target_properties(_wtim PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${_pkg}")
 
 # The pure-Python modules, copied next to the extension.

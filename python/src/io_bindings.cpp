@@ -13,6 +13,8 @@
 #include "bindings.h"
 #include "wtim/drivers/candump_log.hpp"
 #include "wtim/io/lcm_log.h"
+#include "wtim/node/can_front_end.h"
+#include "wtim/node/node_config.h"
 
 namespace py = pybind11;
 
@@ -69,6 +71,56 @@ py::tuple read_candump(const std::string& path) {
   return py::make_tuple(cols, malformed, reader.blank_lines());
 }
 
+/// The log's frames through the node's front end (the config's protocol
+/// decoder, drivetrain and wheel map): (wheel measurement columns, counters).
+py::tuple read_candump_wheels(const std::string& path, const std::string& node_config) {
+  std::ifstream in(path);
+  if (!in) throw py::value_error("read_candump: cannot open '" + path + "'");
+  node::CanFrontEnd front(node::load_node_config(node_config));
+  drivers::CandumpReader reader(in);
+  std::vector<double> time_s, motor_speed, wheel_speed, current, motor_torque, wheel_torque;
+  std::vector<int> wheel, node_id;
+  std::vector<std::string> torque_source;
+  drivers::CandumpRecord rec;
+  drivers::WheelMeasurement w;
+  for (auto o = reader.next(rec); o != drivers::CandumpReader::Outcome::kEnd; o = reader.next(rec)) {
+    if (o != drivers::CandumpReader::Outcome::kRecord || !front.handle(rec.frame, w)) continue;
+    time_s.push_back(w.time_s);
+    wheel.push_back(w.wheel_index);
+    node_id.push_back(w.node_id);
+    motor_speed.push_back(w.motor_speed_rad_s);
+    wheel_speed.push_back(w.wheel_speed_rad_s);
+    current.push_back(w.motor_current_A);
+    motor_torque.push_back(w.motor_torque_Nm);
+    wheel_torque.push_back(w.wheel_torque_Nm);
+    torque_source.emplace_back(w.torque_source == drivers::TorqueSource::kFromCurrent ? "current" : "drive_estimate");
+  }
+  py::dict cols;
+  cols["time_s"] = time_s;
+  cols["wheel"] = wheel;
+  cols["node_id"] = node_id;
+  cols["motor_speed_rad_s"] = motor_speed;
+  cols["wheel_speed_rad_s"] = wheel_speed;
+  cols["motor_current_A"] = current;
+  cols["motor_torque_Nm"] = motor_torque;
+  cols["wheel_torque_Nm"] = wheel_torque;
+  cols["torque_source"] = torque_source;
+  const node::CanStats& s = front.stats();
+  py::dict rejected;
+  for (std::size_t r = 0; r < drivers::kNumRejectReasons; ++r) {
+    rejected[drivers::reject_reason_name(static_cast<drivers::RejectReason>(r))] = s.rejected.counts[r];
+  }
+  py::dict counters;
+  counters["frames"] = s.frames_received;
+  counters["decoded"] = s.frames_accepted;
+  counters["rejected"] = rejected;
+  counters["measurements"] = s.measurements;
+  counters["skewed_pairs"] = s.skewed_pairs;
+  counters["unmapped_nodes"] = s.unmapped_nodes;
+  counters["malformed_lines"] = reader.malformed();
+  return py::make_tuple(cols, counters);
+}
+
 /// ([(channel, timestamp_us, event_number, offset, data bytes)], [(offset, skipped bytes, reason)]).
 py::tuple read_lcm_log(const std::string& path) {
   LcmLogReader reader;
@@ -90,6 +142,7 @@ py::tuple read_lcm_log(const std::string& path) {
 
 void register_io(py::module_& m) {
   m.def("read_candump", &read_candump, py::arg("path"));
+  m.def("read_candump_wheels", &read_candump_wheels, py::arg("path"), py::arg("node_config"));
   m.def("read_lcm_log", &read_lcm_log, py::arg("path"));
 }
 

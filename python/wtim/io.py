@@ -10,10 +10,24 @@ import pandas as pd
 from . import _messages, _wtim
 
 
-def read_candump(path):
+def read_candump(path, node_config=None):
     """One row per frame: time_s, interface, id, extended, remote, error, fd,
     len, data (hex).  df.attrs["malformed"] lists the lines that were not
-    frames, with their reason; a warning says how many."""
+    frames, with their reason; a warning says how many.
+
+    With a node config (the TOML of wtim-node), the frames go through the
+    node's own decoder (ODrive CAN Simple or CiA 402), drivetrain and wheel
+    map instead: one row per wheel measurement (time_s, wheel, node_id,
+    motor_speed_rad_s, wheel_speed_rad_s, motor_current_A, motor_torque_Nm,
+    wheel_torque_Nm, torque_source), and df.attrs["counters"] says how many
+    frames were decoded and why the others were rejected."""
+    if node_config is not None:
+        columns, counters = _wtim.read_candump_wheels(str(path), str(node_config))
+        df = pd.DataFrame(columns)
+        df.attrs["counters"] = counters
+        if counters["malformed_lines"]:
+            warnings.warn(f"{path}: {counters['malformed_lines']} malformed lines skipped", stacklevel=2)
+        return df
     columns, malformed, blank = _wtim.read_candump(str(path))
     df = pd.DataFrame(columns)
     df.attrs["malformed"] = pd.DataFrame(malformed, columns=["line", "reason"])

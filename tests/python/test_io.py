@@ -61,6 +61,21 @@ def test_malformed_candump_lines_are_named_and_counted(drive, tmp_path):
         wtim.io.read_candump(tmp_path / "missing.log")
 
 
+def test_candump_through_a_node_config_gives_wheel_quantities(drive):
+    config = REPO / "data" / "vehicle" / "rover4-hil-node.toml"
+    df = wtim.io.read_candump(drive / "bus.log", node_config=config)
+    counters = df.attrs["counters"]
+    assert counters["frames"] == len((drive / "bus.log").read_text().splitlines())
+    assert counters["measurements"] == len(df) > 0
+    assert sorted(df.wheel.unique()) == [0, 1, 2, 3]
+    assert (df.time_s.diff().dropna() >= -0.01).all()
+    # 3 s of driving forward: the wheels turn forward, whatever their motors' mirroring
+    late = df[df.time_s > df.time_s.min() + 2.0]
+    assert (late.wheel_speed_rad_s > 0).all()
+    with pytest.raises(wtim.ConfigError):
+        wtim.io.read_candump(drive / "bus.log", node_config=REPO / "data" / "paper" / "table4_fjs1_wheel_a.toml")
+
+
 def test_lcm_log_decodes_every_event_of_our_types(drive):
     raw = lcm_events((drive / "inputs.lcmlog").read_bytes())
     frames = wtim.io.read_lcm_log(drive / "inputs.lcmlog")

@@ -36,6 +36,17 @@ TEST(ProgressMonitor, StandingOrSlidingBackWhileDrivingIsAStall) {
   EXPECT_NEAR(slide.distance_m(), 1.04, 1e-3);
 }
 
+TEST(ProgressMonitor, AStallIsKeptWhenTheVehicleClimbsAgain) {
+  // Climbs, slides back for 4 s, then climbs again to the end of the run.
+  const ProgressMonitor m = run(20.0, [](double t) {
+    return t < 8.0 ? 0.18 * t : t < 12.0 ? 1.44 - 0.1 * (t - 8.0) : 1.04 + 0.1 * (t - 12.0);
+  });
+  EXPECT_TRUE(m.stalled());
+  EXPECT_NEAR(m.stall_time_s(), 10.0, 0.5);  // 3 s after the climb ended, within a slide
+  EXPECT_NEAR(m.stall_x_m(), 1.44, 1e-3);
+  EXPECT_NEAR(m.x_at_max_distance_m(), 1.84, 1e-2);
+}
+
 TEST(ProgressMonitor, StandingWithoutACommandIsNotAStall) {
   EXPECT_FALSE(run(10.0, [](double) { return 0.0; }, false).stalled());
   EXPECT_FALSE(run(2.0, [](double) { return 0.0; }).stalled()) << "shorter than the window: no verdict";

@@ -48,10 +48,11 @@ nlohmann::json summary_json(const wtim::vehicle::Simulation& sim, const wtim::ve
                             const wtim::vehicle::ProgressMonitor& progress, const std::string& scenario,
                             const std::string& config) {
   // A climb stalls where it got furthest, whatever it slid back after.
-  const double stall_slope_deg = spec.terrain.slope_deg_at(progress.x_at_max_distance_m());
+  const double stall_slope_deg = spec.terrain.slope_deg_at(progress.stall_x_m());
   nlohmann::json j = {{"scenario", scenario},
                       {"simulated_s", sim.time_s()},
                       {"stalled", progress.stalled()},
+                      {"stall_time_s", progress.stalled() ? nlohmann::json(progress.stall_time_s()) : nlohmann::json(nullptr)},
                       {"stall_slope_deg", progress.stalled() ? nlohmann::json(stall_slope_deg) : nlohmann::json(nullptr)},
                       {"final_distance_m", progress.distance_m()},
                       {"max_distance_m", progress.max_distance_m()},

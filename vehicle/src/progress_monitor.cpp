@@ -22,9 +22,14 @@ void ProgressMonitor::record(double t_s, const Eigen::Vector3d& p_W_m, const Eig
   const double n = f.norm();
   window_.push_back({t_s, p_W_m.head<2>(), n > 0.0 ? Eigen::Vector2d(f / n) : Eigen::Vector2d::Zero(), driving});
   while (window_.size() > 2 && window_[1].t_s <= t_s - rule_.window_s) window_.pop_front();
+  if (!stalled_ && window_stalls()) {
+    stalled_ = true;
+    stall_time_s_ = t_s;
+    stall_x_m_ = x_at_max_m_;
+  }
 }
 
-bool ProgressMonitor::stalled() const {
+bool ProgressMonitor::window_stalls() const {
   if (window_.size() < 2 || window_.back().t_s - window_.front().t_s < rule_.window_s) return false;
   for (const Sample& s : window_) {
     if (!s.driving) return false;
