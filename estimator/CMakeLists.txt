@@ -28,6 +28,7 @@ wtim_add_library(estimator
     src/soil_library.cpp
     src/classifier.cpp
     src/feed_forward.cpp
+    src/feed_forward_table.cpp
     src/linearized_baseline.cpp
     src/solver_logging.cpp
   PUBLIC wtim::firmware wtim::config wtim::io Ceres::ceres nlohmann_json::nlohmann_json

@@ -25,7 +25,9 @@ set(WTIM_NODE_SOURCES
   src/node.cpp
   src/replay.cpp
   src/drivetrain_calibration.cpp
-  src/bus_probe.cpp)
+  src/bus_probe.cpp
+  src/fast_path.cpp
+  src/real_time.cpp)
 wtim_add_library(node
   SOURCES ${WTIM_NODE_SOURCES}
   PUBLIC wtim::firmware wtim::config wtim::estimator wtim::drivers wtim::lcmtypes wtim::lcm_inputs Boost::headers

@@ -8,6 +8,7 @@
 #include <ctime>
 
 #include "wtim/drivers/odrive_can_simple.hpp"
+#include "wtim/node/fast_path.h"
 
 namespace wtim::node {
 
@@ -83,7 +84,9 @@ void CanReader::read_pending() {
       return;
     }
     if (r.status != drivers::ReadStatus::kFrame) continue;  // counted by the transport
-    if (front_end_.handle(frame, m) && !measurements_.push(m)) ++overflows_;
+    if (!front_end_.handle(frame, m)) continue;
+    if (fast_ != nullptr) fast_->offer(m);  // first: the feed-forward is what a controller waits for
+    if (!measurements_.push(m)) ++overflows_;
   }
 }
 

@@ -66,6 +66,8 @@ bool EstimationLoop::init(const NodeConfig& config, MessageSink* sink, std::stri
     return false;
   }
   averagers_.fill(SampleAverager(config.sample_rate_hz > 0.0 ? 1.0 / config.sample_rate_hz : 0.0));
+  ff_inputs_ = std::make_unique<FeedForwardInputs>(config);
+  ff_path_ = std::make_unique<FeedForwardPath>(config, ff_inputs_.get());
   if (!estimator_.init(config.model, config.free, config.prior, config.noise, config.online)) {
     *error = "estimator: " + estimator_.error();
     return false;
@@ -101,6 +103,13 @@ SamplePrediction EstimationLoop::predict(const WheelSample& s) {
 
 void EstimationLoop::on_measurement(const drivers::WheelMeasurement& m) {
   const std::size_t w = m.wheel_index;
+  if (!ff_on_thread_) {  // at the sample's own time: a replay runs at log time
+    traction_ff_t ff;
+    if (ff_path_->on_sample(m, m.time_s, &ff)) {
+      sink_->publish(ff);
+      ff_path_->published(ff, m.time_s);
+    }
+  }
   const WheelSample s = build_sample(m, *inputs_, *config_, stale_[w]);
   if (s.flags & kFlagMisaligned) ++counters_.misaligned_samples;
   if (s.flags & kFlagStale) ++counters_.stale_samples;
@@ -155,8 +164,12 @@ void EstimationLoop::tick(double now_s, const CanStats& can) {
   if (estimate_pending_ && due(last_estimate_pub_s_, now_s, config_->rates.soil_estimate_hz)) {
     publish_estimate(now_s);
   }
-  if (estimator_.estimate().valid && due(last_ff_pub_s_, now_s, config_->rates.traction_ff_hz)) {
-    publish_feed_forward(now_s);
+  // After the estimate went out: the tabulation (~9 ms) delays only the next solve.
+  if (table_due_) tabulate_feed_forward();
+  update_feed_forward_inputs(now_s);
+  if (!ff_on_thread_) {
+    traction_ff_t ff;
+    if (ff_path_->on_clock(now_s, &ff)) sink_->publish(ff);
   }
   if (due(last_health_pub_s_, now_s, config_->rates.health_hz)) publish_health(now_s, can);
 }
@@ -184,6 +197,40 @@ void EstimationLoop::solve() {
     terrain_ = estimator::classify(*library_, estimator_.free(), v, e.covariance_si.topLeftCorner(n, n));
   }
   estimate_pending_ = e.valid;
+  table_due_ = e.valid;
+}
+
+void EstimationLoop::tabulate_feed_forward() {
+  const auto t0 = std::chrono::steady_clock::now();
+  const estimator::OnlineEstimate& e = estimator_.estimate();
+  estimator::EstimateView view;
+  view.model = &estimator_.model();
+  view.theta_si = e.value_si.data();
+  view.covariance_si = e.covariance_si.topLeftCorner(e.size, e.size);
+  view.range = {e.slip_min, e.slip_max, e.load_min_N, e.load_max_N};
+  estimator::FeedForwardTable& table = ff_inputs_->table().back();
+  table.build(view, feed_forward_grid(*config_));
+  // The soil_estimate_t of this solve: published already, or the next one.
+  table.estimate_sequence = estimate_pending_ ? soil_sequence_ : soil_sequence_ - 1;
+  ff_inputs_->table().publish();
+  ff_table_build_s_ = seconds_since(t0);
+  table_due_ = false;
+}
+
+void EstimationLoop::update_feed_forward_inputs(double now_s) {
+  for (std::size_t w = 0; w < config_->wheels.num_wheels; ++w) {
+    bool from_config = false;
+    ff_inputs_->set_load_N(w, inputs_->wheel_load_N(w, now_s, &from_config));
+  }
+}
+
+bool EstimationLoop::set_target_slip(const command_t& c) {
+  if (c.num_wheels < 1 || static_cast<std::size_t>(c.num_wheels) > config_->wheels.num_wheels) return false;
+  for (int w = 0; w < c.num_wheels; ++w) {
+    if (!(c.target_slip[w] > -1.0 && c.target_slip[w] < 1.0)) return false;
+  }
+  for (int w = 0; w < c.num_wheels; ++w) ff_inputs_->set_target_slip(static_cast<std::size_t>(w), c.target_slip[w]);
+  return true;
 }
 
 std::int32_t EstimationLoop::terrain_class_number(const std::string& id) const {
@@ -216,37 +263,6 @@ void EstimationLoop::publish_estimate(double now_s) {
   last_estimate_pub_s_ = now_s;
   estimate_pending_ = false;
   reset_flag_ = false;
-}
-
-void EstimationLoop::publish_feed_forward(double now_s) {
-  const estimator::OnlineEstimate& e = estimator_.estimate();
-  estimator::EstimateView view;
-  view.model = &estimator_.model();
-  view.theta_si = e.value_si.data();
-  view.covariance_si = e.covariance_si.topLeftCorner(e.size, e.size);
-  view.range = {e.slip_min, e.slip_max, e.load_min_N, e.load_max_N};
-  traction_ff_t m{};
-  m.utime = s_to_utime(now_s);
-  m.sequence = ff_sequence_++;
-  m.soil_estimate_sequence = soil_sequence_ - 1;
-  m.num_wheels = static_cast<std::int8_t>(config_->wheels.num_wheels);
-  const FeedForwardSettings& ff = config_->feed_forward;
-  for (std::size_t w = 0; w < config_->wheels.num_wheels; ++w) {
-    bool from_config = false;
-    const double load = inputs_->wheel_load_N(w, now_s, &from_config);
-    estimator::MaxDrawbar best;
-    estimator::Uncertain torque;
-    const bool ok = estimator::max_drawbar(view, load, ff.slip_from, ff.slip_to, 0.0, &best).ok() &&
-                    estimator::torque_for_slip(view, load, ff.target_slip, 0.0, &torque).ok();
-    m.valid[w] = ok;
-    m.target_slip[w] = ff.target_slip;
-    if (!ok) continue;
-    m.optimal_slip[w] = best.slip.value;
-    m.max_drawbar_pull_N[w] = best.drawbar_N.value;
-    m.torque_for_target_slip_Nm[w] = torque.value;
-  }
-  sink_->publish(m);
-  last_ff_pub_s_ = now_s;
 }
 
 std::int8_t EstimationLoop::estimator_status() const {
@@ -318,6 +334,10 @@ bool EstimationLoop::restart_from_class(std::int32_t class_number, double confid
 }
 
 void EstimationLoop::on_command(const command_t& c) {
+  if (c.command == command_t::COMMAND_SET_TARGET_SLIP) {  // the estimate stays as it is
+    if (!set_target_slip(c)) ++refused_inputs_;
+    return;
+  }
   bool ok = false;
   if (c.command == command_t::COMMAND_RESET) {
     estimator_.reset();

@@ -84,6 +84,21 @@ bool LcmBus::open(const std::string& url, const ChannelNames& names, std::string
   return false;
 }
 
+bool LcmFeedForwardSink::open(const std::string& url, const ChannelNames& names, std::string* error) {
+  channel_ = names.of(LcmChannel::kTractionFf);
+  const std::string u = url.empty() ? kDefaultLcmUrl : url;
+  lcm_ = std::make_unique<lcm::LCM>(u);
+  if (lcm_->good()) return true;
+  *error = "cannot open LCM URL '" + u + "' for the fast path's WTIM_TRACTION_FF";
+  return false;
+}
+
+bool LcmFeedForwardSink::publish(const traction_ff_t& m) {
+  if (lcm_->publish(channel_, &m) != 0) return false;
+  published_.fetch_add(1, std::memory_order_relaxed);
+  return true;
+}
+
 void LcmBus::subscribe_inputs(EstimationLoop* loop) {
   handlers_ = std::make_unique<InputHandlers>(InputHandlers{loop, &names_});
   for (const LcmChannelInfo& c : kLcmChannelInfo) {

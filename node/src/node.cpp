@@ -15,7 +15,9 @@
 #include "wtim/node/can_reader.h"
 #include "wtim/node/can_source.h"
 #include "wtim/node/estimation_loop.h"
+#include "wtim/node/fast_path.h"
 #include "wtim/node/lcm_bus.h"
+#include "wtim/node/real_time.h"
 #include "monitored_sink.h"
 
 namespace wtim::node {
@@ -52,12 +54,30 @@ int run_node(const NodeConfig& config, const RunOptions& options, CanSource& can
   LcmBus& bus = outputs.bus;
   EstimationLoop& loop = outputs.loop;
   bus.subscribe_inputs(&loop);
-  CanReader reader(config, &can.transport());
-  if (!reader.start()) {
-    err << "wtim-node: cannot start the CAN reader thread\n";
+  LcmFeedForwardSink ff_sink;
+  std::string error;
+  if (!ff_sink.open(options.lcm_url.empty() ? config.lcm_url : options.lcm_url, config.channels, &error)) {
+    err << "wtim-node: " << error << "\n";
     return 1;
   }
+  FastPathThread fast(config, &loop.feed_forward_inputs(), &ff_sink);
+  loop.feed_forward_on_thread();
+  CanReader reader(config, &can.transport());
+  reader.set_fast_path(&fast);
+  for (const std::string& line : apply_process_real_time(config.real_time)) err << "wtim-node: " << line << "\n";
+  if (!fast.start() || !reader.start()) {
+    err << "wtim-node: cannot start the CAN reader and fast-path threads\n";
+    return 1;
+  }
+  for (const std::string& line : apply_thread_real_time(config.real_time, reader.handle(), CanReader::kThreadName)) {
+    err << "wtim-node: " << line << "\n";
+  }
+  for (const std::string& line : apply_thread_real_time(config.real_time, fast.handle(), FastPathThread::kThreadName)) {
+    err << "wtim-node: " << line << "\n";
+  }
   can.start();
+  // Last, so that no thread above inherits it: the estimation thread yields to the fast path.
+  for (const std::string& line : lower_estimation_priority(config.real_time)) err << "wtim-node: " << line << "\n";
 
   const double t0 = now_s(), cpu0 = process_cpu_s();
   double cpu_mark = cpu0, wall_mark = t0;
@@ -91,6 +111,7 @@ int run_node(const NodeConfig& config, const RunOptions& options, CanSource& can
   // Shutdown: stop the sources, take what is queued, publish what is pending.
   can.stop();
   reader.stop();
+  fast.stop();
   while (reader.pop(m)) loop.on_measurement(m);
   const CanStats stats = reader.stats();
   loop.flush(now_s(), stats);
@@ -102,9 +123,12 @@ int run_node(const NodeConfig& config, const RunOptions& options, CanSource& can
   summary.samples_used = loop.counters().samples_used;
   summary.sample_period_s = config.sample_rate_hz > 0.0 ? 1.0 / config.sample_rate_hz : 0.0;
   summary.soil_estimates = static_cast<std::uint64_t>(loop.soil_estimates_published());
-  summary.messages_published = bus.published();
-  summary.publish_failures = bus.publish_failures();
-  summary.queue_overflows = reader.counters().queue_overflows;
+  summary.messages_published = bus.published() + ff_sink.published();
+  summary.fast_path = fast.summary();
+  summary.fast_path_live = true;
+  summary.feed_forward_table_s = loop.feed_forward_table_build_s();
+  summary.publish_failures = bus.publish_failures() + summary.fast_path.publish_failures;
+  summary.queue_overflows = reader.counters().queue_overflows + summary.fast_path.queue_overflows;
   return lcm_failed ? 1 : 0;  // what was pending is published, but the run failed
 }
 
@@ -119,6 +143,25 @@ std::string used_means(const RunSummary& s) {
   return o.str();
 }
 
+void print_fast_path(const RunSummary& s, std::ostream& out) {
+  const FastPathSummary& f = s.fast_path;
+  if (s.fast_path_live) {
+    out << std::setprecision(3) << "latency, CAN frame -> WTIM_TRACTION_FF: p50 " << 1e3 * f.latency.percentile_s(0.5)
+        << " ms, p99 " << 1e3 * f.latency.percentile_s(0.99) << " ms\n";
+  }
+  out << "fast path: " << f.messages << " WTIM_TRACTION_FF, " << f.without_table
+      << " samples before the first estimate, table built in " << std::setprecision(1)
+      << 1e3 * s.feed_forward_table_s << " ms";
+  if (s.fast_path_live) {
+    const LatencyHistogram& w = f.wakeup;
+    out << "; wake-up after the CAN frame (" << w.count() << " samples) p50 " << std::setprecision(0)
+        << 1e6 * w.percentile_s(0.5) << " us, p90 " << 1e6 * w.percentile_s(0.9) << " us, p99 "
+        << 1e6 * w.percentile_s(0.99) << " us, p99.9 " << 1e6 * w.percentile_s(0.999) << " us, max "
+        << 1e6 * w.max_s() << " us";
+  }
+  out << "\n";
+}
+
 }  // namespace
 
 void print_summary(const RunSummary& s, std::ostream& out) {
@@ -129,6 +172,7 @@ void print_summary(const RunSummary& s, std::ostream& out) {
       << s.publish_failures << " failed); " << s.queue_overflows << " queue overflows\n"
       << std::setprecision(2) << "latency, newest CAN frame in an estimate -> its publication: p50 "
       << 1e3 * s.latency_percentile_s(0.5) << " ms, p99 " << 1e3 * s.latency_percentile_s(0.99) << " ms\n";
+  print_fast_path(s, out);
   if (!s.replay) return;
   const ReplayLosses& l = s.replay_losses;
   out << "replay: " << l.frames << " CAN frames read, " << l.malformed_lines << " malformed lines, "

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "wtim/estimator/estimator_config.h"
+#include "wtim/estimator/feed_forward_table.h"
 #include "wtim/estimator/soil_library.h"
 
 namespace wtim::node {
@@ -189,12 +190,53 @@ void read_wheels(const ConfigReader& r, NodeConfig* c) {
   if (!drivers::validate(c->wheels, e)) fail(r, config_key_of(e.field), std::string(e.reason) + ", got " + format_number(e.value));
 }
 
+int whole_in(const ConfigReader& r, const std::string& key, int fallback, int lo, int hi) {
+  const std::optional<std::int64_t> v = r.optional_integer(key);
+  if (!v) return fallback;
+  if (*v < lo || *v > hi) {
+    fail(r, key, "must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                     std::to_string(*v));
+  }
+  return static_cast<int>(*v);
+}
+
+void read_feed_forward_table(const ConfigReader& r, FeedForwardSettings* ff) {
+  ff->table_loads = whole_in(r, "node.ff_table_loads", ff->table_loads, 2, estimator::FeedForwardTable::kMaxLoads);
+  ff->table_slips = whole_in(r, "node.ff_table_slips", ff->table_slips, 2, estimator::FeedForwardTable::kMaxSlips);
+  if (const auto range = r.optional_numbers<2>("node.ff_load_range_N")) {
+    if (!((*range)[0] > 0.0 && (*range)[1] > (*range)[0])) {
+      fail(r, "node.ff_load_range_N", "must be [low, high] with 0 < low < high, got [" + format_number((*range)[0]) +
+                                          ", " + format_number((*range)[1]) + "]");
+    }
+    ff->load_min_N = (*range)[0];
+    ff->load_max_N = (*range)[1];
+  }
+}
+
+void read_real_time(const ConfigReader& r, RealTimeSettings* rt) {
+  rt->lock_memory = r.boolean_or("node.mlockall", rt->lock_memory);
+  rt->fifo_priority = whole_in(r, "node.rt_priority", rt->fifo_priority, 0, 99);
+  rt->estimation_nice = whole_in(r, "node.estimation_nice", rt->estimation_nice, 0, 19);
+  if (const auto cpus = r.optional_number_list("node.cpu_affinity")) {
+    for (double cpu : *cpus) {
+      if (!(cpu >= 0.0 && cpu < 1024.0 && cpu == std::floor(cpu))) {
+        fail(r, "node.cpu_affinity", "must list CPU numbers 0..1023, got " + format_number(cpu));
+      }
+      rt->cpus.push_back(static_cast<int>(cpu));
+    }
+  }
+}
+
 void read_node_table(const ConfigReader& r, NodeConfig* c) {
   c->lcm_url = r.optional_string("node.lcm_url").value_or("");
   c->channels = read_channel_names(r);
   c->sample_rate_hz = non_negative(r, "node.sample_rate_hz", c->sample_rate_hz);
   c->rates.soil_estimate_hz = positive(r, "node.soil_estimate_hz", c->rates.soil_estimate_hz);
-  c->rates.traction_ff_hz = positive(r, "node.traction_ff_hz", c->rates.traction_ff_hz);
+  c->rates.traction_ff_hz = non_negative(r, "node.traction_ff_hz", c->rates.traction_ff_hz);
+  if (c->rates.traction_ff_hz > kMaxTractionFfHz) {
+    fail(r, "node.traction_ff_hz", "must be <= 1000 (0: on every CAN sample), got " +
+                                       format_number(c->rates.traction_ff_hz));
+  }
   c->rates.health_hz = positive(r, "node.health_hz", c->rates.health_hz);
   c->timeouts.wheel_stale_s = positive(r, "node.wheel_stale_s", c->timeouts.wheel_stale_s);
   c->timeouts.input_stale_s = positive(r, "node.input_stale_s", c->timeouts.input_stale_s);
@@ -210,6 +252,8 @@ void read_node_table(const ConfigReader& r, NodeConfig* c) {
   if (!(ff.target_slip > -1.0 && ff.target_slip < 1.0)) {
     fail(r, "node.target_slip", "must lie in (-1, 1), got " + format_number(ff.target_slip));
   }
+  read_feed_forward_table(r, &ff);
+  read_real_time(r, &c->real_time);
 }
 
 void read_estimator(const ConfigReader& r, NodeConfig* c) {

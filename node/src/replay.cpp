@@ -187,6 +187,9 @@ int run_replay(const NodeConfig& live_config, const ReplayOptions& replay, const
   summary.messages_published = bus.published();
   summary.publish_failures = bus.publish_failures();
   summary.replay = true;
+  summary.fast_path.messages = loop.feed_forward_path().messages();
+  summary.fast_path.without_table = loop.feed_forward_path().without_table();
+  summary.feed_forward_table_s = loop.feed_forward_table_build_s();
   losses.malformed_lines = logs.malformed().size();
   losses.lcm_events = lcm_log ? lcm_log->events_read() : 0;
   losses.lcm_corrupt = corrupt;

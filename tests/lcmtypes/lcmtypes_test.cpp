@@ -23,6 +23,7 @@
 #include "wtim/drivers/wheel_measurement.hpp"
 #include "wtim/ground_speed_t.hpp"
 #include "wtim/health_t.hpp"
+#include "wtim/command_v1_t.hpp"
 #include "wtim/health_v1_t.hpp"
 #include "wtim/io/lcm_log.h"
 #include "wtim/param_ids.hpp"
@@ -30,6 +31,7 @@
 #include "wtim/sinkage_t.hpp"
 #include "wtim/soil_estimate_t.hpp"
 #include "wtim/soil_estimate_v1_t.hpp"
+#include "wtim/traction_ff_v1_t.hpp"
 #include "wtim/traction_ff_t.hpp"
 #include "wtim/wheel_load_t.hpp"
 #include "wtim/wheel_state_t.hpp"
@@ -250,6 +252,48 @@ TEST(LcmTypes, AHealthLogRecordedBeforeVersion2DecodesAsTheLegacyType) {
   }
   EXPECT_EQ(n, 3);
   EXPECT_NE(wtim::health_t::getHash(), wtim::health_v1_t::getHash());
+}
+
+// traction_ff_t gained the sigmas, the load and source_utime of the fast
+// path, and command_t COMMAND_SET_TARGET_SLIP (version 2).  Logs recorded
+// with version 1 (tests/lcmtypes/data/traction_ff_t_v1.lcmlog: wtim-node
+// --sim; command_t_v1.lcmlog: three COMMAND_SET_PRIOR_CLASS; both written by
+// main at df450d5) decode as the legacy types and are refused by the new ones.
+TEST(LcmTypes, FeedForwardAndCommandLogsRecordedBeforeVersion2DecodeAsTheLegacyTypes) {
+  const auto read = [](const std::string& file, const std::string& channel, const auto& check) {
+    wtim::LcmLogReader log;
+    std::string error;
+    EXPECT_TRUE(log.open(std::string(WTIM_SOURCE_DIR) + "/tests/lcmtypes/data/" + file, &error)) << error;
+    wtim::LcmLogEvent e;
+    int n = 0;
+    while (log.next(&e)) {
+      EXPECT_EQ(e.channel, channel);
+      check(e, n++);
+    }
+    return n;
+  };
+  const int ff = read("traction_ff_t_v1.lcmlog", "WTIM_TRACTION_FF", [](const wtim::LcmLogEvent& e, int n) {
+    wtim::traction_ff_v1_t old{};
+    ASSERT_EQ(old.decode(e.data.data(), 0, static_cast<int>(e.data.size())), static_cast<int>(e.data.size()));
+    EXPECT_EQ(old.sequence, 5 + n);
+    EXPECT_EQ(old.num_wheels, 4);
+    EXPECT_TRUE(old.valid[0]);
+    EXPECT_GT(old.optimal_slip[0], 0.0);
+    wtim::traction_ff_t now{};
+    EXPECT_LT(now.decode(e.data.data(), 0, static_cast<int>(e.data.size())), 0) << "a version 1 event is not version 2";
+  });
+  EXPECT_EQ(ff, 3);
+  const int commands = read("command_t_v1.lcmlog", "WTIM_COMMAND", [](const wtim::LcmLogEvent& e, int n) {
+    wtim::command_v1_t old{};
+    ASSERT_EQ(old.decode(e.data.data(), 0, static_cast<int>(e.data.size())), static_cast<int>(e.data.size()));
+    EXPECT_EQ(old.command_id, 40 + n);
+    EXPECT_EQ(old.command, +wtim::command_v1_t::COMMAND_SET_PRIOR_CLASS);  // + : a value, not an ODR-use
+    wtim::command_t now{};
+    EXPECT_LT(now.decode(e.data.data(), 0, static_cast<int>(e.data.size())), 0) << "a version 1 event is not version 2";
+  });
+  EXPECT_EQ(commands, 3);
+  EXPECT_NE(wtim::traction_ff_t::getHash(), wtim::traction_ff_v1_t::getHash());
+  EXPECT_NE(wtim::command_t::getHash(), wtim::command_v1_t::getHash());
 }
 
 TEST(LcmTypes, HealthCarriesRejectCountersByReason) {

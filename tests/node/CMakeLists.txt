@@ -8,6 +8,7 @@ target_compile_definitions(wtim_node_test_support PUBLIC WTIM_SOURCE_DIR="${PROJ
 wtim_add_gtest(NAME node_test
   SOURCES node_config_test.cpp robot_inputs_test.cpp pipeline_test.cpp calibration_test.cpp can_reader_test.cpp
           lcm_bus_test.cpp console_test.cpp messages_test.cpp bus_probe_test.cpp calibration_safety_test.cpp
+          fast_path_test.cpp
   LIBS wtim_node_test_support
   LABELS unit)
 wtim_add_gtest(NAME node_convergence_test

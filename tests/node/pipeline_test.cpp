@@ -51,7 +51,11 @@ TEST(Pipeline, PublishRatesFollowTheConfig) {
   p.run(kDuration_s);
   const auto at_most = [&](std::size_t n, double hz) { EXPECT_LE(n, static_cast<std::size_t>(hz * kDuration_s) + 1); };
   at_most(p.out.estimates.size(), p.config.rates.soil_estimate_hz);
-  at_most(p.out.feed_forwards.size(), p.config.rates.traction_ff_hz);
+  // The fast path (traction_ff_hz = 0): one WTIM_TRACTION_FF per raw sample once a table exists.
+  ASSERT_EQ(p.config.rates.traction_ff_hz, 0.0);
+  EXPECT_EQ(p.out.feed_forwards.size(), p.loop.feed_forward_path().messages());
+  EXPECT_EQ(p.loop.feed_forward_path().messages() + p.loop.feed_forward_path().without_table(),
+            p.front_end->stats().measurements);
   EXPECT_NEAR(static_cast<double>(p.out.healths.size()), p.config.rates.health_hz * kDuration_s, 1.0);
   ASSERT_FALSE(p.out.feed_forwards.empty());
   const traction_ff_t& ff = p.out.feed_forwards.back();
@@ -63,6 +67,14 @@ TEST(Pipeline, PublishRatesFollowTheConfig) {
   }
   // The heavier rear wheels pull harder at their optimum.
   EXPECT_GT(ff.max_drawbar_pull_N[2], ff.max_drawbar_pull_N[0]);
+}
+
+TEST(Pipeline, AClockedFeedForwardKeepsItsRate) {
+  Pipeline p(test::config_from_text(test::sim_config_text_with("traction_ff_hz = 0.0", "traction_ff_hz = 5.0")), true);
+  constexpr double kDuration_s = 20.0;
+  p.run(kDuration_s);
+  EXPECT_LE(p.out.feed_forwards.size(), static_cast<std::size_t>(5.0 * kDuration_s) + 1);
+  EXPECT_GT(p.out.feed_forwards.size(), static_cast<std::size_t>(5.0 * kDuration_s / 2));
 }
 
 TEST(Pipeline, ASilentWheelIsFlaggedAndItsReturnIsHeldOff) {

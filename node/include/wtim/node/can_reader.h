@@ -46,6 +46,9 @@ class CanReader {
   bool start();
   /// Stops and joins the thread.
   void stop();
+  /// Every completed measurement also goes to the fast path (before start()).
+  void set_fast_path(class FastPathThread* fast) { fast_ = fast; }
+  std::thread::native_handle_type handle() { return thread_.native_handle(); }
   /// Consumer side (one thread only).
   bool pop(drivers::WheelMeasurement& out) { return measurements_.pop(out); }
   /// Queues a frame for the reader thread to send; false if the queue is full.
@@ -75,6 +78,7 @@ class CanReader {
   std::uint64_t send_failures_ = 0;
   bool end_of_stream_ = false;
   std::int64_t next_iq_request_ns_ = 0;
+  class FastPathThread* fast_ = nullptr;
 };
 
 /// CLOCK_REALTIME [ns], the clock of kernel receive timestamps.

@@ -6,6 +6,8 @@
 //   measurement -> sample (slip, load, channels) -> block mean -> OnlineEstimator::push
 //   WTIM_WHEEL_STATE: every block mean, and every sample that could not be used
 //   tick: watchdog, solve when due, classify, publish at the configured rates
+//   after each solve: the feed-forward tabulated for the fast path (fast_path.h),
+//   which runs here, on each measurement, unless a FastPathThread has it
 #pragma once
 
 #include <array>
@@ -19,6 +21,7 @@
 #include "wtim/estimator/online_estimator.h"
 #include "wtim/estimator/soil_library.h"
 #include "wtim/node/can_front_end.h"
+#include "wtim/node/fast_path.h"
 #include "wtim/node/messages.h"
 #include "wtim/node/node_config.h"
 #include "wtim/node/robot_inputs.h"
@@ -69,6 +72,14 @@ class EstimationLoop {
   /// Publishes what is pending (an estimate, the health) at shutdown.
   void flush(double now_s, const CanStats& can);
 
+  /// The fast path's inputs: the live node hands them to its FastPathThread
+  /// and calls feed_forward_on_thread(); otherwise (a replay, tests) the
+  /// fast path runs here, on each measurement, publishing through the sink.
+  FeedForwardInputs& feed_forward_inputs() { return *ff_inputs_; }
+  void feed_forward_on_thread() { ff_on_thread_ = true; }
+  const FeedForwardPath& feed_forward_path() const { return *ff_path_; }
+  double feed_forward_table_build_s() const { return ff_table_build_s_; }  ///< the last tabulation's time
+
   NodeCounters& counters() { return counters_; }
   const estimator::OnlineEstimator& estimator() const { return estimator_; }
   std::int64_t soil_estimates_published() const { return soil_sequence_; }
@@ -79,7 +90,9 @@ class EstimationLoop {
   void update_watchdog(double now_s, const CanStats& can);
   void solve();
   void publish_estimate(double now_s);
-  void publish_feed_forward(double now_s);
+  void tabulate_feed_forward();
+  void update_feed_forward_inputs(double now_s);
+  bool set_target_slip(const command_t& c);
   void publish_health(double now_s, const CanStats& can);
   void update_frame_rates(double now_s, const CanStats& can);
   bool any_wheel_stale() const;
@@ -107,8 +120,13 @@ class EstimationLoop {
   std::array<double, drivers::kMaxWheels> frame_rate_hz_{};
   std::array<double, drivers::kMaxWheels> warm_sinkage_m_{};
   std::array<std::int64_t, drivers::kMaxWheels> wheel_sequence_{};
-  std::int64_t soil_sequence_ = 0, ff_sequence_ = 0, health_sequence_ = 0;
-  double last_estimate_pub_s_ = -1e300, last_ff_pub_s_ = -1e300, last_health_pub_s_ = -1e300;
+  std::int64_t soil_sequence_ = 0, health_sequence_ = 0;
+  double last_estimate_pub_s_ = -1e300, last_health_pub_s_ = -1e300;
+  std::unique_ptr<FeedForwardInputs> ff_inputs_;
+  std::unique_ptr<FeedForwardPath> ff_path_;  ///< used here unless ff_on_thread_
+  bool ff_on_thread_ = false;
+  bool table_due_ = false;  ///< a solve gave a new estimate: tabulate it
+  double ff_table_build_s_ = 0.0;
   double newest_sample_s_ = 0.0;
   bool estimate_pending_ = false;
   bool reset_flag_ = false;

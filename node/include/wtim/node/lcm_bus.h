@@ -11,6 +11,7 @@
 
 #include "wtim/node/channel_names.h"
 #include "wtim/node/estimation_loop.h"
+#include "wtim/node/fast_path.h"
 
 namespace wtim::node {
 
@@ -66,6 +67,22 @@ class LcmBus : public MessageSink {
   std::unique_ptr<InputHandlers> handlers_;  ///< lcm-cpp keeps it by pointer
   std::uint64_t published_ = 0;
   std::uint64_t publish_failures_ = 0;
+};
+
+/// The fast path's WTIM_TRACTION_FF, on an LCM instance of its own: the
+/// fast-path thread publishes while the estimation thread uses LcmBus, and
+/// one instance is not shared across threads.  (With memq:// the two
+/// instances are two queues: its messages reach no subscriber of the other.)
+class LcmFeedForwardSink : public FeedForwardSink {
+ public:
+  bool open(const std::string& url, const ChannelNames& names, std::string* error);
+  bool publish(const traction_ff_t& m) override;
+  std::uint64_t published() const { return published_.load(std::memory_order_relaxed); }
+
+ private:
+  std::unique_ptr<lcm::LCM> lcm_;
+  std::string channel_;
+  std::atomic<std::uint64_t> published_{0};  ///< read by the main thread at the end
 };
 
 }  // namespace wtim::node

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "wtim/node/fast_path.h"
 #include "wtim/node/node_config.h"
 
 namespace wtim::node {
@@ -53,6 +54,11 @@ struct RunSummary {
   /// every estimate: the block still open, the queue, and the solve.
   std::vector<double> estimate_latency_s;
   double latency_percentile_s(double p) const;
+  /// WTIM_TRACTION_FF of the fast path; its latencies only when live
+  /// (a replay runs it at log time).
+  FastPathSummary fast_path;
+  bool fast_path_live = false;
+  double feed_forward_table_s = 0.0;  ///< the last tabulation of the feed-forward, on the estimation thread
   bool replay = false;  ///< the run was a replay: `replay_losses` is filled
   ReplayLosses replay_losses;
 };
@@ -66,8 +72,9 @@ int run_node(const NodeConfig& config, const RunOptions& options, CanSource& can
 /// summary's CPU line of a live run and of a replay.
 double process_cpu_s();
 
-/// The exit summary: counters, latency p50/p99, CPU use, and for a replay
-/// what the logs held that could not be used.
+/// The exit summary: counters, the estimate's latency p50/p99 (first: the
+/// HIL parser reads that line), the fast path's latency and wake-up jitter,
+/// CPU use, and for a replay what the logs held that could not be used.
 void print_summary(const RunSummary& s, std::ostream& out);
 
 }  // namespace wtim::node

@@ -22,6 +22,7 @@
 #include <array>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "wtim/config/config_reader.h"
 #include "wtim/config/model_config.h"
@@ -65,7 +66,9 @@ struct WheelPlacement {
 
 struct PublishRates {
   double soil_estimate_hz = 10.0;  ///< at most; a new estimate comes with each solve
-  double traction_ff_hz = 5.0;
+  /// WTIM_TRACTION_FF by the clock at this rate, up to kMaxTractionFfHz; 0
+  /// (the default): on every raw CAN sample (fast_path.h).
+  double traction_ff_hz = 0.0;
   double health_hz = 2.0;
 };
 
@@ -75,10 +78,29 @@ struct Timeouts {
   double align_tolerance_s = 0.05; ///< a sample needs a ground speed this close in time
 };
 
+inline constexpr double kMaxTractionFfHz = 1000.0;
+
 struct FeedForwardSettings {
-  double target_slip = 0.2;  ///< the slip whose torque WTIM_TRACTION_FF carries
-  double slip_from = 0.02;   ///< search range of the maximum drawbar pull
+  double target_slip = 0.2;  ///< the slip whose torque WTIM_TRACTION_FF carries, until commanded
+  double slip_from = 0.02;   ///< search range of the maximum drawbar pull, and the tabulated target slips
   double slip_to = 0.9;
+  int table_loads = 9;       ///< nodes of the fast path's table in load ([node] ff_table_loads)
+  int table_slips = 23;      ///< and in target slip ([node] ff_table_slips)
+  /// [N] the table's load range ([node] ff_load_range_N); 0, 0: half the
+  /// lightest to 1.5 times the heaviest static wheel load.
+  double load_min_N = 0.0, load_max_N = 0.0;
+};
+
+/// Optional real-time settings of the CAN and fast-path threads ([node]).
+/// A process that may not use them runs without, saying so once.
+struct RealTimeSettings {
+  bool lock_memory = false;  ///< mlockall(MCL_CURRENT | MCL_FUTURE)
+  int fifo_priority = 0;     ///< SCHED_FIFO 1..99 for both threads; 0: the default scheduler
+  std::vector<int> cpus;     ///< CPU affinity of both threads; empty: any
+  /// The estimation thread's nice value (0..19): it solves for milliseconds
+  /// at a time, and on a core shared with the CAN and fast-path threads it
+  /// must yield to them.  Raising one's own nice needs no privilege.
+  int estimation_nice = 5;
 };
 
 struct NodeConfig {
@@ -102,6 +124,7 @@ struct NodeConfig {
   PublishRates rates;
   Timeouts timeouts;
   FeedForwardSettings feed_forward;
+  RealTimeSettings real_time;
 };
 
 /// Reads every table above from `reader` and rejects unknown keys.

@@ -1,0 +1,182 @@
+#include "wtim/node/fast_path.h"
+
+#include <poll.h>
+#include <pthread.h>
+#include <sys/eventfd.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <limits>
+
+#include "wtim/node/can_reader.h"
+#include "wtim/node/robot_inputs.h"
+
+namespace wtim::node {
+
+namespace {
+constexpr double kPollTimeout_s = 0.02;  ///< bounds the latency of stop()
+/// The default load range of the table around the static loads: the load
+/// transfer of a rover on a slope or braking moves a wheel's load by tens of
+/// percent; beyond it the fast path says "not valid" rather than extrapolate.
+constexpr double kLoadRangeBelow = 0.5, kLoadRangeAbove = 1.5;
+
+double now_realtime_s() { return static_cast<double>(realtime_ns()) * 1e-9; }
+}  // namespace
+
+FeedForwardInputs::FeedForwardInputs(const NodeConfig& config) {
+  for (std::size_t w = 0; w < drivers::kMaxWheels; ++w) {
+    load_N_[w].store(config.static_load_N[w], std::memory_order_relaxed);
+    target_slip_[w].store(config.feed_forward.target_slip, std::memory_order_relaxed);
+  }
+}
+
+estimator::FeedForwardGrid feed_forward_grid(const NodeConfig& config) {
+  const FeedForwardSettings& ff = config.feed_forward;
+  estimator::FeedForwardGrid g;
+  g.loads = ff.table_loads;
+  g.slips = ff.table_slips;
+  g.slip_from = ff.slip_from;
+  g.slip_to = ff.slip_to;
+  if (ff.load_max_N > 0.0) {
+    g.load_min_N = ff.load_min_N;
+    g.load_max_N = ff.load_max_N;
+  } else {
+    const auto first = config.static_load_N.begin();
+    const auto last = first + static_cast<std::ptrdiff_t>(std::max<std::size_t>(1, config.wheels.num_wheels));
+    g.load_min_N = kLoadRangeBelow * *std::min_element(first, last);
+    g.load_max_N = kLoadRangeAbove * *std::max_element(first, last);
+  }
+  return g;
+}
+
+FeedForwardPath::FeedForwardPath(const NodeConfig& config, FeedForwardInputs* inputs)
+    : config_(&config),
+      inputs_(inputs),
+      period_s_(config.rates.traction_ff_hz > 0.0 ? 1.0 / config.rates.traction_ff_hz : 0.0) {}
+
+bool FeedForwardPath::on_sample(const drivers::WheelMeasurement& m, double now_s, traction_ff_t* out) {
+  wakeup_.add(std::max(0.0, now_s - m.time_s));
+  newest_frame_s_ = std::max(newest_frame_s_, m.time_s);
+  inputs_->table().update();
+  if (!inputs_->table().has_value() || !inputs_->table().front().valid()) {
+    ++without_table_;
+    return false;
+  }
+  return period_s_ > 0.0 ? on_clock(now_s, out) : make(now_s, out);
+}
+
+bool FeedForwardPath::on_clock(double now_s, traction_ff_t* out) {
+  if (!(period_s_ > 0.0) || now_s - last_s_ < period_s_) return false;
+  if (!make(now_s, out)) return false;
+  last_s_ = now_s;
+  return true;
+}
+
+double FeedForwardPath::next_due_s() const {
+  return period_s_ > 0.0 ? last_s_ + period_s_ : std::numeric_limits<double>::infinity();
+}
+
+bool FeedForwardPath::make(double now_s, traction_ff_t* out) {
+  inputs_->table().update();
+  if (!inputs_->table().has_value() || !inputs_->table().front().valid()) return false;
+  const estimator::FeedForwardTable& table = inputs_->table().front();
+  *out = traction_ff_t{};
+  out->utime = s_to_utime(now_s);
+  out->sequence = sequence_++;
+  out->soil_estimate_sequence = table.estimate_sequence;
+  out->source_utime = s_to_utime(newest_frame_s_);
+  out->num_wheels = static_cast<std::int8_t>(config_->wheels.num_wheels);
+  for (std::size_t w = 0; w < config_->wheels.num_wheels; ++w) {
+    const double load = inputs_->load_N(w);
+    const double target = inputs_->target_slip(w);
+    const estimator::FeedForwardPoint p = table.at(load, target);
+    out->load_N[w] = load;
+    out->target_slip[w] = target;
+    out->valid[w] = p.valid;
+    if (!p.valid) continue;
+    out->optimal_slip[w] = p.optimal_slip.value;
+    out->optimal_slip_sigma[w] = p.optimal_slip.sigma;
+    out->max_drawbar_pull_N[w] = p.max_drawbar_N.value;
+    out->max_drawbar_pull_sigma_N[w] = p.max_drawbar_N.sigma;
+    out->torque_for_target_slip_Nm[w] = p.torque_Nm.value;
+    out->torque_for_target_slip_sigma_Nm[w] = p.torque_Nm.sigma;
+  }
+  return true;
+}
+
+void FeedForwardPath::published(const traction_ff_t& m, double after_s) {
+  latency_.add(std::max(0.0, after_s - utime_to_s(m.source_utime)));
+}
+
+FastPathThread::FastPathThread(const NodeConfig& config, FeedForwardInputs* inputs, FeedForwardSink* sink)
+    : path_(config, inputs), sink_(sink) {}
+
+FastPathThread::~FastPathThread() {
+  stop();
+  if (wake_fd_ >= 0) ::close(wake_fd_);
+}
+
+bool FastPathThread::start() {
+  wake_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  if (wake_fd_ < 0) return false;
+  running_ = true;
+  thread_ = std::thread([this] { run(); });
+  return true;
+}
+
+void FastPathThread::stop() {
+  if (!running_.exchange(false)) return;
+  const std::uint64_t one = 1;
+  (void)!::write(wake_fd_, &one, sizeof one);
+  if (thread_.joinable()) thread_.join();
+}
+
+void FastPathThread::offer(const drivers::WheelMeasurement& m) {
+  if (!queue_.push(m)) {
+    overflows_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  const std::uint64_t one = 1;
+  (void)!::write(wake_fd_, &one, sizeof one);
+}
+
+void FastPathThread::send(const traction_ff_t& m) {
+  if (sink_->publish(m)) {
+    path_.published(m, now_realtime_s());
+  } else {
+    ++publish_failures_;
+  }
+}
+
+void FastPathThread::run() {
+  pthread_setname_np(pthread_self(), kThreadName);
+  pollfd fd{wake_fd_, POLLIN, 0};
+  drivers::WheelMeasurement m;
+  traction_ff_t out;
+  while (running_.load(std::memory_order_relaxed)) {
+    // Woken by a sample, or by the clock when messages are clocked (ppoll: sub-millisecond periods).
+    const double wait_s = std::clamp(path_.next_due_s() - now_realtime_s(), 0.0, kPollTimeout_s);
+    const timespec timeout{0, static_cast<long>(wait_s * 1e9)};
+    if (::ppoll(&fd, 1, &timeout, nullptr) > 0) {
+      std::uint64_t drained = 0;
+      (void)!::read(wake_fd_, &drained, sizeof drained);
+    }
+    while (queue_.pop(m)) {
+      if (path_.on_sample(m, now_realtime_s(), &out)) send(out);
+    }
+    if (path_.on_clock(now_realtime_s(), &out)) send(out);
+  }
+}
+
+FastPathSummary FastPathThread::summary() const {
+  FastPathSummary s;
+  s.latency = path_.latency();
+  s.wakeup = path_.wakeup();
+  s.messages = path_.messages();
+  s.publish_failures = publish_failures_;
+  s.queue_overflows = overflows_.load(std::memory_order_relaxed);
+  s.without_table = path_.without_table();
+  return s;
+}
+
+}  // namespace wtim::node
