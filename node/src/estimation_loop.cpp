@@ -225,12 +225,9 @@ void EstimationLoop::update_feed_forward_inputs(double now_s) {
 }
 
 bool EstimationLoop::set_target_slip(const command_t& c) {
-  if (c.num_wheels < 1 || static_cast<std::size_t>(c.num_wheels) > config_->wheels.num_wheels) return false;
-  for (int w = 0; w < c.num_wheels; ++w) {
-    if (!(c.target_slip[w] > -1.0 && c.target_slip[w] < 1.0)) return false;
-  }
-  for (int w = 0; w < c.num_wheels; ++w) ff_inputs_->set_target_slip(static_cast<std::size_t>(w), c.target_slip[w]);
-  return true;
+  // Live, the fast path's thread has applied it already (its own LCM
+  // subscription); this sets the same values again and counts a refusal.
+  return apply_target_slip(c, config_->wheels.num_wheels, ff_inputs_.get());
 }
 
 std::int32_t EstimationLoop::terrain_class_number(const std::string& id) const {

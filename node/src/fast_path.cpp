@@ -30,6 +30,18 @@ FeedForwardInputs::FeedForwardInputs(const NodeConfig& config) {
   }
 }
 
+bool apply_target_slip(const command_t& c, std::size_t num_wheels, FeedForwardInputs* inputs) {
+  if (c.command != command_t::COMMAND_SET_TARGET_SLIP || c.num_wheels < 1 ||
+      static_cast<std::size_t>(c.num_wheels) > num_wheels) {
+    return false;
+  }
+  for (int w = 0; w < c.num_wheels; ++w) {
+    if (!(c.target_slip[w] > -1.0 && c.target_slip[w] < 1.0)) return false;
+  }
+  for (int w = 0; w < c.num_wheels; ++w) inputs->set_target_slip(static_cast<std::size_t>(w), c.target_slip[w]);
+  return true;
+}
+
 estimator::FeedForwardGrid feed_forward_grid(const NodeConfig& config) {
   const FeedForwardSettings& ff = config.feed_forward;
   estimator::FeedForwardGrid g;
@@ -150,16 +162,19 @@ void FastPathThread::send(const traction_ff_t& m) {
 
 void FastPathThread::run() {
   pthread_setname_np(pthread_self(), kThreadName);
-  pollfd fd{wake_fd_, POLLIN, 0};
+  pollfd fds[2] = {{wake_fd_, POLLIN, 0}, {sink_->command_fd(), POLLIN, 0}};
   drivers::WheelMeasurement m;
   traction_ff_t out;
   while (running_.load(std::memory_order_relaxed)) {
-    // Woken by a sample, or by the clock when messages are clocked (ppoll: sub-millisecond periods).
+    // Woken by a sample, a command, or the clock when messages are clocked (ppoll: sub-millisecond periods).
     const double wait_s = std::clamp(path_.next_due_s() - now_realtime_s(), 0.0, kPollTimeout_s);
     const timespec timeout{0, static_cast<long>(wait_s * 1e9)};
-    if (::ppoll(&fd, 1, &timeout, nullptr) > 0) {
-      std::uint64_t drained = 0;
-      (void)!::read(wake_fd_, &drained, sizeof drained);
+    if (::ppoll(fds, 2, &timeout, nullptr) > 0) {
+      if (fds[0].revents & POLLIN) {
+        std::uint64_t drained = 0;
+        (void)!::read(wake_fd_, &drained, sizeof drained);
+      }
+      if (fds[1].revents & POLLIN) sink_->handle_commands();
     }
     while (queue_.pop(m)) {
       if (path_.on_sample(m, now_realtime_s(), &out)) send(out);

@@ -84,13 +84,26 @@ bool LcmBus::open(const std::string& url, const ChannelNames& names, std::string
   return false;
 }
 
-bool LcmFeedForwardSink::open(const std::string& url, const ChannelNames& names, std::string* error) {
+bool LcmFeedForwardSink::open(const std::string& url, const ChannelNames& names, FeedForwardInputs* inputs,
+                              std::size_t num_wheels, std::string* error) {
   channel_ = names.of(LcmChannel::kTractionFf);
+  inputs_ = inputs;
+  num_wheels_ = num_wheels;
   const std::string u = url.empty() ? kDefaultLcmUrl : url;
   lcm_ = std::make_unique<lcm::LCM>(u);
-  if (lcm_->good()) return true;
-  *error = "cannot open LCM URL '" + u + "' for the fast path's WTIM_TRACTION_FF";
-  return false;
+  if (!lcm_->good()) {
+    *error = "cannot open LCM URL '" + u + "' for the fast path's WTIM_TRACTION_FF";
+    return false;
+  }
+  lcm_subscribe(lcm_->getUnderlyingLCM(), names.of(LcmChannel::kCommand).c_str(), &LcmFeedForwardSink::on_command, this);
+  return true;
+}
+
+void LcmFeedForwardSink::on_command(const lcm_recv_buf_t* rbuf, const char* /*channel*/, void* self) {
+  auto* sink = static_cast<LcmFeedForwardSink*>(self);
+  command_t c{};
+  if (c.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) return;  // the estimation thread counts it
+  if (c.command == command_t::COMMAND_SET_TARGET_SLIP) apply_target_slip(c, sink->num_wheels_, sink->inputs_);
 }
 
 bool LcmFeedForwardSink::publish(const traction_ff_t& m) {

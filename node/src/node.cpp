@@ -56,7 +56,8 @@ int run_node(const NodeConfig& config, const RunOptions& options, CanSource& can
   bus.subscribe_inputs(&loop);
   LcmFeedForwardSink ff_sink;
   std::string error;
-  if (!ff_sink.open(options.lcm_url.empty() ? config.lcm_url : options.lcm_url, config.channels, &error)) {
+  if (!ff_sink.open(options.lcm_url.empty() ? config.lcm_url : options.lcm_url, config.channels,
+                    &loop.feed_forward_inputs(), config.wheels.num_wheels, &error)) {
     err << "wtim-node: " << error << "\n";
     return 1;
   }

@@ -105,6 +105,7 @@ if(TARGET wtim-node AND TARGET wtim-plant AND TARGET wtim::lcmtypes)
   wtim_add_hil_scenario(NAME transition SOURCES scenario_transition_test.cpp TIMEOUT 900)
   wtim_add_hil_scenario(NAME faults SOURCES scenario_faults_test.cpp TIMEOUT 900)
   wtim_add_hil_scenario(NAME latency SOURCES scenario_latency_test.cpp TIMEOUT 900)
+  wtim_add_hil_scenario(NAME fast_path SOURCES scenario_fast_path_test.cpp TIMEOUT 900)
   # Scenario 4's other half, on the host (no vcan0): the same config over
   # wtim-node --sim's in-process transport.  Alone on the machine, as the
   # guests are, so that its figure is not another test's load.

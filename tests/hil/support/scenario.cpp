@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <memory>
+#include <thread>
 
 #include "child_process.hpp"
 #include "hil_env.hpp"
@@ -97,8 +98,11 @@ ScenarioRun run_scenario(const ScenarioSpec& spec) {
                                          "--lcm-url", spec.lcm_url, "--truth-csv", run.truth_csv.string()};
   plant_argv.insert(plant_argv.end(), spec.plant_flags.begin(), spec.plant_flags.end());
   ChildProcess plant(plant_argv, run.plant_out, run.dir / "plant.err");
+  std::thread during;
+  if (spec.during) during = std::thread(spec.during);
   run.plant_exit =
       plant.wait(static_cast<int>(spec.duration_s * 1000.0 * kPlantEndGuardFactor) + kPlantEndGuardExtraMs);
+  if (during.joinable()) during.join();
 
   node.signal(SIGINT);
   run.node_exit = node.wait(kStopGuardMs);

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,9 @@ struct ScenarioSpec {
   double duration_s = 60.0;              ///< [s] the plant's --duration: the scenario's bus time
   std::vector<std::string> plant_flags;  ///< faults etc., e.g. {"--loss-pct", "20"}
   std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
+  /// Run on a thread of its own once the plant has started, joined after
+  /// it ends: what a scenario does to the running node (a command, ...).
+  std::function<void()> during;
 };
 
 struct ScenarioRun {

@@ -16,6 +16,9 @@ namespace {
 // test reads what is on the wire, not what the node's headers say.
 constexpr const char* kSoilEstimateChannel = "WTIM_SOIL_ESTIMATE";
 constexpr const char* kHealthChannel = "WTIM_HEALTH";
+constexpr const char* kTractionFfChannel = "WTIM_TRACTION_FF";
+constexpr std::uint32_t kOdriveCommandMask = 0x1F;     ///< CAN Simple: id = node << 5 | command
+constexpr std::uint32_t kOdriveEncoderEstimates = 0x09;
 
 template <typename T>
 bool decode_into(const lcm::LogEvent& e, std::vector<T>* out) {
@@ -40,6 +43,9 @@ void read_bus(const std::filesystem::path& path, ScenarioLog* log, std::string* 
     if (log->bus_frames == 0) log->bus_start_ns = r.frame.timestamp_ns;
     log->bus_end_ns = r.frame.timestamp_ns;
     ++log->bus_frames;
+    if (!r.frame.extended && !r.frame.remote && (r.frame.id & kOdriveCommandMask) == kOdriveEncoderEstimates) {
+      log->encoder_frame_ns.push_back(r.frame.timestamp_ns);
+    }
   }
   log->bus_malformed_lines = reader.malformed();
 }
@@ -58,6 +64,7 @@ ScenarioLog read_scenario_log(const ScenarioRun& run, std::string* error) {
       bool ok = true;
       if (e->channel == kSoilEstimateChannel) ok = decode_into(*e, &log.estimates);
       if (e->channel == kHealthChannel) ok = decode_into(*e, &log.healths);
+      if (e->channel == kTractionFfChannel) ok = decode_into(*e, &log.feed_forwards);
       if (!ok) *error += "undecodable " + e->channel + " message; ";
     }
   }

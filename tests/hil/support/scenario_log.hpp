@@ -13,12 +13,15 @@
 #include "scenario.hpp"
 #include "wtim/health_t.hpp"
 #include "wtim/soil_estimate_t.hpp"
+#include "wtim/traction_ff_t.hpp"
 
 namespace wtim::hil {
 
 struct ScenarioLog {
   std::vector<soil_estimate_t> estimates;
   std::vector<health_t> healths;
+  std::vector<traction_ff_t> feed_forwards;
+  std::vector<std::int64_t> encoder_frame_ns;  ///< kernel stamps of the ODrive encoder estimates: one per wheel sample
   std::size_t lcm_events = 0;
   std::size_t bus_frames = 0;         ///< frames candump recorded on vcan0
   std::size_t bus_malformed_lines = 0;

@@ -21,6 +21,7 @@
 #include "wtim/node/latency_histogram.h"
 #include "wtim/node/latest_value.h"
 #include "wtim/node/node_config.h"
+#include "wtim/command_t.hpp"
 #include "wtim/traction_ff_t.hpp"
 
 namespace wtim::node {
@@ -41,6 +42,11 @@ class FeedForwardInputs {
   std::array<std::atomic<double>, drivers::kMaxWheels> load_N_{};
   std::array<std::atomic<double>, drivers::kMaxWheels> target_slip_{};
 };
+
+/// COMMAND_SET_TARGET_SLIP into `inputs`: every one of the first num_wheels
+/// targets in (-1, 1), num_wheels within the robot's; false (nothing
+/// changed) otherwise.
+bool apply_target_slip(const command_t& c, std::size_t num_wheels, FeedForwardInputs* inputs);
 
 /// The grid the estimation thread tabulates over: [node] ff_table_* keys,
 /// the load range by default half the lightest to 1.5 times the heaviest
@@ -90,6 +96,11 @@ class FeedForwardSink {
   virtual ~FeedForwardSink() = default;
   /// False when the message could not be sent.
   virtual bool publish(const traction_ff_t& m) = 0;
+  /// A descriptor the fast path polls for commands (-1: none), and what it
+  /// calls when it is readable: target-slip commands reach the fast path
+  /// without waiting for the estimation thread's solve.
+  virtual int command_fd() const { return -1; }
+  virtual void handle_commands() {}
 };
 
 /// What the fast path did, for the exit summary.

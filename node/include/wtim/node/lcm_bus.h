@@ -75,13 +75,22 @@ class LcmBus : public MessageSink {
 /// instances are two queues: its messages reach no subscriber of the other.)
 class LcmFeedForwardSink : public FeedForwardSink {
  public:
-  bool open(const std::string& url, const ChannelNames& names, std::string* error);
+  /// Also subscribes to the command channel: COMMAND_SET_TARGET_SLIP goes
+  /// into `inputs` on the fast path's thread.
+  bool open(const std::string& url, const ChannelNames& names, FeedForwardInputs* inputs, std::size_t num_wheels,
+            std::string* error);
   bool publish(const traction_ff_t& m) override;
+  int command_fd() const override { return lcm_ ? lcm_->getFileno() : -1; }
+  void handle_commands() override { lcm_->handleTimeout(0); }
   std::uint64_t published() const { return published_.load(std::memory_order_relaxed); }
 
  private:
+  static void on_command(const lcm_recv_buf_t* rbuf, const char* channel, void* self);
+
   std::unique_ptr<lcm::LCM> lcm_;
   std::string channel_;
+  FeedForwardInputs* inputs_ = nullptr;
+  std::size_t num_wheels_ = 0;
   std::atomic<std::uint64_t> published_{0};  ///< read by the main thread at the end
 };
 
