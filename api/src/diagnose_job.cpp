@@ -1,6 +1,7 @@
 #include "wtim/api/diagnose_job.h"
 
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <stdexcept>
 
@@ -38,6 +39,18 @@ bool write_residuals_csv(const std::string& path, const lab::DiagnoseResult& r) 
   return static_cast<bool>(o << std::flush);
 }
 
+/// The rows' `group` labels as numbers, when every row has one; else empty
+/// (the lab groups by design point).  `table.rows` are the samples' rows.
+std::vector<int> group_labels(const MeasurementTable& table) {
+  std::map<std::string, int> ids;
+  std::vector<int> out;
+  for (const Measurement& m : table.rows) {
+    if (!m.group) return {};
+    out.push_back(ids.emplace(*m.group, static_cast<int>(ids.size())).first->second);
+  }
+  return out;
+}
+
 std::vector<std::string> checked_candidates(const DiagnoseRequest& request) {
   for (const std::string& name : request.candidates) {
     if (!lab::find_effect(name)) {
@@ -73,6 +86,10 @@ DiagnoseJob run_diagnose_job(const ConfigReader& reader, const DiagnoseRequest& 
 
   MeasurementTable table = read_measurements_within_limits(request.data, model, limits);
   const std::vector<estimator::FitSample> samples = fit_samples(&table, noise, model);
+  settings.groups = group_labels(table);
+  const std::shared_ptr<const estimator::SoilLibrary> library = load_prior_library(reader, &notes);
+  settings.library = library.get();
+  settings.prior_class = estimator::read_prior_class(reader).value_or("");
   DiagnoseJob job;
   job.rejections = table.rejected;
   try {

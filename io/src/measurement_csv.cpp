@@ -60,7 +60,7 @@ double parse_number(const std::string& column, const std::string& text) {
 const std::vector<std::string>& known_columns() {
   static const std::vector<std::string> cols = {"slip",          "slip_angle_deg", "load_N",           "drawbar_N",
                                                 "lateral_N",     "torque_Nm",      "sinkage_m",        "omega_rad_s",
-                                                "time_s",        "wheel",          "ground_speed_m_s", "drawbar_std_N",
+                                                "time_s",        "wheel",          "group",            "ground_speed_m_s", "drawbar_std_N",
                                                 "lateral_std_N", "torque_std_Nm",  "sinkage_std_m",
                                                 kSlipStdColumn,  kOmegaStdColumn,  kGroundSpeedStdColumn,
                                                 kLoadStdColumn,  kSlipAngleStdColumn};
@@ -77,6 +77,13 @@ class RowParser {
         if (i >= cells_.size() || cells_[i].empty()) return std::nullopt;
         return parse_number(col, cells_[i]);
       }
+    }
+    return std::nullopt;
+  }
+  /// The cell as text (a label), absent when the column is or the cell is empty.
+  std::optional<std::string> text(const std::string& col) const {
+    for (std::size_t i = 0; i < header_.size(); ++i) {
+      if (header_[i] == col) return i < cells_.size() && !cells_[i].empty() ? std::optional(cells_[i]) : std::nullopt;
     }
     return std::nullopt;
   }
@@ -146,6 +153,7 @@ Measurement parse_row(const std::vector<std::string>& header, const std::vector<
   m.load_N = row.required("load_N");
   m.time_s = row.get("time_s");
   m.wheel = wheel_index(row.get("wheel"));
+  m.group = row.text("group");
   for (int c = 0; c < kNumChannels; ++c) {
     m.value[c] = row.get(kChannelColumns[c]);
     m.sigma[c] = row.get(kChannelStdColumns[c]);

@@ -95,6 +95,18 @@ json diagnose_json(const DiagnoseResult& r) {
               {"aic", s.aic},         {"bic", s.bic},       {"free", params_json(s.model, s.free)},
               {"seconds", s.seconds}};
     if (!s.ok) o["error"] = s.error;
+    o["failed"] = !s.ok;
+    o["plausible"] = s.ok && s.plausible();
+    json implausible = json::array();
+    for (const Implausibility& i : s.implausible) {
+      json one = {{"param", i.param}, {"range", i.range}};
+      one["value"] = i.param == "soil" ? json(nullptr) : json(i.value);
+      implausible.push_back(one);
+    }
+    o["implausible"] = implausible;
+    o["cv_score_se"] = s.cv_score_se;
+    o["cv_score_se_vs_baseline"] = s.cv_score_se_vs_baseline;
+    o["tied"] = s.tied;
     if (e) {
       o["acts_on"] = e->acts_on;
       o["switched_by"] = e->switched_by;
@@ -116,11 +128,41 @@ json diagnose_json(const DiagnoseResult& r) {
   after["effect"] = r.recommended >= 0 ? json(r.candidates[static_cast<std::size_t>(r.recommended)].effect)
                                        : json(nullptr);
   if (r.recommended >= 0) after["fit"] = model_json(r.candidates[static_cast<std::size_t>(r.recommended)]);
+  json by_channel = json::object();
+  json sigma = json::object();
+  for (std::size_t c = 0; c < kNumChannels; ++c) {
+    const ChannelVerdict& v = r.by_channel[c];
+    if (v.measured) {
+      by_channel[kChannelColumns[c]] = {{"best", v.best},
+                                        {"baseline_cv_score", v.baseline_cv_rms},
+                                        {"best_cv_score", v.best_cv_rms},
+                                        {"improvement", v.improvement},
+                                        {"se", v.se},
+                                        {"verdict", v.words}};
+    }
+    if (r.sigma_source[c] != ScoringSigmaSource::kNone) {
+      sigma[kChannelColumns[c]] = {{"source", scoring_sigma_source_name(r.sigma_source[c])},
+                                   {"sigma", r.scoring_sigma[c] > 0.0 ? json(r.scoring_sigma[c]) : json("per sample")}};
+    }
+  }
+  json decisive = json::array();
+  for (const DecisivePoint& p : r.decisive_points) {
+    decisive.push_back({{"slip", p.slip},
+                        {"slip_angle_deg", p.slip_angle_deg},
+                        {"load_N", p.load_N},
+                        {"channel", p.channel},
+                        {"separation_sigma", p.separation_sigma}});
+  }
   return {{"samples", r.samples},
+          {"groups", r.groups},
           {"baseline", baseline},
           {"candidates", candidates},
           {"recommended", after["effect"]},
+          {"tied", r.tied},
+          {"decisive_points", decisive},
           {"verdict", r.verdict},
+          {"verdict_by_channel", by_channel},
+          {"scoring_sigma", sigma},
           {"after", after}};
 }
 

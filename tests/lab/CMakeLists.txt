@@ -1,4 +1,5 @@
-wtim_add_gtest(NAME lab_unit_test SOURCES lab_unit_test.cpp LIBS wtim::lab LABELS unit)
+wtim_add_gtest(NAME lab_unit_test SOURCES lab_unit_test.cpp model_selection_test.cpp LIBS wtim::lab LABELS unit)
+target_include_directories(lab_unit_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support)
 wtim_add_gtest(NAME lab_hidden_effect_test SOURCES lab_hidden_effect_test.cpp LIBS wtim::lab LABELS slow)
 wtim_add_gtest(NAME lab_cmu_test SOURCES lab_cmu_test.cpp LIBS wtim::lab LABELS slow)
 # The HTML report in headless Chromium (Debian chromium, python3-matplotlib); skips without chromium.

@@ -2,7 +2,7 @@
 // naming the columns, a missing channel as an absent column or an empty cell.
 //
 //   slip, slip_angle_deg, load_N, drawbar_N, lateral_N, torque_Nm, sinkage_m, omega_rad_s
-//   optional: time_s, wheel, ground_speed_m_s, drawbar_std_N, lateral_std_N,
+//   optional: time_s, wheel, group, ground_speed_m_s, drawbar_std_N, lateral_std_N,
 //             torque_std_Nm, sinkage_std_m,
 //             and the inputs' noise: slip_std, omega_std_rad_s,
 //             ground_speed_std_m_s, load_std_N, slip_angle_std_deg
@@ -54,6 +54,9 @@ struct Measurement {
   int line = 0;  ///< line in the source file (1 = header)
   std::optional<double> time_s;
   int wheel = 0;
+  /// The row's design-point label for the lab's grouped cross-validation
+  /// (the `group` column, any text); absent: grouped by slip and slip angle.
+  std::optional<std::string> group;
   double slip = 0.0;            ///< eq 20, in [-1, 1]
   bool slip_derived = false;    ///< slip came from omega_rad_s and ground_speed_m_s, not the slip column
   double slip_angle_rad = 0.0;  ///< beta (the CSV has slip_angle_deg)

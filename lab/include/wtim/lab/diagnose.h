@@ -1,7 +1,9 @@
 // Which effect is missing: fit the baseline, then for every candidate effect
 // not enabled in the config refit with its parameters freed, score each by
-// k-fold cross-validated error (held-out samples, normalised by sigma) with
-// AIC and BIC beside it, rank, and recommend one or none.
+// k-fold cross-validated error (held-out design points, normalised by a
+// sigma that no model under test chose), with AIC and BIC beside it, rank,
+// and recommend one, or none, or say that the data cannot decide
+// (model_selection.h: grouped folds, standard errors, ties, plausibility).
 #pragma once
 
 #include <functional>
@@ -10,7 +12,9 @@
 
 #include "wtim/estimator/batch_fit.h"
 #include "wtim/estimator/prior.h"
+#include "wtim/estimator/soil_library.h"
 #include "wtim/lab/catalogue.h"
+#include "wtim/lab/model_selection.h"
 #include "wtim/lab/residuals.h"
 
 namespace wtim::lab {
@@ -29,6 +33,12 @@ struct DiagnoseSettings {
   /// Priors of a fit's free parameters at its start (a config's [priors], as
   /// `wtim fit` reads them); empty: estimator::weak_prior.
   std::function<estimator::Prior(const estimator::FreeParameters&, const Params<double>&)> prior;
+  /// Per sample, a group label (the CSV's `group` column); empty: by design point.
+  std::vector<int> groups;
+  /// The soil classes a fitted soil must lie in to be plausible (null: the
+  /// parameter table's ranges only), and the [priors] class if one is named.
+  const estimator::SoilLibrary* library = nullptr;
+  std::string prior_class;
 };
 
 /// One model (the baseline or the baseline plus one effect), fitted and scored.
@@ -45,6 +55,33 @@ struct ModelScore {
   int measurements = 0;
   double aic = 0.0, bic = 0.0;  ///< chi2 + 2k, chi2 + k ln(measurements)
   double seconds = 0.0;
+  HeldOut held_out;             ///< per design point, for the standard errors
+  /// Fitted values outside what is physically plausible: such a model is
+  /// never recommended ("acts as a proxy for something else").
+  std::vector<Implausibility> implausible;
+  bool plausible() const { return implausible.empty(); }
+  double cv_score_se = 0.0;              ///< SE of cv_score - the best's (0 for the best)
+  double cv_score_se_vs_baseline = 0.0;  ///< SE of cv_score - the baseline's
+  bool tied = false;                     ///< within cv_score_se of the best
+  int start_index = 0;                   ///< which of the effect's start points (for the folds)
+};
+
+/// The verdict for one channel: the plausible candidate that predicts it
+/// best held out, against the baseline.
+struct ChannelVerdict {
+  bool measured = false;
+  std::string best;  ///< a candidate's effect, or "baseline"
+  double baseline_cv_rms = 0.0, best_cv_rms = 0.0;
+  double improvement = 0.0;  ///< 1 - best / baseline, of the held-out normalised RMS
+  double se = 0.0;           ///< of that score difference
+  std::string words;
+};
+
+/// A design point where tied candidates disagree most, in sigmas.
+struct DecisivePoint {
+  double slip = 0.0, slip_angle_deg = 0.0, load_N = 0.0;
+  std::string channel;
+  double separation_sigma = 0.0;
 };
 
 struct DiagnoseResult {
@@ -54,7 +91,13 @@ struct DiagnoseResult {
   ResidualAnalysis baseline_analysis;
   std::vector<ModelScore> candidates;  ///< ranked: best cv_score first, failed last
   int recommended = -1;                ///< index into candidates, or -1
-  std::string verdict;                 ///< the evidence, in one sentence
+  std::string verdict;                 ///< the evidence, in plain words
+  int groups = 0;                      ///< design points (the units of the folds and the SEs)
+  std::vector<std::string> tied;       ///< the best and those within its SE, when it is tied
+  std::vector<DecisivePoint> decisive_points;  ///< where the tied ones differ most
+  std::array<ChannelVerdict, kNumChannels> by_channel{};
+  std::array<ScoringSigmaSource, kNumChannels> sigma_source{};
+  std::array<double, kNumChannels> scoring_sigma{};  ///< a channel's pooled or residual sigma (0: per sample)
   std::vector<SampleEvaluation> after_eval;
   ResidualAnalysis after_analysis;     ///< with the recommended effect (the baseline's when none)
   std::vector<estimator::FitSample> samples_used;  ///< with the sigmas the scores used
