@@ -111,6 +111,20 @@ json soil_tests_json(const SoilTestReport& r) {
   out["shear"] = r.shear ? shear_json(*r.shear) : json(nullptr);
   out["samples"] = {{"plate", samples_json(r.plate_data)}, {"shear", samples_json(r.shear_data)}};
   out["errors"] = r.errors;
+  out["implausible"] = outside_plausible_range(r);
+  return out;
+}
+
+std::vector<std::string> outside_plausible_range(const SoilTestReport& r) {
+  std::vector<std::string> out;
+  for (const ParamEstimate& e : determined_params(r)) {
+    if (!e.value) continue;
+    const ParamInfo& info = param_info(e.id);
+    if (info.plausible.contains(*e.value * info.config_to_si)) continue;
+    out.push_back(fmt::format("{} = {:.6g} lies outside the plausible range [{:g}, {:g}] {} of published soils",
+                              info.path, *e.value, info.plausible.lower / info.config_to_si,
+                              info.plausible.upper / info.config_to_si, info.unit));
+  }
   return out;
 }
 

@@ -160,6 +160,19 @@ TEST(SoilTestReport, AValueOutsideItsPhysicalBoundsIsNoResult) {
   EXPECT_EQ(implausible_results(r).size(), 2u);
 }
 
+TEST(SoilTestReport, AValueOutsideThePlausibleRangeIsAWarningNotAFailure) {
+  SoilTestReport r;
+  r.plate = fit_plate_sinkage(plates(Soil{}, {0.05, 0.10}, 300.0, 6));
+  EXPECT_TRUE(outside_plausible_range(r).empty());
+  r.plate->k_c.value = -2.7e5;  // the CMU plates' k_c: within the bounds, below the plausible -1e5
+  const std::vector<std::string> warn = outside_plausible_range(r);
+  ASSERT_EQ(warn.size(), 1u);
+  EXPECT_NE(warn[0].find("soil.k_c = -270000 lies outside the plausible range [-100000, 1e+06]"), std::string::npos)
+      << warn[0];
+  EXPECT_TRUE(implausible_results(r).empty()) << "still a result";
+  EXPECT_EQ(soil_tests_json(r)["implausible"].size(), 1u);
+}
+
 TEST(ShearTest, JanosiCurvesRecoverCPhiAndK) {
   const Soil s;
   const ShearTestFit f = fit_shear_test(shear_curves(s, false, 150.0, 5), ShearLaw::kJanosi);

@@ -36,6 +36,11 @@ nlohmann::json soil_tests_json(const SoilTestReport& r);
 /// (k_phi = -1e12 from one absurd reading).  Empty: a result.
 std::vector<std::string> implausible_results(const SoilTestReport& r);
 
+/// Determined values inside their physical bounds but outside the parameter
+/// table's plausible range (the published soils): a warning in the JSON
+/// (`implausible`), not a failure; the lab never recommends such a fit.
+std::vector<std::string> outside_plausible_range(const SoilTestReport& r);
+
 /// `[soil]` with the determined values (std in comments) and `[priors]`.
 std::string soil_toml_snippet(const SoilTestReport& r);
 
