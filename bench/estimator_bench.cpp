@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "accuracy_case.h"
+#include "feed_forward_estimate.h"
 #include "online_stream.h"
 #include "wtim/estimator/batch_fit.h"
 #include "wtim/estimator/feed_forward_table.h"
@@ -136,39 +137,28 @@ void BM_SampleCost(benchmark::State& state) {
 }
 BENCHMARK(BM_SampleCost)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
-/// The FJS-1 estimate of the feed-forward tests, and the node's default grid around 64.68 N.
-struct FeedForwardCase {
-  FitModel model;
-  std::array<double, kMaxFreeParams> theta{};
-  EstimateView view;
-  FeedForwardGrid grid;
-  FeedForwardCase() {
-    const ModelConfig c = test::paper_config("table4_fjs1_wheel_a.toml");
-    model = FitModel{c.params, c.options, FreeParameters::parse("c,phi,K"), {}};
-    theta = {800.0, 37.2 * kDegToRad, 0.020};
-    const Eigen::Vector3d sd(100.0, 0.8 * kDegToRad, 0.002);
-    view.model = &model;
-    view.theta_si = theta.data();
-    view.covariance_si = sd.cwiseAbs2().asDiagonal();
-    grid.load_min_N = 0.5 * 64.68;
-    grid.load_max_N = 1.5 * 64.68;
-  }
-};
+/// The node's default grid around wheel A's load of 64.68 N.
+FeedForwardGrid feed_forward_grid() {
+  FeedForwardGrid g;
+  g.load_min_N = 0.5 * 64.68;
+  g.load_max_N = 1.5 * 64.68;
+  return g;
+}
 
 // What the estimation thread spends after each estimate: the whole table
 // (9 maximum-drawbar searches, 9 x 23 torques with sigmas).
 void BM_FeedForwardTableBuild(benchmark::State& state) {
-  const FeedForwardCase f;
+  const test::Fjs1Estimate f;
   auto table = std::make_unique<FeedForwardTable>();
-  for (auto _ : state) benchmark::DoNotOptimize(table->build(f.view, f.grid));
+  for (auto _ : state) benchmark::DoNotOptimize(table->build(f.view, feed_forward_grid()));
 }
 BENCHMARK(BM_FeedForwardTableBuild)->Unit(benchmark::kMillisecond);
 
 // What the fast path spends per wheel and sample: one interpolation.
 void BM_FeedForwardLookup(benchmark::State& state) {
-  const FeedForwardCase f;
+  const test::Fjs1Estimate f;
   auto table = std::make_unique<FeedForwardTable>();
-  table->build(f.view, f.grid);
+  table->build(f.view, feed_forward_grid());
   double load = 40.0;
   for (auto _ : state) {
     load = load > 90.0 ? 40.0 : load + 0.37;

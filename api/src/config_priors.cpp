@@ -20,8 +20,7 @@ std::shared_ptr<const estimator::SoilLibrary> load_prior_library(const ConfigRea
 }
 
 PriorFunction read_config_priors(const ConfigReader& reader, const Params<double>& params,
-                                 std::vector<std::string>* notes) {
-  std::shared_ptr<const estimator::SoilLibrary> library = load_prior_library(reader, notes);
+                                 std::shared_ptr<const estimator::SoilLibrary> library) {
   // Every parameter, in groups of at most kMaxFreeParams (one fit's limit).
   for (int first = 0; first < kNumParams; first += estimator::kMaxFreeParams) {
     std::vector<Param> group;
@@ -50,7 +49,7 @@ ModelConfig model_config_with_estimator_tables(const ConfigReader& reader, estim
   const MeasurementLimits l = estimator::read_measurement_limits(reader);
   if (limits != nullptr) *limits = l;
   std::vector<std::string> notes;
-  read_config_priors(reader, model.params, &notes);
+  read_config_priors(reader, model.params, load_prior_library(reader, &notes));
   estimator::read_fit_settings(reader);
   estimator::read_online_settings(reader);
   reader.reject_unknown();

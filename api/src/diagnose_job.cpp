@@ -73,7 +73,10 @@ DiagnoseJob run_diagnose_job(const ConfigReader& reader, const DiagnoseRequest& 
   const estimator::NoiseConfig noise = estimator::read_noise_config(reader);
   lab::DiagnoseSettings settings;
   std::vector<std::string> notes;
-  settings.prior = read_config_priors(reader, model.params, &notes);  // as wtim fit reads [priors]
+  const std::shared_ptr<const estimator::SoilLibrary> library = load_prior_library(reader, &notes);
+  settings.prior = read_config_priors(reader, model.params, library);  // as wtim fit reads [priors]
+  settings.library = library.get();  // the classes a plausible soil lies in
+  settings.prior_class = estimator::read_prior_class(reader).value_or("");
   settings.fit = estimator::read_fit_settings(reader);
   estimator::read_online_settings(reader);
   const MeasurementLimits limits = estimator::read_measurement_limits(reader);
@@ -87,9 +90,6 @@ DiagnoseJob run_diagnose_job(const ConfigReader& reader, const DiagnoseRequest& 
   MeasurementTable table = read_measurements_within_limits(request.data, model, limits);
   const std::vector<estimator::FitSample> samples = fit_samples(&table, noise, model);
   settings.groups = group_labels(table);
-  const std::shared_ptr<const estimator::SoilLibrary> library = load_prior_library(reader, &notes);
-  settings.library = library.get();
-  settings.prior_class = estimator::read_prior_class(reader).value_or("");
   DiagnoseJob job;
   job.rejections = table.rejected;
   try {

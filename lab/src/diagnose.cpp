@@ -147,13 +147,18 @@ void set_scoring_sigmas(const estimator::FitResult& base, const std::vector<int>
 /// A channel without stated noise or repeats: the sigma of the model that
 /// fits it best on the full data (never the residual of each model under test).
 void finish_residual_sigmas(const std::vector<Contender>& models, DiagnoseResult* r, std::vector<FitSample>* samples) {
-  for (int c = 0; c < kNumChannels; ++c) {
-    const auto k = static_cast<std::size_t>(c);
-    if (r->sigma_source[k] != ScoringSigmaSource::kBestCandidateResiduals) continue;
-    double best = 1e300;
-    for (const Contender& m : models) {
-      if (!m.ok) continue;
-      const std::vector<SampleEvaluation> e = evaluate_samples(m.full, *samples);
+  const bool needed = std::any_of(r->sigma_source.begin(), r->sigma_source.end(), [](ScoringSigmaSource s) {
+    return s == ScoringSigmaSource::kBestCandidateResiduals;
+  });
+  if (!needed) return;
+  // Each model's full-data residual RMS per channel (in the channel's unit: no sigma enters).
+  std::array<double, kNumChannels> best;
+  best.fill(1e300);
+  for (const Contender& m : models) {
+    if (!m.ok) continue;
+    const std::vector<SampleEvaluation> e = evaluate_samples(m.full, *samples);
+    for (int c = 0; c < kNumChannels; ++c) {
+      const auto k = static_cast<std::size_t>(c);
       double sq = 0.0;
       int n = 0;
       for (std::size_t i = 0; i < samples->size(); ++i) {
@@ -161,12 +166,16 @@ void finish_residual_sigmas(const std::vector<Contender>& models, DiagnoseResult
         sq += e[i].residual[k] * e[i].residual[k];
         ++n;
       }
-      if (n > 0) best = std::min(best, std::sqrt(sq / n));
+      if (n > 0) best[k] = std::min(best[k], std::sqrt(sq / n));
     }
-    if (!(best < 1e300) || !(best > 0.0)) continue;
-    r->scoring_sigma[k] = best;
+  }
+  for (int c = 0; c < kNumChannels; ++c) {
+    const auto k = static_cast<std::size_t>(c);
+    if (r->sigma_source[k] != ScoringSigmaSource::kBestCandidateResiduals) continue;
+    if (!(best[k] < 1e300) || !(best[k] > 0.0)) continue;
+    r->scoring_sigma[k] = best[k];
     for (FitSample& s : *samples) {
-      if (s.has(c)) s.sigma[k] = best;
+      if (s.has(c)) s.sigma[k] = best[k];
     }
   }
 }

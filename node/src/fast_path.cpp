@@ -69,29 +69,36 @@ FeedForwardPath::FeedForwardPath(const NodeConfig& config, FeedForwardInputs* in
 bool FeedForwardPath::on_sample(const drivers::WheelMeasurement& m, double now_s, traction_ff_t* out) {
   wakeup_.add(std::max(0.0, now_s - m.time_s));
   newest_frame_s_ = std::max(newest_frame_s_, m.time_s);
-  inputs_->table().update();
-  if (!inputs_->table().has_value() || !inputs_->table().front().valid()) {
+  const estimator::FeedForwardTable* table = newest_table();
+  if (table == nullptr) {
     ++without_table_;
     return false;
   }
-  return period_s_ > 0.0 ? on_clock(now_s, out) : make(now_s, out);
+  if (period_s_ > 0.0) return on_clock(now_s, out);
+  make(*table, now_s, out);
+  return true;
 }
 
 bool FeedForwardPath::on_clock(double now_s, traction_ff_t* out) {
   if (!(period_s_ > 0.0) || now_s - last_s_ < period_s_) return false;
-  if (!make(now_s, out)) return false;
+  const estimator::FeedForwardTable* table = newest_table();
+  if (table == nullptr) return false;
+  make(*table, now_s, out);
   last_s_ = now_s;
   return true;
+}
+
+const estimator::FeedForwardTable* FeedForwardPath::newest_table() {
+  inputs_->table().update();
+  const bool usable = inputs_->table().has_value() && inputs_->table().front().valid();
+  return usable ? &inputs_->table().front() : nullptr;
 }
 
 double FeedForwardPath::next_due_s() const {
   return period_s_ > 0.0 ? last_s_ + period_s_ : std::numeric_limits<double>::infinity();
 }
 
-bool FeedForwardPath::make(double now_s, traction_ff_t* out) {
-  inputs_->table().update();
-  if (!inputs_->table().has_value() || !inputs_->table().front().valid()) return false;
-  const estimator::FeedForwardTable& table = inputs_->table().front();
+void FeedForwardPath::make(const estimator::FeedForwardTable& table, double now_s, traction_ff_t* out) {
   *out = traction_ff_t{};
   out->utime = s_to_utime(now_s);
   out->sequence = sequence_++;
@@ -113,7 +120,6 @@ bool FeedForwardPath::make(double now_s, traction_ff_t* out) {
     out->torque_for_target_slip_Nm[w] = p.torque_Nm.value;
     out->torque_for_target_slip_sigma_Nm[w] = p.torque_Nm.sigma;
   }
-  return true;
 }
 
 void FeedForwardPath::published(const traction_ff_t& m, double after_s) {

@@ -44,10 +44,10 @@ def binary(name):
 def data_file(relative):
     """A file of the project's data/ (e.g. "vehicle/rover4-slope.toml"): the
     source tree's when this is a build tree, else the installed share/wtim."""
-    candidates = [_HERE.parents[2] / "data" / relative]  # build/python/wtim -> the source tree, when build/ is in it
-    source_dir = _HERE.parent / "source_dir.txt"  # written by python/CMakeLists.txt
+    candidates = []
+    source_dir = _HERE.parent / "source_dir.txt"  # a build tree's: written by python/CMakeLists.txt
     if source_dir.is_file():
-        candidates.insert(0, pathlib.Path(source_dir.read_text().strip()) / "data" / relative)
+        candidates.append(pathlib.Path(source_dir.read_text().strip()) / "data" / relative)
     if os.environ.get("WTIM_DATA_DIR"):
         candidates.append(pathlib.Path(os.environ["WTIM_DATA_DIR"]) / relative)
     if _prefix() is not None:

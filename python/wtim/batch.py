@@ -23,6 +23,7 @@ import numpy as np
 import pandas as pd
 
 from . import _paths, _wtim
+from .jobs import set_path
 from .model import Model
 
 TASK_TIMEOUT_S = 3600.0  # one replay or one vehicle run; hours mean something hangs
@@ -210,11 +211,7 @@ def _soil_draws(soil, base, n, rng):
 
 def _with_paths(config, values):
     for path, value in values.items():
-        *tables, last = path.split(".")
-        node = config
-        for key in tables:
-            node = node.setdefault(key, {})
-        node[last] = value
+        set_path(config, path, value)
     return config
 
 

@@ -56,7 +56,7 @@ def _free_list(free):
     return ",".join(free)
 
 
-def _set_path(config, path, value):
+def set_path(config, path, value):
     """config["a"]["b"][0] = value for the dotted path "a.b.0" of the parameter table."""
     *tables, last = path.split(".")
     node = config
@@ -93,7 +93,7 @@ class FitResult:
         self.cov = pd.DataFrame(cov, index=self.params.index, columns=self.params.index)
         config = model.config
         for path, row in self.params.iterrows():
-            _set_path(config, path, float(row["value"]))
+            set_path(config, path, float(row["value"]))
         #: the config with the fitted values, as every tool reads it
         self.model = Model.from_dict(config, source=f"{model.source} (fitted)")
 
@@ -117,7 +117,7 @@ class FitResult:
                 break
             config = self.model.config
             for path, x in zip(self.params.index, rng.multivariate_normal(mean, cov)):
-                _set_path(config, path, float(x))
+                set_path(config, path, float(x))
             try:
                 models.append(Model.from_dict(config, source=f"{self.model.source} (draw)"))
             except ValueError:

@@ -52,19 +52,19 @@ class Model:
     in degrees where the key ends in _deg).
     """
 
-    def __init__(self, config, source="<dict>", toml_text=None):
+    def __init__(self, config, source="<dict>", toml_text=None, _core=None):
         self._config = copy.deepcopy(config)
         self.source = source
         self._toml = toml_text if toml_text is not None else _wtim.toml_dumps(self._config)
-        self._core = _wtim.ModelCore(self._toml, source)
+        self._core = _core if _core is not None else _wtim.ModelCore(self._toml, source)
 
     @classmethod
     def from_toml(cls, path):
         path = str(path)
         with open(path, encoding="utf-8") as f:
             text = f.read()
-        _wtim.ModelCore(text, path)  # the C++ reader's errors name the file, line and key
-        return cls(tomllib.loads(text), source=path, toml_text=text)
+        core = _wtim.ModelCore(text, path)  # first: the C++ reader's errors name the file, line and key
+        return cls(tomllib.loads(text), source=path, toml_text=text, _core=core)
 
     @classmethod
     def from_dict(cls, config, source="<dict>"):

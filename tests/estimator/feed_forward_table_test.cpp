@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "paper_cases.h"
+#include "feed_forward_estimate.h"
 #include "wtim/estimator/feed_forward_table.h"
 
 namespace wtim::estimator {
@@ -19,25 +19,7 @@ namespace {
 constexpr double kValueTolerance = 0.01;
 constexpr double kSigmaTolerance = 0.05;
 
-struct Estimate {
-  FitModel model;
-  std::array<double, kMaxFreeParams> theta{};
-  EstimateView view;
-};
-
-Estimate fjs1() {
-  Estimate e;
-  const ModelConfig c = test::paper_config("table4_fjs1_wheel_a.toml");
-  e.model = FitModel{c.params, c.options, FreeParameters::parse("c,phi,K"), {}};
-  e.theta = {800.0, 37.2 * kDegToRad, 0.020};
-  const Eigen::Vector3d sd(100.0, 0.8 * kDegToRad, 0.002);
-  const Eigen::Matrix3d corr = (Eigen::Matrix3d() << 1.0, -0.6, 0.1, -0.6, 1.0, 0.5, 0.1, 0.5, 1.0).finished();
-  e.view.model = &e.model;
-  e.view.theta_si = e.theta.data();
-  e.view.covariance_si = sd.asDiagonal() * corr * sd.asDiagonal();
-  e.view.range = DataRange{0.05, 0.8, 40.0, 90.0};
-  return e;
-}
+using Estimate = test::Fjs1Estimate;
 
 FeedForwardGrid grid() {
   FeedForwardGrid g;
@@ -49,7 +31,7 @@ FeedForwardGrid grid() {
 double node_at(double from, double to, int n, int i) { return from + (to - from) * i / (n - 1); }
 
 TEST(FeedForwardTable, AtItsNodesItIsTheDirectComputation) {
-  const Estimate e = fjs1();
+  const Estimate e;
   FeedForwardTable t;
   ASSERT_TRUE(t.build(e.view, grid()));
   EXPECT_EQ(t.failed_nodes(), 0);
@@ -74,7 +56,7 @@ TEST(FeedForwardTable, AtItsNodesItIsTheDirectComputation) {
 }
 
 TEST(FeedForwardTable, BetweenNodesItErrsLessThanItsStatedTolerance) {
-  const Estimate e = fjs1();
+  const Estimate e;
   FeedForwardTable t;
   ASSERT_TRUE(t.build(e.view, grid()));
   const FeedForwardGrid g = grid();
@@ -103,7 +85,7 @@ TEST(FeedForwardTable, BetweenNodesItErrsLessThanItsStatedTolerance) {
 }
 
 TEST(FeedForwardTable, NothingOutsideTheTableIsExtrapolated) {
-  const Estimate e = fjs1();
+  const Estimate e;
   FeedForwardTable t;
   EXPECT_FALSE(t.at(60.0, 0.2).valid) << "an empty table";
   ASSERT_TRUE(t.build(e.view, grid()));

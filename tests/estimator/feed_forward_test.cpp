@@ -5,33 +5,13 @@
 
 #include <Eigen/Cholesky>
 
-#include "paper_cases.h"
+#include "feed_forward_estimate.h"
 #include "wtim/estimator/feed_forward.h"
 
 namespace wtim::estimator {
 namespace {
 
-struct Fixture {
-  FitModel model;
-  std::array<double, kMaxFreeParams> theta{};
-  EstimateView view;
-};
-
-Fixture fjs1_estimate() {
-  Fixture f;
-  const ModelConfig c = test::paper_config("table4_fjs1_wheel_a.toml");
-  f.model = FitModel{c.params, c.options, FreeParameters::parse("c,phi,K"), {}};
-  f.theta = {800.0, 37.2 * kDegToRad, 0.020};
-  Eigen::MatrixXd cov(3, 3);
-  const Eigen::Vector3d sd(100.0, 0.8 * kDegToRad, 0.002);
-  const Eigen::Matrix3d corr = (Eigen::Matrix3d() << 1.0, -0.6, 0.1, -0.6, 1.0, 0.5, 0.1, 0.5, 1.0).finished();
-  cov = sd.asDiagonal() * corr * sd.asDiagonal();
-  f.view.model = &f.model;
-  f.view.theta_si = f.theta.data();
-  f.view.covariance_si = cov;
-  f.view.range = DataRange{0.05, 0.8, 50.0, 80.0};
-  return f;
-}
+using Fixture = test::Fjs1Estimate;
 
 /// Sample std of drawbar pull and torque at (load, slip) over theta ~ N(theta, cov).
 void monte_carlo(const Fixture& f, double load, double slip, double* dp_std, double* t_std) {
@@ -62,7 +42,7 @@ void monte_carlo(const Fixture& f, double load, double slip, double* dp_std, dou
 }
 
 TEST(FeedForward, DeltaMethodSigmaMatchesMonteCarlo) {
-  const Fixture f = fjs1_estimate();
+  const Fixture f;
   for (double slip : {0.1, 0.3, 0.6}) {
     TractionPoint pt;
     ASSERT_TRUE(traction_at(f.view, 65.0, slip, 0.0, &pt).ok());
@@ -76,7 +56,7 @@ TEST(FeedForward, DeltaMethodSigmaMatchesMonteCarlo) {
 }
 
 TEST(FeedForward, ValuesEqualTheModelAtEquilibrium) {
-  const Fixture f = fjs1_estimate();
+  const Fixture f;
   Uncertain t;
   ASSERT_TRUE(torque_for_slip(f.view, 65.0, 0.25, 0.0, &t).ok());
   EquilibriumResult eq;
@@ -85,7 +65,7 @@ TEST(FeedForward, ValuesEqualTheModelAtEquilibrium) {
 }
 
 TEST(FeedForward, MaximumDrawbarPullIsAMaximumOfTheCurve) {
-  const Fixture f = fjs1_estimate();
+  const Fixture f;
   MaxDrawbar m;
   ASSERT_TRUE(max_drawbar(f.view, 65.0, 0.0, 0.9, 0.0, &m).ok());
   std::vector<TractionPoint> curve;

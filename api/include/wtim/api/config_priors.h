@@ -26,11 +26,12 @@ std::shared_ptr<const estimator::SoilLibrary> load_prior_library(const ConfigRea
                                                                  std::vector<std::string>* notes);
 
 /// Priors of any free-parameter set at any start, as `wtim fit` reads them
-/// (estimator::read_prior).  Checks the priors of every parameter now, so
+/// (estimator::read_prior), with `library` (load_prior_library; may be
+/// null) for a [priors] class.  Checks the priors of every parameter now, so
 /// that a bad [priors] key fails before any fitting.
 using PriorFunction = std::function<estimator::Prior(const estimator::FreeParameters&, const Params<double>&)>;
 PriorFunction read_config_priors(const ConfigReader& reader, const Params<double>& params,
-                                 std::vector<std::string>* notes);
+                                 std::shared_ptr<const estimator::SoilLibrary> library);
 
 /// The model of a config that may also hold the estimator's tables ([noise],
 /// [priors], [fit], [online]): they are checked, not used, so that one file

@@ -77,7 +77,9 @@ class FeedForwardPath {
   std::uint64_t without_table() const { return without_table_; }  ///< samples before the first estimate
 
  private:
-  bool make(double now_s, traction_ff_t* out);
+  /// The newest valid table from the estimation thread, or null before the first.
+  const estimator::FeedForwardTable* newest_table();
+  void make(const estimator::FeedForwardTable& table, double now_s, traction_ff_t* out);
 
   const NodeConfig* config_;
   FeedForwardInputs* inputs_;
