@@ -130,6 +130,7 @@ int run_node(const NodeConfig& config, const RunOptions& options, CanSource& can
   summary.feed_forward_table_s = loop.feed_forward_table_build_s();
   summary.publish_failures = bus.publish_failures() + summary.fast_path.publish_failures;
   summary.queue_overflows = reader.counters().queue_overflows + summary.fast_path.queue_overflows;
+  summary.kernel_drops = reader.counters().transport.kernel_drops;
   return lcm_failed ? 1 : 0;  // what was pending is published, but the run failed
 }
 
@@ -170,7 +171,8 @@ void print_summary(const RunSummary& s, std::ostream& out) {
       << std::setprecision(1) << 100.0 * s.cpu_s / std::max(s.wall_s, 1e-9) << " % of one core); "
       << s.frames_received << " CAN frames, " << s.measurements << " wheel samples, " << s.samples_used << " used"
       << used_means(s) << "; " << s.soil_estimates << " soil estimates, " << s.messages_published << " LCM messages ("
-      << s.publish_failures << " failed); " << s.queue_overflows << " queue overflows\n"
+      << s.publish_failures << " failed); " << s.queue_overflows << " queue overflows, "
+      << s.kernel_drops << " kernel drops\n"
       << std::setprecision(2) << "latency, newest CAN frame in an estimate -> its publication: p50 "
       << 1e3 * s.latency_percentile_s(0.5) << " ms, p99 " << 1e3 * s.latency_percentile_s(0.99) << " ms\n";
   print_fast_path(s, out);

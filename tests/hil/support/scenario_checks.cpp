@@ -43,15 +43,21 @@ void add_frame_accounting(ScenarioReport& report, const ScenarioRun& run, const 
   const health_t& h = log.healths.back();
   const std::int64_t accounted = h.can_frames_accepted + rejected_total(h) + h.can_error_frames;
   const std::optional<std::int64_t> sent = plant_frames_written(run.plant_out);
+  // The node's own final counts, not the last logged WTIM_HEALTH's: that one
+  // may be up to 1/health_hz old when lcm-logger was signalled before it read
+  // the node's last (CI, 2026-12-23: 24841 of 25198 frames, all received).
   // The socket's receive queue may overflow under emulation (the reader not
   // scheduled): such frames are lost before the node can read them, so they
   // count only if the kernel's drop count (SO_RXQ_OVFL) has them.
+  const std::optional<NodeFrameCounts> node = node_frame_counts(run.node_out);
   report.add("frames written to vcan0: received by the node, or counted as kernel drops", "received + kernel drops = written",
-             std::to_string(h.can_frames_received) + " + " + std::to_string(h.can_kernel_drops) + " = " +
-                 (sent ? std::to_string(*sent) : "? (no plant summary)"),
-             sent && h.can_frames_received + h.can_kernel_drops == *sent);
-  report.figures["node_kernel_drops"] = h.can_kernel_drops;
-  report.add("every received frame accounted for", "accepted + rejected + error = received",
+             (node ? std::to_string(node->received) + " + " + std::to_string(node->kernel_drops)
+                   : std::string("? (no node summary)")) +
+                 " = " + (sent ? std::to_string(*sent) : "? (no plant summary)"),
+             node && sent && node->received + node->kernel_drops == *sent);
+  report.figures["node_kernel_drops"] = node ? node->kernel_drops : -1;
+  // The health is a snapshot of counters taken together: it must add up whenever it was taken.
+  report.add("every received frame accounted for (the last WTIM_HEALTH)", "accepted + rejected + error = received",
              std::to_string(accounted) + " = " + std::to_string(h.can_frames_received),
              accounted == h.can_frames_received);
 }

@@ -108,4 +108,20 @@ std::optional<long> node_queue_overflows(const std::filesystem::path& node_out) 
   return std::nullopt;
 }
 
+std::optional<NodeFrameCounts> node_frame_counts(const std::filesystem::path& node_out) {
+  std::ifstream in(node_out);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("summary:", 0) != 0) continue;
+    const std::size_t frames = line.find(" CAN frames");
+    const std::size_t drops = line.rfind(" kernel drops");
+    if (frames == std::string::npos || drops == std::string::npos) return std::nullopt;
+    NodeFrameCounts n;
+    n.received = std::strtoll(line.c_str() + line.rfind(' ', frames - 1) + 1, nullptr, 10);
+    n.kernel_drops = std::strtoll(line.c_str() + line.rfind(' ', drops - 1) + 1, nullptr, 10);
+    return n;
+  }
+  return std::nullopt;
+}
+
 }  // namespace wtim::hil

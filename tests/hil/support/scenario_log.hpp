@@ -54,4 +54,14 @@ std::optional<NodeLatency> node_latency(const std::filesystem::path& node_out);
 /// dropped; nullopt if there is no summary.
 std::optional<long> node_queue_overflows(const std::filesystem::path& node_out);
 
+/// The node's summary line's "N CAN frames" and "N kernel drops": what its
+/// reader received and what the socket's full queue lost, counted after the
+/// reader stopped (the last WTIM_HEALTH in the LCM log may be older: the
+/// logger can be stopped before it has read the node's final one).
+struct NodeFrameCounts {
+  std::int64_t received = 0;
+  std::int64_t kernel_drops = 0;
+};
+std::optional<NodeFrameCounts> node_frame_counts(const std::filesystem::path& node_out);
+
 }  // namespace wtim::hil

@@ -50,6 +50,7 @@ struct RunSummary {
   std::uint64_t messages_published = 0;
   std::uint64_t publish_failures = 0;
   std::uint64_t queue_overflows = 0;
+  std::uint64_t kernel_drops = 0;  ///< frames the socket's full receive queue lost (SO_RXQ_OVFL)
   /// From the newest CAN frame an estimate contains to its publication [s],
   /// every estimate: the block still open, the queue, and the solve.
   std::vector<double> estimate_latency_s;
