@@ -44,6 +44,7 @@ bool gives_c_phi_k(const SoilClass& c) {
 
 struct Tally {
   std::array<int, kBins> n{}, right{};
+  std::array<double, kBins> confidence_sum{};
   int low = 0, low_right = 0;  ///< confidence below 0.5
   int unknown = 0, failed = 0, runs = 0;
   int ff = 0, ff_slip_within = 0, ff_drawbar_within = 0, ff_edge = 0;
@@ -127,7 +128,7 @@ int main(int argc, char** argv) {
       score_feed_forward(truth, r, free, fjs1.loads_N[1], &t);
       Eigen::VectorXd x(free.size());
       for (int i = 0; i < free.size(); ++i) x[i] = r.params[free.id(i)];
-      const Classification c = classify(library, free, x, r.posterior.covariance_si);
+      const Classification c = classify(library, free, x, r.posterior.covariance_si, &r.prior);
       if (c.id == kUnknownSoil) {
         ++t.unknown;
         continue;
@@ -141,18 +142,20 @@ int main(int argc, char** argv) {
       const int bin = std::min(kBins - 1, static_cast<int>((c.confidence - 0.5) / 0.1));
       ++t.n[static_cast<std::size_t>(bin)];
       t.right[static_cast<std::size_t>(bin)] += right ? 1 : 0;
+      t.confidence_sum[static_cast<std::size_t>(bin)] += c.confidence;
     }
   }
-  std::printf("| confidence | runs | right | goal (bin centre +- 0.05) |\n|---|---|---|---|\n");
-  if (t.low > 0) std::printf("| < 0.5 | %d | %.2f | |\n", t.low, static_cast<double>(t.low_right) / t.low);
+  std::printf("| confidence | runs | mean confidence | right | goal (bin centre +- 0.05) |\n|---|---|---|---|---|\n");
+  if (t.low > 0) std::printf("| < 0.5 | %d | | %.2f | |\n", t.low, static_cast<double>(t.low_right) / t.low);
   for (int b = 0; b < kBins; ++b) {
     const int n = t.n[static_cast<std::size_t>(b)];
     const double centre = 0.55 + 0.1 * b;
     if (n == 0) {
-      std::printf("| %.1f-%.1f | 0 | - | %.2f |\n", 0.5 + 0.1 * b, 0.6 + 0.1 * b, centre);
+      std::printf("| %.1f-%.1f | 0 | - | - | %.2f |\n", 0.5 + 0.1 * b, 0.6 + 0.1 * b, centre);
       continue;
     }
-    std::printf("| %.1f-%.1f | %d | %.2f | %.2f |\n", 0.5 + 0.1 * b, 0.6 + 0.1 * b, n,
+    std::printf("| %.1f-%.1f | %d | %.3f | %.2f | %.2f |\n", 0.5 + 0.1 * b, 0.6 + 0.1 * b, n,
+                t.confidence_sum[static_cast<std::size_t>(b)] / n,
                 static_cast<double>(t.right[static_cast<std::size_t>(b)]) / n, centre);
   }
   std::printf("\n%d runs: %d unknown, %d failed or unfittable\n", t.runs, t.unknown, t.failed);

@@ -45,7 +45,7 @@ void fit_and_report(FitInput input, const BatchFitSettings& settings, const Soil
   if (library != nullptr) {
     Eigen::VectorXd x(result.free.size());
     for (int i = 0; i < result.free.size(); ++i) x[i] = result.params[result.free.id(i)];
-    cls = classify(*library, result.free, x, result.posterior.covariance_si);
+    cls = classify(*library, result.free, x, result.posterior.covariance_si, &result.prior);
     report->classification = &cls;
   }
   job->report = fit_report_json(result, *report);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 namespace wtim::estimator {
 
@@ -42,8 +43,114 @@ struct Scored {
   double log_likelihood;
 };
 
-bool score(const SoilClass& c, const FreeParameters& free, const Eigen::VectorXd& x, const Eigen::MatrixXd& cov,
-           int min_dims, Scored* out) {
+/// What the data alone say about the free parameters, in canonical form: the
+/// log-likelihood is h^T theta - theta^T J theta / 2 + const, J positive
+/// semi-definite.  Without a fit prior the estimate is taken as the
+/// likelihood (J = P^-1, h = J x); with one, its information is taken out
+/// (J = P^-1 - Lambda_prior, h = P^-1 x - Lambda_prior mu): the class's own
+/// spread takes the prior's place, and a direction the data never informed
+/// (an estimate that is its prior) then carries no weight, instead of the
+/// prior's centre being scored as a measurement.  Directions where an
+/// inflated covariance (residual-scaled, sandwich) makes J negative carry
+/// none either.  Worked in units of each parameter's posterior sigma, so that
+/// the clipping threshold does not mix Pa with radians.
+struct Likelihood {
+  Eigen::MatrixXd J;      ///< in units of `scale`
+  Eigen::VectorXd h;      ///< in units of `scale`
+  Eigen::VectorXd scale;  ///< [SI] each parameter's unit here: its posterior sigma
+};
+
+/// Information below this is none.  Every matrix given to psd_part is in
+/// units where 1 is a sigma's worth (the posterior's, or the class's spread),
+/// so the threshold is absolute: a billionth of a sigma's information.
+constexpr double kNoInformation = 1e-9;
+/// Rounding in an eigen-decomposition, relative to the largest eigenvalue.
+constexpr double kEigenRounding = 64.0 * 2.220446049250313e-16;
+
+/// A symmetric matrix with its negative and zero eigenvalues set to zero, and
+/// its pseudo-inverse (Eigen has no PSD projection).
+void psd_part(const Eigen::MatrixXd& m, Eigen::MatrixXd* positive, Eigen::MatrixXd* pseudo_inverse, int* rank) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(m);
+  const Eigen::VectorXd& d = eig.eigenvalues();
+  const double tol = std::max(kNoInformation, kEigenRounding * d.cwiseAbs().maxCoeff());
+  Eigen::VectorXd kept = Eigen::VectorXd::Zero(d.size()), inv = Eigen::VectorXd::Zero(d.size());
+  *rank = 0;
+  for (Eigen::Index i = 0; i < d.size(); ++i) {
+    if (d[i] > tol) {
+      kept[i] = d[i], inv[i] = 1.0 / d[i];
+      ++*rank;
+    }
+  }
+  const Eigen::MatrixXd& v = eig.eigenvectors();
+  *positive = v * kept.asDiagonal() * v.transpose();
+  if (pseudo_inverse != nullptr) *pseudo_inverse = v * inv.asDiagonal() * v.transpose();
+}
+
+bool data_likelihood(const Eigen::VectorXd& x, const Eigen::MatrixXd& cov, const Prior* fit_prior, Likelihood* out) {
+  const Eigen::Index n = x.size();
+  Eigen::VectorXd scale(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (!(cov(i, i) > 0.0) || !std::isfinite(cov(i, i))) return false;
+    scale[i] = std::sqrt(cov(i, i));
+  }
+  const Eigen::MatrixXd p = scale.asDiagonal().inverse() * cov * scale.asDiagonal().inverse();
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(p);
+  if (ldlt.info() != Eigen::Success) return false;
+  Eigen::MatrixXd j = ldlt.solve(Eigen::MatrixXd::Identity(n, n));
+  j = 0.5 * (j + j.transpose());
+  const Eigen::VectorXd xs = x.cwiseQuotient(scale);
+  Eigen::VectorXd h = j * xs;
+  if (fit_prior != nullptr) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double sd = fit_prior->std_si[static_cast<std::size_t>(i)] / scale[i];
+      if (!(sd > 0.0) || !std::isfinite(sd)) continue;  // no prior on it: nothing to take out
+      j(i, i) -= 1.0 / (sd * sd);
+      h[i] -= fit_prior->mean_si[static_cast<std::size_t>(i)] / scale[i] / (sd * sd);
+    }
+  }
+  Eigen::MatrixXd jp, jinv;
+  int rank = 0;
+  psd_part(j, &jp, &jinv, &rank);
+  // h restricted to J's range: the part of the information that survived.
+  const Eigen::VectorXd hp = jp * (jinv * h);
+  out->J = jp;
+  out->h = hp;
+  out->scale = scale;
+  return true;
+}
+
+/// The likelihood marginalised onto the parameters `idx` (Schur complement,
+/// with a pseudo-inverse: the others may be uninformed).
+Likelihood marginal(const Likelihood& l, const std::vector<int>& idx) {
+  const int n = static_cast<int>(l.h.size());
+  std::vector<int> rest;
+  for (int i = 0; i < n; ++i) {
+    if (std::find(idx.begin(), idx.end(), i) == idx.end()) rest.push_back(i);
+  }
+  const auto block = [&](const std::vector<int>& r, const std::vector<int>& c) {
+    Eigen::MatrixXd m(r.size(), c.size());
+    for (std::size_t a = 0; a < r.size(); ++a)
+      for (std::size_t b = 0; b < c.size(); ++b) m(a, b) = l.J(r[a], c[b]);
+    return m;
+  };
+  const auto part = [&](const Eigen::VectorXd& x, const std::vector<int>& r) {
+    Eigen::VectorXd v(r.size());
+    for (std::size_t a = 0; a < r.size(); ++a) v[a] = x[r[a]];
+    return v;
+  };
+  Likelihood m{block(idx, idx), part(l.h, idx), part(l.scale, idx)};
+  if (!rest.empty()) {
+    Eigen::MatrixXd jbb, jbb_inv;
+    int rank = 0;
+    psd_part(block(rest, rest), &jbb, &jbb_inv, &rank);
+    const Eigen::MatrixXd jab = block(idx, rest);
+    m.J -= jab * jbb_inv * jab.transpose();
+    m.h -= jab * jbb_inv * part(l.h, rest);
+  }
+  return m;
+}
+
+bool score(const SoilClass& c, const FreeParameters& free, const Likelihood& like, int min_dims, Scored* out) {
   std::vector<int> idx;
   std::vector<const SoilValue*> vals;
   for (int i = 0; i < free.size(); ++i) {
@@ -54,21 +161,42 @@ bool score(const SoilClass& c, const FreeParameters& free, const Eigen::VectorXd
   }
   const int k = static_cast<int>(idx.size());
   if (k < min_dims) return false;
-  Eigen::VectorXd diff(k);
-  Eigen::MatrixXd s(k, k);
+  const Likelihood m = marginal(like, idx);
+  // The class's values as a Gaussian N(mu, S), S diagonal, against the
+  // likelihood (J, h), both in units of the class's sigmas, where S = I.
+  // An isotropic S keeps J's eigenvectors V: along each informed one (D_i >
+  // 0) the data say y_i = (V^T h)_i / D_i with variance 1 / D_i, the class
+  // (V^T mu)_i with variance 1, independently.  So d^2 = sum (y_i -
+  // (V^T mu)_i)^2 D_i / (1 + D_i) and |I + S J| = prod (1 + D_i), with no
+  // difference of large numbers (an estimate 1e-5 sigma wide, far out,
+  // would lose d^2 to rounding in mu^T mu + h^T J^+ h - b^T A^-1 b).
+  Eigen::VectorXd mu(k), f(k);
   for (int a = 0; a < k; ++a) {
-    diff[a] = x[idx[static_cast<std::size_t>(a)]] - vals[static_cast<std::size_t>(a)]->value_si;
-    for (int b = 0; b < k; ++b) s(a, b) = cov(idx[static_cast<std::size_t>(a)], idx[static_cast<std::size_t>(b)]);
-    s(a, a) += vals[static_cast<std::size_t>(a)]->std_si * vals[static_cast<std::size_t>(a)]->std_si;
+    const SoilValue& v = *vals[static_cast<std::size_t>(a)];
+    if (!(v.std_si > 0.0)) return false;
+    mu[a] = v.value_si / v.std_si;
+    f[a] = v.std_si / m.scale[a];
   }
-  const Eigen::LLT<Eigen::MatrixXd> llt(s);
-  if (llt.info() != Eigen::Success) return false;
-  const double d2 = diff.dot(llt.solve(diff));
-  const Eigen::MatrixXd l = llt.matrixL();
-  double log_det = 0.0;
-  for (int a = 0; a < k; ++a) log_det += 2.0 * std::log(l(a, a));
-  out->match = ClassMatch{c.id, d2, k, chi2_survival(d2, k), 0.0};
-  out->log_likelihood = -0.5 * (d2 + log_det + k * std::log(2.0 * kPi));
+  const Eigen::MatrixXd j = f.asDiagonal() * m.J * f.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(j);
+  if (eig.info() != Eigen::Success) return false;
+  const Eigen::VectorXd& d = eig.eigenvalues();
+  const Eigen::VectorXd vh = eig.eigenvectors().transpose() * f.cwiseProduct(m.h);
+  const Eigen::VectorXd vmu = eig.eigenvectors().transpose() * mu;
+  const double tol = std::max(kNoInformation, kEigenRounding * d.cwiseAbs().maxCoeff());
+  double d2 = 0.0, log_det_a = 0.0;
+  int rank = 0;
+  for (int i = 0; i < k; ++i) {
+    if (!(d[i] > tol)) continue;
+    const double e = vh[i] / d[i] - vmu[i];
+    d2 += e * e * d[i] / (1.0 + d[i]);
+    log_det_a += std::log1p(d[i]);
+    ++rank;
+  }
+  // dof: the directions the data informed (none: every class fits equally).
+  out->match = ClassMatch{c.id, d2, k, rank > 0 ? chi2_survival(d2, rank) : 1.0, 0.0};
+  out->match.informed_dims = rank;
+  out->log_likelihood = -0.5 * (d2 + log_det_a);
   return true;
 }
 }  // namespace
@@ -80,13 +208,18 @@ double chi2_survival(double x, int dof) {
 }
 
 Classification classify(const SoilLibrary& library, const FreeParameters& free, const Eigen::VectorXd& value_si,
-                        const Eigen::MatrixXd& covariance_si, const ClassifierSettings& settings) {
+                        const Eigen::MatrixXd& covariance_si, const Prior* fit_prior,
+                        const ClassifierSettings& settings) {
+  Classification out;
+  Likelihood like;
+  if (!data_likelihood(value_si, covariance_si.topLeftCorner(value_si.size(), value_si.size()), fit_prior, &like)) {
+    return out;
+  }
   std::vector<Scored> scored;
   for (const SoilClass& c : library.classes()) {
     Scored s;
-    if (score(c, free, value_si, covariance_si, settings.min_dims, &s)) scored.push_back(s);
+    if (score(c, free, like, settings.min_dims, &s)) scored.push_back(s);
   }
-  Classification out;
   if (scored.empty()) return out;
   // Likelihoods are comparable only over the same dims: the probability is
   // shared among the classes that give the most free parameters; a class

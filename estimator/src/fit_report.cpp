@@ -95,6 +95,7 @@ json classification_json(const Classification& c) {
     ranked.push_back({{"id", m.id},
                       {"mahalanobis_sq", m.mahalanobis_sq},
                       {"dims", m.dims},
+                      {"informed_dims", m.informed_dims},
                       {"p_value", m.p_value},
                       {"probability", m.probability}});
   }

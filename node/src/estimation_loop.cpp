@@ -194,7 +194,7 @@ void EstimationLoop::solve() {
     const int n = e.size;
     Eigen::VectorXd v(n);
     for (int i = 0; i < n; ++i) v[i] = e.value_si[static_cast<std::size_t>(i)];
-    terrain_ = estimator::classify(*library_, estimator_.free(), v, e.covariance_si.topLeftCorner(n, n));
+    terrain_ = estimator::classify(*library_, estimator_.free(), v, e.covariance_si.topLeftCorner(n, n), &estimator_.prior());
   }
   estimate_pending_ = e.valid;
   table_due_ = e.valid;

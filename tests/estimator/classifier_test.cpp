@@ -125,6 +125,98 @@ TEST(Classifier, AVagueEstimateIsNotConfident) {
   EXPECT_LT(classify(lib, kCPhiK, x, cov).confidence, 0.5);
 }
 
+/// A weak prior on c, phi and K around `mean` (the parameter table's widths).
+Prior weak_prior_at(const Eigen::VectorXd& mean) {
+  Params<double> p;
+  for (int i = 0; i < 3; ++i) p[kCPhiK.id(i)] = mean[i];
+  return weak_prior(kCPhiK, p);
+}
+
+constexpr double kDistanceTolerance = 1e-9;  ///< relative, on d^2: the canonical form against the direct one
+
+TEST(Classifier, WithoutAFitPriorTheDistanceIsTheEstimatesMahalanobisDistance) {
+  const SoilLibrary lib = library();
+  Eigen::VectorXd x(3);
+  x << 900.0, 35.0 * kDegToRad, 0.017;
+  Eigen::MatrixXd cov(3, 3);  // correlated, as a fit's is
+  cov << 150.0 * 150.0, 0.3 * 150.0 * 0.015, -0.2 * 150.0 * 5e-4,  //
+      0.3 * 150.0 * 0.015, 0.015 * 0.015, 0.1 * 0.015 * 5e-4,      //
+      -0.2 * 150.0 * 5e-4, 0.1 * 0.015 * 5e-4, 5e-4 * 5e-4;
+  const Classification r = classify(lib, kCPhiK, x, cov);
+  for (const ClassMatch& m : r.ranked) {
+    const SoilClass& c = *lib.find(m.id);
+    if (m.dims != 3) continue;
+    Eigen::VectorXd d(3);
+    Eigen::MatrixXd s = cov;
+    for (int i = 0; i < 3; ++i) {
+      d[i] = x[i] - c.find(kCPhiK.id(i))->value_si;
+      s(i, i) += std::pow(c.find(kCPhiK.id(i))->std_si, 2);
+    }
+    const double direct = d.dot(s.ldlt().solve(d));
+    EXPECT_NEAR(m.mahalanobis_sq, direct, kDistanceTolerance * std::max(1.0, direct)) << m.id;
+    EXPECT_EQ(m.informed_dims, 3) << m.id;
+  }
+}
+
+TEST(Classifier, AnEstimateThatIsStillItsPriorIsNotScoredAsAMeasurement) {
+  // Heavy clay measured in phi and K only: c stays at the sand start's weak
+  // prior (1 kPa +- 2 kPa).  Scored as a measurement, that c rules heavy clay
+  // (69 kPa) out; with the prior taken out it is simply unknown.
+  const SoilLibrary lib = library();
+  const SoilClass& clay = *lib.find("wong_heavy_clay");
+  Eigen::VectorXd start(3);
+  start << 1000.0, 30.0 * kDegToRad, 0.01;
+  const Prior prior = weak_prior_at(start);
+  Eigen::VectorXd x(3);
+  x << start[0], clay.find(Param::kFrictionAngle)->value_si, clay.find(Param::kShearModulus)->value_si;
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(3, 3);
+  cov(0, 0) = prior.std_si[0] * prior.std_si[0];  // the prior's, exactly: no data on c
+  cov(1, 1) = std::pow(0.5 * kDegToRad, 2);
+  cov(2, 2) = std::pow(2e-4, 2);
+  EXPECT_NE(classify(lib, kCPhiK, x, cov).id, clay.id);
+  const Classification r = classify(lib, kCPhiK, x, cov, &prior);
+  EXPECT_EQ(r.id, clay.id);
+  EXPECT_EQ(r.ranked.front().informed_dims, 2);
+}
+
+TEST(Classifier, NoDataBeyondAClassPriorFavoursNoClass) {
+  // Fitted with fjs1 as its prior and no data: the estimate is the prior.
+  // Counting the prior as evidence would say fjs1 with confidence; the data
+  // say nothing, so every class of the same dims is equally probable.
+  const SoilLibrary lib = library();
+  const SoilClass& fjs1 = *lib.find("fjs1");
+  Eigen::VectorXd x;
+  Eigen::MatrixXd cov;
+  class_point(fjs1, 1.0, &x, &cov);
+  Prior prior;
+  for (int i = 0; i < 3; ++i) {
+    prior.mean_si[static_cast<std::size_t>(i)] = x[i];
+    prior.std_si[static_cast<std::size_t>(i)] = std::sqrt(cov(i, i));
+  }
+  EXPECT_GT(classify(lib, kCPhiK, x, cov).confidence, 0.5);
+  const Classification r = classify(lib, kCPhiK, x, cov, &prior);
+  int full = 0;
+  for (const ClassMatch& m : r.ranked) full += m.dims == 3 ? 1 : 0;
+  ASSERT_GT(full, 1);
+  for (const ClassMatch& m : r.ranked) {
+    if (m.dims != 3) continue;
+    EXPECT_NEAR(m.probability, 1.0 / full, 1e-9) << m.id;
+    EXPECT_EQ(m.informed_dims, 0) << m.id;
+    EXPECT_DOUBLE_EQ(m.p_value, 1.0) << m.id;
+  }
+}
+
+TEST(Classifier, ACovarianceThatIsNotPositiveDefiniteIsUnknown) {
+  const SoilLibrary lib = library();
+  Eigen::VectorXd x;
+  Eigen::MatrixXd cov;
+  class_point(*lib.find("fjs1"), 0.1, &x, &cov);
+  cov(1, 1) = 0.0;
+  EXPECT_EQ(classify(lib, kCPhiK, x, cov).id, kUnknownSoil);
+  cov(1, 1) = std::nan("");
+  EXPECT_EQ(classify(lib, kCPhiK, x, cov).id, kUnknownSoil);
+}
+
 TEST(Classifier, ChiSquareSurvivalMatchesClosedForms) {
   EXPECT_NEAR(chi2_survival(2.0, 2), std::exp(-1.0), 1e-12);  // dof 2: exp(-x/2)
   EXPECT_NEAR(chi2_survival(11.345, 3), 0.01, 1e-4);          // 99 % quantile, dof 3

@@ -141,6 +141,8 @@ class OnlineEstimator {
   double change_statistic() const { return detector_.statistic(); }
   const ChangeDetector& change_detector() const { return detector_; }
   const FreeParameters& free() const { return model_.free; }
+  /// The prior the window is fitted with (weak, config, class or commanded).
+  const Prior& prior() const { return prior_; }
   const FitModel& model() const { return model_; }
   int window_size() const { return window_.size(); }
 
