@@ -16,6 +16,7 @@ set(WTIM_NODE_SOURCES
   src/robot_inputs.cpp
   src/sample_builder.cpp
   src/sample_averager.cpp
+  src/sample_aligner.cpp
   src/can_front_end.cpp
   src/messages.cpp
   src/estimation_loop.cpp

@@ -72,4 +72,15 @@ sinkage_t sinkage_message(std::int64_t utime, std::size_t wheel_index, double si
   return m;
 }
 
+body_rate_t body_rate_message(std::int64_t utime, double roll_rate_rad_s, double pitch_rate_rad_s,
+                              double yaw_rate_rad_s, double sigma_rad_s) {
+  body_rate_t m{};
+  m.utime = utime;
+  m.roll_rate_rad_s = roll_rate_rad_s;
+  m.pitch_rate_rad_s = pitch_rate_rad_s;
+  m.yaw_rate_rad_s = yaw_rate_rad_s;
+  m.sigma_rad_s = sigma_or_unknown(sigma_rad_s);
+  return m;
+}
+
 }  // namespace wtim::lcm_inputs

@@ -102,7 +102,6 @@ SamplePrediction EstimationLoop::predict(const WheelSample& s) {
 }
 
 void EstimationLoop::on_measurement(const drivers::WheelMeasurement& m) {
-  const std::size_t w = m.wheel_index;
   if (!ff_on_thread_) {  // at the sample's own time: a replay runs at log time
     traction_ff_t ff;
     if (ff_path_->on_sample(m, m.time_s, &ff)) {
@@ -110,6 +109,20 @@ void EstimationLoop::on_measurement(const drivers::WheelMeasurement& m) {
       ff_path_->published(ff, m.time_s);
     }
   }
+  drivers::WheelMeasurement early;
+  if (aligner_.push(m, &early)) process(early);
+  release_aligned(m.time_s);
+}
+
+void EstimationLoop::release_aligned(double now_s) {
+  drivers::WheelMeasurement m;
+  while (aligner_.pop_ready(inputs_->newest_ground_speed_s(), now_s, config_->timeouts.align_tolerance_s, &m)) {
+    process(m);
+  }
+}
+
+void EstimationLoop::process(const drivers::WheelMeasurement& m) {
+  const std::size_t w = m.wheel_index;
   const WheelSample s = build_sample(m, *inputs_, *config_, stale_[w]);
   if (s.flags & kFlagMisaligned) ++counters_.misaligned_samples;
   if (s.flags & kFlagStale) ++counters_.stale_samples;
@@ -158,6 +171,7 @@ void EstimationLoop::update_watchdog(double now_s, const CanStats& can) {
 }
 
 void EstimationLoop::tick(double now_s, const CanStats& can) {
+  release_aligned(now_s);
   update_watchdog(now_s, can);
   counters_.input_rejects = inputs_->rejected() + refused_inputs_;
   if (estimator_.solve_due()) solve();
@@ -175,6 +189,8 @@ void EstimationLoop::tick(double now_s, const CanStats& can) {
 }
 
 void EstimationLoop::flush(double now_s, const CanStats& can) {
+  drivers::WheelMeasurement m;
+  while (aligner_.pop(&m)) process(m);  // the last ones, with the ground speed there is
   counters_.input_rejects = inputs_->rejected() + refused_inputs_;
   if (estimate_pending_) publish_estimate(now_s);
   publish_health(now_s, can);

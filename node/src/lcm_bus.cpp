@@ -44,6 +44,9 @@ DispatchResult dispatch_decoded(const ChannelNames& names, const std::string& ch
   if (channel == names.of(LcmChannel::kAttitude)) {
     return decode_and<attitude_t>(data, size, [&](const attitude_t& m) { in.on_attitude(m); });
   }
+  if (channel == names.of(LcmChannel::kBodyRate)) {
+    return decode_and<body_rate_t>(data, size, [&](const body_rate_t& m) { in.on_body_rate(m); });
+  }
   if (channel == names.of(LcmChannel::kDrawbar)) {
     return decode_and<drawbar_t>(data, size, [&](const drawbar_t& m) { in.on_drawbar(m); });
   }

@@ -58,6 +58,18 @@ InputReject RobotInputs::on_attitude(const attitude_t& m) {
   return InputReject::kNone;
 }
 
+InputReject RobotInputs::on_body_rate(const body_rate_t& m) {
+  if (!finite_all({m.roll_rate_rad_s, m.pitch_rate_rad_s, m.yaw_rate_rad_s, m.sigma_rad_s})) {
+    return count(InputReject::kNotFinite);
+  }
+  const double t = utime_to_s(m.utime);
+  if (pitch_rate_[0].valid && t <= pitch_rate_[0].time_s) return count(InputReject::kOutOfOrder);
+  pitch_rate_[1] = pitch_rate_[0];
+  pitch_rate_[0] = {t, m.pitch_rate_rad_s, m.sigma_rad_s > 0.0 ? m.sigma_rad_s : 0.0, true};
+  body_rate_time_s_ = t;
+  return InputReject::kNone;
+}
+
 InputReject RobotInputs::on_drawbar(const drawbar_t& m) {
   // A whole-vehicle pull (wheel_index -1) cannot be split among the wheels
   // without a model of their shares, so only per-wheel pulls are used.
@@ -173,6 +185,15 @@ const TimedValue* RobotInputs::sinkage_m(std::size_t wheel, double time_s) const
   return aligned(sinkage_, wheel, time_s);
 }
 
+const TimedValue* RobotInputs::pitch_rate_rad_s(double time_s) const {
+  const TimedValue* best = nullptr;
+  for (const TimedValue& r : pitch_rate_) {
+    if (!r.valid || std::abs(r.time_s - time_s) > config_->timeouts.align_tolerance_s) continue;
+    if (best == nullptr || std::abs(r.time_s - time_s) < std::abs(best->time_s - time_s)) best = &r;
+  }
+  return best;
+}
+
 std::int32_t RobotInputs::stale_inputs(double now_s) const {
   const double timeout = config_->timeouts.input_stale_s;
   const auto stale = [&](double then_s) { return then_s > -1e299 && !fresh(then_s, now_s, timeout); };
@@ -180,6 +201,7 @@ std::int32_t RobotInputs::stale_inputs(double now_s) const {
   if (num_speeds_ == 0 || !fresh(speeds_[newest_].time_s, now_s, timeout)) bits |= kInputGroundSpeed;
   if (stale(loads_time_s_)) bits |= kInputWheelLoad;
   if (stale(attitude_time_s_)) bits |= kInputAttitude;
+  if (stale(body_rate_time_s_)) bits |= kInputBodyRate;
   if (stale(drawbar_time_s_)) bits |= kInputDrawbar;
   if (stale(sinkage_time_s_)) bits |= kInputSinkage;
   return bits;

@@ -66,6 +66,8 @@ void SampleAverager::accumulate(const WheelSample& s) {
   sum_.velocity.v_y_m_s += s.velocity.v_y_m_s;
   sum_.velocity.sigma_m_s += s.velocity.sigma_m_s;
   sum_.load_sigma_N += s.load_sigma_N;
+  sum_.pitch_rate_sigma_rad_s += s.pitch_rate_sigma_rad_s;
+  sum_.pitch_rate_used = sum_.pitch_rate_used || s.pitch_rate_used;
   sum_.block_samples = n_;
   // Samples interpolate between ground-speed messages; a new earlier
   // message is a new, independent speed error.
@@ -97,6 +99,7 @@ void SampleAverager::finish(WheelSample* out) const {
   m.velocity.v_y_m_s *= inv;
   m.velocity.sigma_m_s *= inv;
   m.load_sigma_N *= inv;
+  m.pitch_rate_sigma_rad_s *= inv;
   estimator::FitSample& f = m.fit;
   f.slip *= inv;
   f.slip_angle_rad *= inv;

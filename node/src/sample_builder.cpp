@@ -34,7 +34,17 @@ WheelSample build_sample(const drivers::WheelMeasurement& m, const RobotInputs& 
   if (wheel_stale) out.flags |= kFlagStale;
   if (!inputs.wheel_velocity(wheel, m.time_s, &out.velocity)) out.flags |= kFlagMisaligned;
   const double radius_m = config.model.params.radius_m();
-  s.slip = slip_from_speeds(m.wheel_speed_rad_s, out.velocity.v_x_m_s, radius_m);
+  // The encoder turns with the chassis; slip is defined by the wheel's spin
+  // over the ground, which adds the chassis's pitch rate (WTIM_BODY_RATE,
+  // when published).  The wheel speed itself stays the encoder's: the
+  // drivetrain's losses follow the motor's turning in its housing.
+  double spin_over_ground_rad_s = m.wheel_speed_rad_s;
+  if (const TimedValue* q = inputs.pitch_rate_rad_s(m.time_s)) {
+    spin_over_ground_rad_s += q->value;
+    out.pitch_rate_sigma_rad_s = q->sigma;
+    out.pitch_rate_used = true;
+  }
+  s.slip = slip_from_speeds(spin_over_ground_rad_s, out.velocity.v_x_m_s, radius_m);
   s.slip_angle_rad = slip_angle_from_velocity(out.velocity.v_x_m_s, out.velocity.v_y_m_s);
   bool load_from_config = false;
   s.load_N = inputs.wheel_load_N(wheel, m.time_s, &load_from_config, &out.load_sigma_N);
@@ -53,8 +63,12 @@ void set_input_noise(const NodeConfig& config, WheelSample* s) {
   const double speed_std = s->velocity.sigma_m_s > 0.0 ? s->velocity.sigma_m_s : cfg.ground_speed_std_m_s;
   const double block_speed_std = speed_std / std::sqrt(static_cast<double>(std::max(s->block_speed_messages, 1)));
   const double block_omega_std = cfg.omega_std_rad_s / std::sqrt(static_cast<double>(std::max(s->block_samples, 1)));
+  // The gyro's error adds to the encoder's in the spin over ground (both white per sample).
+  const double spin_std = std::hypot(cfg.omega_std_rad_s, s->pitch_rate_sigma_rad_s) /
+                          std::sqrt(static_cast<double>(std::max(s->block_samples, 1)));
   double slip_std = estimator::slip_sigma_from_speeds(f.omega_rad_s, s->velocity.v_x_m_s,
-                                                      config.model.params.radius_m(), block_omega_std, block_speed_std);
+                                                      config.model.params.radius_m(),
+                                                      s->pitch_rate_used ? spin_std : block_omega_std, block_speed_std);
   if (!(slip_std > 0.0) || !std::isfinite(slip_std)) slip_std = cfg.slip_std;
   double angle_std =
       estimator::slip_angle_sigma_from_velocity(s->velocity.v_x_m_s, s->velocity.v_y_m_s, block_speed_std);

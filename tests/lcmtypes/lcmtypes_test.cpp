@@ -16,6 +16,7 @@
 
 #include "wheel_state_log.h"
 #include "wtim/attitude_t.hpp"
+#include "wtim/body_rate_t.hpp"
 #include "wtim/command_t.hpp"
 #include "wtim/drawbar_t.hpp"
 #include "wtim/drivers/bus_event.hpp"
@@ -65,7 +66,7 @@ class LcmTypeRoundTrip : public ::testing::Test {};
 
 using AllTypes = ::testing::Types<wtim::wheel_state_t, wtim::soil_estimate_t, wtim::traction_ff_t, wtim::health_t,
                                   wtim::ground_speed_t, wtim::wheel_load_t, wtim::attitude_t, wtim::drawbar_t,
-                                  wtim::sinkage_t, wtim::command_t>;
+                                  wtim::sinkage_t, wtim::command_t, wtim::body_rate_t>;
 // Names the typed tests after the LCM type ("wtim.health_t"); passing a
 // generator also keeps clang's -Wgnu-zero-variadic-macro-arguments quiet.
 struct LcmTypeNames {
@@ -373,7 +374,7 @@ TEST(LcmSources, EveryMessageStartsWithUtimeAndIsFixedSize) {
     }
     EXPECT_TRUE(std::regex_match(first, std::regex("int64_t\\s+utime"))) << "first field: " << first;
   }
-  EXPECT_EQ(files, 10);
+  EXPECT_EQ(files, 11);
 }
 
 }  // namespace

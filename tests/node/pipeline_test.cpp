@@ -9,6 +9,49 @@ namespace {
 
 using test::Pipeline;
 
+TEST(Pipeline, AWheelOutOfPhaseWithTheGroundSpeedGetsTheSpeedOfItsOwnTime) {
+  // Ground speed at 100 Hz, speeding up at 1 m/s^2; wheel 0's frames come
+  // 8 ms after each message (as wheel r2 on the MuJoCo rover), its hinge at
+  // the speed of slip 0.2 at every instant.  Built on arrival it would read
+  // the speed 8 ms old (slip 0.25, measured); held until the next
+  // message, it reads the speed between the two (RobotInputs interpolates).
+  NodeConfig config = test::sim_config();
+  test::Recorder out;
+  EstimationLoop loop;
+  std::string error;
+  ASSERT_TRUE(loop.init(config, &out, &error)) << error;
+  const double r = config.model.params.radius_m();
+  constexpr double kSlip = 0.2, kAccel = 1.0, kPhase_s = 0.008, kPeriod_s = 0.01;
+  // Unix times near 1.7e9 s resolve 0.24 us in a double, and utime is whole
+  // us: the interpolated speed is that exact in time (holding was 0.05 off).
+  constexpr double kSlipTol = 1e-5;
+  const auto speed = [&](double t_s) { return 0.1 + kAccel * (t_s - test::kStart_s); };
+  for (int k = 0; k <= 100; ++k) {  // the last message releases the last measurement
+    const double t_msg = test::kStart_s + k * kPeriod_s;
+    ground_speed_t g{};
+    g.utime = s_to_utime(t_msg);
+    g.source = ground_speed_t::SOURCE_VEHICLE;
+    g.v_x_m_s = speed(t_msg);
+    loop.inputs().on_ground_speed(g);
+    if (k == 100) break;
+    drivers::WheelMeasurement m;
+    m.wheel_index = 0;
+    m.time_s = t_msg + kPhase_s;
+    m.wheel_speed_rad_s = speed(m.time_s) / (r * (1.0 - kSlip));
+    m.wheel_torque_Nm = 1.0;
+    loop.on_measurement(m);
+    loop.tick(m.time_s, CanStats{});
+  }
+  loop.tick(test::kStart_s + 1.0, CanStats{});
+  int checked = 0;
+  for (const wheel_state_t& w : out.wheel_states) {
+    if (w.wheel_index != 0 || (w.flags & wheel_state_t::FLAG_MISALIGNED)) continue;
+    EXPECT_NEAR(w.slip, kSlip, kSlipTol) << "at " << w.sample_utime;
+    ++checked;
+  }
+  EXPECT_GE(checked, 8) << "block means of 0.1 s over 1 s";
+}
+
 TEST(Pipeline, EveryFrameAndSampleIsAccountedFor) {
   Pipeline p(test::sim_config(), /*noise=*/true);
   p.run(5.0);

@@ -7,6 +7,7 @@
 #include "node_test_support.h"
 #include "wtim/estimator/input_noise.h"
 #include "wtim/node/robot_inputs.h"
+#include "wtim/node/sample_aligner.h"
 #include "wtim/node/sample_averager.h"
 #include "wtim/node/sample_builder.h"
 
@@ -115,6 +116,77 @@ TEST_F(RobotInputsTest, TheSampleCarriesSlipFromTheSpeedsAndTheMeasuredTorque) {
   EXPECT_FALSE(build_sample(m, inputs, config, false).usable());
   m.time_s = 3.0;
   EXPECT_FALSE(build_sample(m, inputs, config, true).usable());
+}
+
+body_rate_t pitching(double t_s, double pitch_rate_rad_s, double sigma_rad_s = -1.0) {
+  body_rate_t m{};
+  m.utime = s_to_utime(t_s);
+  m.pitch_rate_rad_s = pitch_rate_rad_s;
+  m.sigma_rad_s = sigma_rad_s;
+  return m;
+}
+
+TEST_F(RobotInputsTest, SlipIsTakenFromTheSpinOverGroundWhenThePitchRateIsPublished) {
+  // The encoder turns with the chassis: pitching nose down at q, a wheel
+  // whose hinge turns at omega spins at omega + q over the ground.
+  inputs.on_ground_speed(vehicle_speed(3.0, 0.1));
+  const double r = config.model.params.radius_m(), q = 0.01;
+  drivers::WheelMeasurement m;
+  m.wheel_index = 0;
+  m.time_s = 3.0;
+  m.wheel_speed_rad_s = 0.1 / (r * (1.0 - 0.3)) - q;  // slip 0.3 over ground
+  const double hinge_slip = build_sample(m, inputs, config, false).fit.slip;
+  EXPECT_NEAR(hinge_slip, 1.0 - 0.1 / (r * m.wheel_speed_rad_s), kTol) << "without a gyro the slip is the hinge's";
+  EXPECT_LT(hinge_slip, 0.3 - 0.004);
+  ASSERT_EQ(inputs.on_body_rate(pitching(3.0, q, 0.002)), InputReject::kNone);
+  const WheelSample s = build_sample(m, inputs, config, false);
+  EXPECT_NEAR(s.fit.slip, 0.3, kTol);
+  EXPECT_EQ(s.fit.omega_rad_s, m.wheel_speed_rad_s) << "the drivetrain's losses follow the hinge";
+  EXPECT_TRUE(s.pitch_rate_used);
+  EXPECT_EQ(s.pitch_rate_sigma_rad_s, 0.002);
+  m.time_s = 3.0 + 2 * config.timeouts.align_tolerance_s;  // the rate is too old for this one
+  inputs.on_ground_speed(vehicle_speed(m.time_s, 0.1));
+  EXPECT_FALSE(build_sample(m, inputs, config, false).pitch_rate_used);
+}
+
+TEST_F(RobotInputsTest, BodyRatesAreCheckedAndTheNearerOfTheNewestTwoIsUsed) {
+  EXPECT_EQ(inputs.on_body_rate(pitching(1.0, std::numeric_limits<double>::infinity())), InputReject::kNotFinite);
+  ASSERT_EQ(inputs.on_body_rate(pitching(1.00, 0.1)), InputReject::kNone);
+  ASSERT_EQ(inputs.on_body_rate(pitching(1.01, 0.2)), InputReject::kNone);
+  EXPECT_EQ(inputs.on_body_rate(pitching(1.005, 0.3)), InputReject::kOutOfOrder);
+  EXPECT_EQ(inputs.rejected(), 2u);
+  ASSERT_NE(inputs.pitch_rate_rad_s(1.004), nullptr);
+  EXPECT_EQ(inputs.pitch_rate_rad_s(1.004)->value, 0.1);
+  EXPECT_EQ(inputs.pitch_rate_rad_s(1.006)->value, 0.2);
+  EXPECT_EQ(inputs.pitch_rate_rad_s(1.01 + 1.1 * config.timeouts.align_tolerance_s), nullptr);
+  EXPECT_EQ(inputs.pitch_rate_rad_s(1.01)->sigma, 0.0) << "an unknown sigma is 0";
+  inputs.on_ground_speed(vehicle_speed(1.01, 0.1));
+  EXPECT_EQ(inputs.stale_inputs(1.02), 0);
+  inputs.on_ground_speed(vehicle_speed(1.01 + 2 * config.timeouts.input_stale_s, 0.1));
+  EXPECT_EQ(inputs.stale_inputs(1.01 + 2 * config.timeouts.input_stale_s), kInputBodyRate);
+}
+
+TEST(SampleAligner, HoldsAMeasurementUntilTheGroundSpeedOfItsTimeHasCome) {
+  SampleAligner a;
+  drivers::WheelMeasurement m, out, early;
+  constexpr double kTolerance_s = 0.05;
+  m.time_s = 10.004;
+  EXPECT_FALSE(a.push(m, &early));
+  EXPECT_FALSE(a.pop_ready(10.0, 10.004, kTolerance_s, &out)) << "the newest speed is older than it";
+  EXPECT_TRUE(a.pop_ready(10.01, 10.01, kTolerance_s, &out)) << "the speed after it has come";
+  EXPECT_EQ(out.time_s, 10.004);
+  a.push(m, &early);
+  EXPECT_FALSE(a.pop_ready(10.0, 10.004 + 0.9 * kTolerance_s, kTolerance_s, &out));
+  EXPECT_TRUE(a.pop_ready(10.0, 10.004 + kTolerance_s, kTolerance_s, &out)) << "no speed will come in time";
+  for (std::size_t i = 0; i < SampleAligner::kCapacity; ++i) {
+    m.time_s = 20.0 + 1e-3 * static_cast<double>(i);
+    EXPECT_FALSE(a.push(m, &early));
+  }
+  m.time_s = 30.0;
+  EXPECT_TRUE(a.push(m, &early)) << "full: the oldest goes out first";
+  EXPECT_EQ(early.time_s, 20.0);
+  EXPECT_EQ(a.overflows(), 1u);
+  EXPECT_EQ(a.size(), SampleAligner::kCapacity);
 }
 
 TEST(SampleAverager, MeansTheBlockAndShrinksStatedSigmaBySqrtN) {

@@ -29,7 +29,7 @@ constexpr double kFloatRel = 1e-6;
 VehicleSpec noise_free_hil() {
   VehicleSpec s = load_vehicle_spec(WTIM_SOURCE_DIR "/data/vehicle/rover4-hil.toml");
   s.hil.velocity_noise_rev_s = s.hil.current_noise_A = s.hil.ground_speed_noise_m_s = 0.0;
-  s.hil.load_noise_N = s.hil.sinkage_noise_m = 0.0;
+  s.hil.load_noise_N = s.hil.sinkage_noise_m = s.hil.gyro_noise_rad_s = 0.0;
   return s;
 }
 
@@ -147,9 +147,9 @@ TEST(HilInputs, GroundSpeedGivesTheNodeTheSimulatedSlip) {
       EXPECT_TRUE(g.wheel_valid[w]);
       EXPECT_LT(std::abs(g.wheel_v_y_m_s[w]), 1e-3 * std::abs(g.wheel_v_x_m_s[w])) << "a straight course";
       // The model's spin is the absolute one: hinge spin + chassis pitch
-      // rate.  The encoder reads the hinge only (as on a real rover), so the
-      // node's slip misses r q / v (q: pitch rate); the comparison adds it.
-      const double pitch_rate = sim.chassis().omega_0_rad_s.dot(sim.chassis().R_0c.col(1));
+      // rate.  The encoder reads the hinge only (as on a real rover); the
+      // node adds WTIM_BODY_RATE's pitch rate, and so does this comparison.
+      const double pitch_rate = inputs.body_rate(sim, 0).pitch_rate_rad_s;
       const double slip =
           slip_from_speeds(spin_at_start[static_cast<std::size_t>(w)] + pitch_rate, g.wheel_v_x_m_s[w], r);
       EXPECT_NEAR(slip, sim.wheel(w).model.slip, kSlipTol) << "wheel " << w << " at " << sim.time_s() << " s";
@@ -179,7 +179,7 @@ TEST(HilInputs, MessagesGoOutAtTheirRateOnTheLogsClock) {
     }
   }
   lcm::LogFile log(path, "r");
-  int speeds = 0, loads = 0, other = 0;
+  int speeds = 0, loads = 0, rates = 0, other = 0;
   std::int64_t last = 0;
   while (const lcm::LogEvent* e = log.readNextEvent()) {
     EXPECT_GE(e->timestamp, last);
@@ -192,12 +192,18 @@ TEST(HilInputs, MessagesGoOutAtTheirRateOnTheLogsClock) {
       ++speeds;
     } else if (ch == "WTIM_WHEEL_LOAD") {
       ++loads;
+    } else if (ch == "WTIM_BODY_RATE") {
+      body_rate_t b;
+      ASSERT_EQ(b.decode(e->data, 0, e->datalen), e->datalen);
+      EXPECT_EQ(b.utime, e->timestamp);
+      ++rates;
     } else {
       ++other;
     }
   }
   EXPECT_EQ(speeds, 100) << "100 Hz over 1 s";
   EXPECT_EQ(loads, spec.hil.load_sensor ? 100 : 0);
+  EXPECT_EQ(rates, spec.hil.body_rate_sensor ? 100 : 0);
   EXPECT_EQ(other, 0) << "no drawbar pull, and no sinkage without hil.sinkage_sensor";
   EXPECT_NEAR(static_cast<double>(last) * 1e-6, spec.hil.epoch_s + 1.0, 0.011);
 }

@@ -12,6 +12,7 @@ namespace wtim::vehicle {
 namespace {
 /// The noise streams of the drives and of these sensors must differ.
 constexpr std::uint64_t kSeedOffset = 0x9E3779B97F4A7C15ULL;
+constexpr std::uint64_t kGyroSeedOffset = 0xC2B2AE3D27D4EB4FULL;
 }  // namespace
 
 HeadingVelocity heading_velocity(const Simulation& sim, int wheel) {
@@ -29,7 +30,7 @@ double normal_load_N(const Simulation& sim, int wheel) {
 }
 
 InputEmulator::InputEmulator(const HilSpec& hil, std::size_t num_wheels)
-    : hil_(hil), num_wheels_(num_wheels), rng_(hil.seed ^ kSeedOffset) {
+    : hil_(hil), num_wheels_(num_wheels), rng_(hil.seed ^ kSeedOffset), gyro_rng_(hil.seed ^ kGyroSeedOffset) {
   if (num_wheels > static_cast<std::size_t>(ground_speed_t::MAX_WHEELS)) {
     throw std::runtime_error("hil: at most " + std::to_string(ground_speed_t::MAX_WHEELS) + " wheels, not " +
                              std::to_string(num_wheels));
@@ -37,7 +38,9 @@ InputEmulator::InputEmulator(const HilSpec& hil, std::size_t num_wheels)
   const ground_speed_t g{};
   const wheel_load_t l{};
   const sinkage_t s{};
-  buffer_.resize(static_cast<std::size_t>(std::max({g.getEncodedSize(), l.getEncodedSize(), s.getEncodedSize()})));
+  const body_rate_t b{};
+  buffer_.resize(static_cast<std::size_t>(
+      std::max({g.getEncodedSize(), l.getEncodedSize(), s.getEncodedSize(), b.getEncodedSize()})));
 }
 
 ground_speed_t InputEmulator::ground_speed(const Simulation& sim, std::int64_t utime) {
@@ -73,6 +76,18 @@ sinkage_t InputEmulator::sinkage(const Simulation& sim, int wheel, std::int64_t 
                                      hil_.sinkage_noise_m);
 }
 
+body_rate_t InputEmulator::body_rate(const Simulation& sim, std::int64_t utime) {
+  const ChassisState c = sim.chassis();
+  const double sigma = hil_.gyro_noise_rad_s;
+  const auto gyro = [&](int axis) {
+    const double noise = sigma > 0.0 ? sigma * normal_(gyro_rng_) : 0.0;
+    return c.omega_0_rad_s.dot(c.R_0c.col(axis)) + noise;
+  };
+  // B's x forward, y left, z up: a positive rate about y is the nose going down, as attitude_t's pitch.
+  const double roll = gyro(0), pitch = gyro(1), yaw = gyro(2);
+  return lcm_inputs::body_rate_message(utime, roll, pitch, yaw, sigma);
+}
+
 template <typename Message>
 void InputEmulator::write(lcm::LogFile* log, const char* channel, const Message& message, std::int64_t utime) {
   const int size = message.getEncodedSize();
@@ -105,6 +120,7 @@ void InputEmulator::step(const Simulation& sim, double bus_time_s, lcm::LogFile*
     const std::int64_t utime = lcm_inputs::s_to_utime(bus_time_s);
     write(log, channel::kGroundSpeed, ground_speed(sim, utime), utime);
     if (hil_.load_sensor) write(log, channel::kWheelLoad, wheel_load(sim, utime), utime);
+    if (hil_.body_rate_sensor) write(log, channel::kBodyRate, body_rate(sim, utime), utime);
     if (!hil_.sinkage_sensor) continue;
     for (std::size_t i = 0; i < num_wheels_; ++i) {
       write(log, channel::kSinkage, sinkage(sim, static_cast<int>(i), utime), utime);

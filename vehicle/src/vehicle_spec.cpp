@@ -102,11 +102,13 @@ HilSpec read_hil(const ConfigReader& r, std::size_t num_wheels) {
   h.epoch_s = positive(t, "epoch_s", h.epoch_s);
   h.load_sensor = t.boolean_or("load_sensor", h.load_sensor);
   h.sinkage_sensor = t.boolean_or("sinkage_sensor", h.sinkage_sensor);
+  h.body_rate_sensor = t.boolean_or("body_rate_sensor", h.body_rate_sensor);
   h.velocity_noise_rev_s = positive(t, "velocity_noise_rev_s", 0.0, true);
   h.current_noise_A = positive(t, "current_noise_A", 0.0, true);
   h.ground_speed_noise_m_s = positive(t, "ground_speed_noise_m_s", 0.0, true);
   h.load_noise_N = positive(t, "load_noise_N", 0.0, true);
   h.sinkage_noise_m = positive(t, "sinkage_noise_m", 0.0, true);
+  h.gyro_noise_rad_s = positive(t, "gyro_noise_rad_s", 0.0, true);
   const double seed = positive(t, "seed", 1.0, true);
   if (seed != std::floor(seed) || seed > 9.0e15) t.fail("seed", "= " + std::to_string(seed) + " must be a whole number");
   h.seed = static_cast<std::uint64_t>(seed);

@@ -13,6 +13,7 @@ inline constexpr const char* kHealth = "WTIM_HEALTH";
 inline constexpr const char* kGroundSpeed = "WTIM_GROUND_SPEED";
 inline constexpr const char* kWheelLoad = "WTIM_WHEEL_LOAD";
 inline constexpr const char* kAttitude = "WTIM_ATTITUDE";
+inline constexpr const char* kBodyRate = "WTIM_BODY_RATE";
 inline constexpr const char* kDrawbar = "WTIM_DRAWBAR";
 inline constexpr const char* kSinkage = "WTIM_SINKAGE";
 inline constexpr const char* kCommand = "WTIM_COMMAND";

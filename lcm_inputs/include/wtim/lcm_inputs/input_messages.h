@@ -1,5 +1,5 @@
 // The one builder of the node's LCM input messages (WTIM_GROUND_SPEED,
-// WTIM_WHEEL_LOAD, WTIM_DRAWBAR, WTIM_SINKAGE), for everything that stands
+// WTIM_WHEEL_LOAD, WTIM_DRAWBAR, WTIM_SINKAGE, WTIM_BODY_RATE), for everything that stands
 // in for a robot's sensors: the simulated plant (wtim::sim, wtim-plant) and
 // the MuJoCo vehicle's HIL logs.  Two rules, once:
 //   - per-wheel arrays are indexed by the robot's wheel index (the node's
@@ -13,6 +13,7 @@
 #include <optional>
 #include <vector>
 
+#include "wtim/body_rate_t.hpp"
 #include "wtim/drawbar_t.hpp"
 #include "wtim/ground_speed_t.hpp"
 #include "wtim/sinkage_t.hpp"
@@ -52,5 +53,9 @@ wheel_load_t wheel_load_message(std::int64_t utime, const std::vector<WheelLoad>
 drawbar_t drawbar_message(std::int64_t utime, std::size_t wheel_index, double drawbar_pull_N, double lateral_force_N,
                           double sigma_N);
 sinkage_t sinkage_message(std::int64_t utime, std::size_t wheel_index, double sinkage_m, double sigma_m);
+
+/// The vehicle's angular velocity in its body frame (a gyro), signs as attitude_t's angles.
+body_rate_t body_rate_message(std::int64_t utime, double roll_rate_rad_s, double pitch_rate_rad_s,
+                              double yaw_rate_rad_s, double sigma_rad_s);
 
 }  // namespace wtim::lcm_inputs

@@ -25,6 +25,7 @@
 #include "wtim/node/messages.h"
 #include "wtim/node/node_config.h"
 #include "wtim/node/robot_inputs.h"
+#include "wtim/node/sample_aligner.h"
 #include "wtim/node/sample_averager.h"
 #include "wtim/command_t.hpp"
 
@@ -98,6 +99,9 @@ class EstimationLoop {
   bool any_wheel_stale() const;
   SamplePrediction predict(const WheelSample& s);
   void publish_wheel_state(const WheelSample& s, bool used);
+  /// Builds the measurements whose ground speed has come (SampleAligner).
+  void release_aligned(double now_s);
+  void process(const drivers::WheelMeasurement& m);
   Params<double> current_params() const;
   std::int8_t estimator_status() const;
   std::int32_t terrain_class_number(const std::string& id) const;
@@ -111,6 +115,7 @@ class EstimationLoop {
   estimator::Classification terrain_;
   NodeCounters counters_;
   ResidualTracker residuals_;
+  SampleAligner aligner_;
   std::array<SampleAverager, drivers::kMaxWheels> averagers_{};
   std::array<bool, drivers::kMaxWheels> stale_{};
   std::array<double, drivers::kMaxWheels> healthy_since_s_{};

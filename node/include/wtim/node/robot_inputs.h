@@ -16,6 +16,7 @@
 #include "wtim/drivers/wheel_measurement.hpp"
 #include "wtim/node/node_config.h"
 #include "wtim/attitude_t.hpp"
+#include "wtim/body_rate_t.hpp"
 #include "wtim/drawbar_t.hpp"
 #include "wtim/ground_speed_t.hpp"
 #include "wtim/sinkage_t.hpp"
@@ -48,6 +49,7 @@ enum InputBit : std::int32_t {
   kInputAttitude = 4,
   kInputDrawbar = 8,
   kInputSinkage = 16,
+  kInputBodyRate = 32,
 };
 
 /// Why an input message was refused (counted, never silently dropped).
@@ -62,12 +64,15 @@ class RobotInputs {
   InputReject on_ground_speed(const ground_speed_t& m);
   InputReject on_wheel_load(const wheel_load_t& m);
   InputReject on_attitude(const attitude_t& m);
+  InputReject on_body_rate(const body_rate_t& m);
   InputReject on_drawbar(const drawbar_t& m);
   InputReject on_sinkage(const sinkage_t& m);
 
   /// Velocity of `wheel` at `time_s`; false when no ground speed lies within
   /// the alignment tolerance.
   bool wheel_velocity(std::size_t wheel, double time_s, WheelVelocity* out) const;
+  /// Time of the newest ground-speed message [s]; -1e300 before the first.
+  double newest_ground_speed_s() const { return num_speeds_ > 0 ? speeds_[newest_].time_s : -1e300; }
   /// Load on `wheel` [N]: WTIM_WHEEL_LOAD when fresh, else the static load
   /// corrected by the attitude.  `from_config` says which; `sigma_N`, when
   /// given, gets the message's sigma (0: unknown or from the config).
@@ -77,6 +82,10 @@ class RobotInputs {
   const TimedValue* drawbar_N(std::size_t wheel, double time_s) const;
   const TimedValue* lateral_N(std::size_t wheel, double time_s) const;
   const TimedValue* sinkage_m(std::size_t wheel, double time_s) const;
+  /// The vehicle's pitch rate [rad/s] (WTIM_BODY_RATE, the nearer of the two
+  /// newest messages) within the alignment tolerance of `time_s`: the value
+  /// and its sigma (0: unknown); nullptr when there is none.
+  const TimedValue* pitch_rate_rad_s(double time_s) const;
 
   /// Bit field of InputBit for the channels that have been heard from but
   /// are now older than the stale timeout.  A channel never heard from is
@@ -104,6 +113,8 @@ class RobotInputs {
   double loads_time_s_ = -1e300;
   attitude_t attitude_{};
   double attitude_time_s_ = -1e300;
+  std::array<TimedValue, 2> pitch_rate_{};  ///< newest, and the one before
+  double body_rate_time_s_ = -1e300;
   std::array<TimedValue, drivers::kMaxWheels> drawbar_{};
   std::array<TimedValue, drivers::kMaxWheels> lateral_{};
   std::array<TimedValue, drivers::kMaxWheels> sinkage_{};

@@ -3,6 +3,7 @@
 //   WTIM_GROUND_SPEED  per wheel: the wheel-centre velocity in its heading frame
 //   WTIM_WHEEL_LOAD    the simulated normal contact forces (hil.load_sensor)
 //   WTIM_SINKAGE       the simulated sinkage per wheel (hil.sinkage_sensor)
+//   WTIM_BODY_RATE     the chassis' angular velocity in its frame (hil.body_rate_sensor)
 // and never WTIM_DRAWBAR: a rover has no drawbar-pull sensor.  Written
 // straight into an LCM log file (lcm::LogFile), stamped on the logs' clock.
 #pragma once
@@ -14,6 +15,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "wtim/body_rate_t.hpp"
 #include "wtim/ground_speed_t.hpp"
 #include "wtim/sinkage_t.hpp"
 #include "wtim/vehicle/simulation.h"
@@ -48,6 +50,7 @@ class InputEmulator {
   ground_speed_t ground_speed(const Simulation& sim, std::int64_t utime);
   wheel_load_t wheel_load(const Simulation& sim, std::int64_t utime);
   sinkage_t sinkage(const Simulation& sim, int wheel, std::int64_t utime);
+  body_rate_t body_rate(const Simulation& sim, std::int64_t utime);
 
  private:
   template <typename Message>
@@ -58,6 +61,8 @@ class InputEmulator {
   std::size_t num_wheels_;
   std::vector<std::uint8_t> buffer_;  ///< encode buffer, sized at construction
   std::mt19937_64 rng_;
+  /// The gyro's own stream: turning it on leaves the other sensors' draws, and so the logs of a seed, as they were.
+  std::mt19937_64 gyro_rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   double start_s_ = 0.0;
   std::int64_t ticks_ = 0;

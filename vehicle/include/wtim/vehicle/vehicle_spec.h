@@ -54,12 +54,14 @@ struct HilSpec {
   double epoch_s = 1.7e9;             ///< [s] Unix time of simulated t = 0, the logs' common clock
   bool load_sensor = true;            ///< publish WTIM_WHEEL_LOAD (the simulated normal forces)
   bool sinkage_sensor = false;        ///< publish WTIM_SINKAGE
+  bool body_rate_sensor = false;      ///< publish WTIM_BODY_RATE (a gyro on the chassis)
   // One standard deviation of each sensor's Gaussian noise (0: none).
   double velocity_noise_rev_s = 0.0;  ///< [rev/s] encoder velocity, motor side
   double current_noise_A = 0.0;       ///< [A] measured Iq
   double ground_speed_noise_m_s = 0.0;
   double load_noise_N = 0.0;
   double sinkage_noise_m = 0.0;
+  double gyro_noise_rad_s = 0.0;      ///< [rad/s] each body rate
   std::uint64_t seed = 1;
   std::string interface = "can0";     ///< the candump log's interface name
 };
