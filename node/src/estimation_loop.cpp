@@ -66,6 +66,12 @@ bool EstimationLoop::init(const NodeConfig& config, MessageSink* sink, std::stri
     return false;
   }
   averagers_.fill(SampleAverager(config.sample_rate_hz > 0.0 ? 1.0 / config.sample_rate_hz : 0.0));
+  double front_m = config.placement[0].x_m, rear_m = config.placement[0].x_m;
+  for (std::size_t w = 1; w < config.wheels.num_wheels; ++w) {
+    front_m = std::max(front_m, config.placement[w].x_m);
+    rear_m = std::min(rear_m, config.placement[w].x_m);
+  }
+  wheelbase_m_ = front_m - rear_m;
   ff_inputs_ = std::make_unique<FeedForwardInputs>(config);
   ff_path_ = std::make_unique<FeedForwardPath>(config, ff_inputs_.get());
   if (!estimator_.init(config.model, config.free, config.prior, config.noise, config.online)) {
@@ -202,7 +208,12 @@ void EstimationLoop::solve() {
   const bool solved = estimator_.update();
   step_time_s_ = seconds_since(t0);
   counters_.changes_detected = estimator_.changes_detected();
-  if (estimator_.changes_detected() != changes_before) residuals_.reset();
+  if (estimator_.changes_detected() != changes_before) {
+    // The window restarted at the change: subscribers see it as a reset.
+    residuals_.reset();
+    reset_flag_ = true;
+    change_at_distance_m_ = inputs_->distance_travelled_m();
+  }
   if (!solved) return;
   ++counters_.estimator_solves;
   const estimator::OnlineEstimate& e = estimator_.estimate();
@@ -264,6 +275,7 @@ void EstimationLoop::publish_estimate(double now_s) {
   std::int32_t q = 0;
   if (inputs_->stale_inputs(now_s) != 0 || any_wheel_stale()) q |= soil_estimate_t::QUALITY_STALE_INPUT;
   if (reset_flag_) q |= soil_estimate_t::QUALITY_RESET;
+  c.hold_converged = inputs_->distance_travelled_m() - change_at_distance_m_ < wheelbase_m_;
   c.disagreeing_wheels = residuals_.disagreeing_wheels(config_->wheels.num_wheels);
   if (c.disagreeing_wheels != 0) q |= soil_estimate_t::QUALITY_WHEEL_DISAGREES;
   c.extra_quality_flags = q;

@@ -94,7 +94,7 @@ soil_estimate_t make_soil_estimate(const EstimateContext& c, std::int64_t sequen
     }
   }
   std::int32_t q = c.extra_quality_flags;
-  if (e.converged) q |= soil_estimate_t::QUALITY_CONVERGED;
+  if (e.converged && !c.hold_converged) q |= soil_estimate_t::QUALITY_CONVERGED;
   if (!e.excitation_sufficient) q |= soil_estimate_t::QUALITY_LOW_EXCITATION;
   m.quality_flags = q;
   m.covariance_kind = static_cast<std::int8_t>(e.covariance_kind);  // CovarianceKind's order is the message's

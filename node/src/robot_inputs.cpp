@@ -33,6 +33,11 @@ InputReject RobotInputs::on_ground_speed(const ground_speed_t& m) {
   }
   const double t = utime_to_s(m.utime);
   if (num_speeds_ > 0 && t <= speeds_[newest_].time_s) return count(InputReject::kOutOfOrder);
+  if (num_speeds_ > 0 && t - speeds_[newest_].time_s <= config_->timeouts.input_stale_s) {
+    const ground_speed_t& prev = speeds_[newest_].msg;
+    distance_m_ += (t - speeds_[newest_].time_s) * 0.5 *
+                   (std::hypot(prev.v_x_m_s, prev.v_y_m_s) + std::hypot(m.v_x_m_s, m.v_y_m_s));
+  }
   newest_ = num_speeds_ == 0 ? 0 : (newest_ + 1) % kHistory;
   speeds_[newest_] = {t, m};
   if (num_speeds_ < kHistory) ++num_speeds_;
@@ -209,8 +214,10 @@ std::int32_t RobotInputs::stale_inputs(double now_s) const {
 
 void RobotInputs::reset() {
   const std::uint64_t rejected = rejected_;
+  const double distance_m = distance_m_;
   *this = RobotInputs(config_);
   rejected_ = rejected;
+  distance_m_ = distance_m;
 }
 
 }  // namespace wtim::node

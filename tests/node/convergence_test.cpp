@@ -1,5 +1,6 @@
 // Convergence of the whole pipeline to the plant's soil (label slow: tens of
 // seconds of simulated driving).  See pipeline.h.
+#include <algorithm>
 #include <optional>
 
 #include "pipeline.h"
@@ -110,6 +111,11 @@ TEST(PipelineConvergence, ATerrainChangeIsFoundAndNoMixOfTwoSoilsIsCalledConverg
     }
   }
   EXPECT_EQ(converged_outside_both, 0);
+  // The restart at the change is a reset for subscribers, as a commanded one.
+  const bool reset_after = std::any_of(p.out.estimates.begin(), p.out.estimates.end(), [&](const soil_estimate_t& e) {
+    return utime_to_s(e.estimate_utime) - test::kStart_s > switch_s && (e.quality_flags & soil_estimate_t::QUALITY_RESET);
+  });
+  EXPECT_TRUE(reset_after) << "no estimate after the detected change says QUALITY_RESET";
   ASSERT_TRUE(on_b_s) << "not on the new soil at the end";
   EXPECT_LE(*on_b_s, switch_s + kReconvergedWithin_s);
 }

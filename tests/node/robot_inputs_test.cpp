@@ -166,6 +166,22 @@ TEST_F(RobotInputsTest, BodyRatesAreCheckedAndTheNearerOfTheNewestTwoIsUsed) {
   EXPECT_EQ(inputs.stale_inputs(1.01 + 2 * config.timeouts.input_stale_s), kInputBodyRate);
 }
 
+TEST_F(RobotInputsTest, TheDistanceTravelledIsTheSpeedIntegratedOverMessagesWithoutGaps) {
+  // Trapezoids between consecutive messages; a gap beyond input_stale_s
+  // adds nothing (the vehicle's motion there is unknown), nor does a reset.
+  inputs.on_ground_speed(vehicle_speed(1.00, 0.10));
+  inputs.on_ground_speed(vehicle_speed(1.10, 0.30));
+  EXPECT_NEAR(inputs.distance_travelled_m(), 0.1 * 0.2, kTol);
+  inputs.on_ground_speed(vehicle_speed(1.10 + 2.0 * config.timeouts.input_stale_s, 0.30));
+  EXPECT_NEAR(inputs.distance_travelled_m(), 0.02, kTol);
+  ground_speed_t sideways = vehicle_speed(1.20 + 2.0 * config.timeouts.input_stale_s, 0.0);
+  sideways.v_y_m_s = 0.3;  // crabbing: the speed over ground, not its x
+  inputs.on_ground_speed(sideways);
+  EXPECT_NEAR(inputs.distance_travelled_m(), 0.02 + 0.1 * 0.3, kTol);
+  inputs.reset();
+  EXPECT_NEAR(inputs.distance_travelled_m(), 0.05, kTol);
+}
+
 TEST(SampleAligner, HoldsAMeasurementUntilTheGroundSpeedOfItsTimeHasCome) {
   SampleAligner a;
   drivers::WheelMeasurement m, out, early;

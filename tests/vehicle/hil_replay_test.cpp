@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -140,6 +141,103 @@ TEST(RoverAsHilPlant, NodeReplayLandsOnTheTruthSoilWithoutADrawbarSensor) {
   EXPECT_LT(worst_phi, phi_tol_deg);
   EXPECT_LT(worst_K, K_tol_m);
   EXPECT_LT(worst_c, c_tol_Pa);
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// Replaces the value of `key = ...` on its line in a TOML text.
+void set_value(std::string* toml, const std::string& key, const std::string& value) {
+  const std::size_t at = toml->find("\n" + key + " = ");
+  ASSERT_NE(at, std::string::npos) << key;
+  const std::size_t end = toml->find('\n', at + 1);
+  toml->replace(at + 1, end - at - 1, key + " = " + value);
+}
+
+/// First simulated time [s] at which the chassis' x plus `offset_m` reaches `x_m` (trajectory.csv).
+double time_at_x(const std::string& trajectory_csv, double x_m, double offset_m) {
+  std::ifstream in(trajectory_csv);
+  std::string line;
+  std::getline(in, line);  // header: t_s,x_m,...
+  while (std::getline(in, line)) {
+    double t = 0, x = 0;
+    if (std::sscanf(line.c_str(), "%lf,%lf", &t, &x) == 2 && x + offset_m >= x_m) return t;
+  }
+  return 1e9;
+}
+
+bool inside(const Estimate& e, double c_Pa, double phi_deg, double K_m) {
+  return std::abs(e.phi_deg - phi_deg) <= 1.5 && std::abs(e.K_m - K_m) <= 0.15 * K_m &&
+         std::abs(e.c_Pa - c_Pa) <= std::max(300.0, 0.30 * c_Pa);
+}
+
+TEST(RoverAsHilPlant, ASoilStepOnItsCourseIsDetectedAndFollowed) {
+  // The same rover, and from x = 4 m on HIL scenario 2's soil B: FJS-1's
+  // pressure-sinkage law (which the node holds fixed) with c 1.6 kPa, phi
+  // 30 deg, K 12 mm (FJS-1: 0.8 kPa, 37.2 deg, 20 mm).  The front axle
+  // reaches it ~3.6 s before the rear one.  The change must be detected
+  // after the front axle is on B and not before (QUALITY_RESET: the window
+  // restarted), and the estimate must end inside B's bounds.  Printed, not
+  // yet asserted (docs/vehicle.md): the estimates flagged converged outside
+  // both soils' bounds while the front axle is on B and the rear on FJS-1.
+  const std::string dir = testing::TempDir() + "/rover4_hil_step";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  constexpr double kStepX_m = 4.0, kFrontAxle_m = 0.30, kRearAxle_m = -0.20;
+  constexpr double kSoilB_c_Pa = 1600.0, kSoilB_phi_deg = 30.0, kSoilB_K_m = 0.012;
+  std::string soil_b = read_text(WTIM_SOURCE_DIR "/data/paper/table4_fjs1_wheel_a.toml");
+  set_value(&soil_b, "cohesion", std::to_string(kSoilB_c_Pa));
+  set_value(&soil_b, "friction_angle_deg", std::to_string(kSoilB_phi_deg));
+  set_value(&soil_b, "shear_modulus", std::to_string(kSoilB_K_m));
+  std::ofstream(dir + "/soil_b.toml") << soil_b;
+  std::string vehicle = read_text(WTIM_SOURCE_DIR "/data/vehicle/rover4-hil.toml");
+  set_value(&vehicle, "soil", "\"" WTIM_SOURCE_DIR "/data/paper/table4_fjs1_wheel_a.toml\"");
+  vehicle += "\n[[terrain.patch]]\nsoil = \"" + dir + "/soil_b.toml\"\nx_range = [" + std::to_string(kStepX_m) +
+             ", 40.0]\ny_range = [-2.0, 2.0]\n";
+  std::ofstream(dir + "/rover4-hil-step.toml") << vehicle;
+  const std::string bin = WTIM_BINARY_DIR "/bin/";
+  ASSERT_EQ(run(bin + "wtim-vehicle --scenario rover4-hil --config " + dir + "/rover4-hil-step.toml --no-plots --duration " +
+                std::to_string(kDurationS) + " --out " + dir + "/out > " + dir + "/vehicle.txt"),
+            0);
+  const std::string csv = dir + "/estimates.csv";
+  ASSERT_EQ(run(bin + "wtim-node --config " WTIM_SOURCE_DIR "/data/vehicle/rover4-hil-node.toml --replay " + dir +
+                "/out/bus.log --replay-lcm " + dir + "/out/inputs.lcmlog --lcm-url memq:// --quiet --estimates-csv " +
+                csv + " > " + dir + "/node.txt 2>&1"),
+            0);
+  const VehicleSpec spec = load_vehicle_spec(dir + "/rover4-hil-step.toml");
+  const double front_on_b_s = time_at_x(dir + "/out/trajectory.csv", kStepX_m, kFrontAxle_m);
+  const double rear_on_b_s = time_at_x(dir + "/out/trajectory.csv", kStepX_m, kRearAxle_m);
+  ASSERT_LT(rear_on_b_s + kSettledFromS, kDurationS) << "the rover must be on B long enough";
+  const std::vector<Estimate> estimates = read_estimates(csv);
+  ASSERT_FALSE(estimates.empty());
+  constexpr int kReset = 16;                 // soil_estimate_t::QUALITY_RESET: the first estimate after a change
+  constexpr int kConverged = 1;              // QUALITY_CONVERGED
+  constexpr double kStartUp_s = 5.0;         // the node's own first estimate is a reset
+  constexpr double kDetectWithin_s = 10.0;   // of the front axle's entry (issue 16, item 4)
+  std::vector<double> alarms_s;
+  int converged_outside = 0;
+  for (const Estimate& e : estimates) {
+    const double t = e.time_s - spec.hil.epoch_s;
+    if ((e.flags & kReset) && t > kStartUp_s) alarms_s.push_back(t);
+    if ((e.flags & kConverged) && !inside(e, 800.0, 37.2, 0.020) &&
+        !inside(e, kSoilB_c_Pa, kSoilB_phi_deg, kSoilB_K_m)) {
+      ++converged_outside;
+    }
+  }
+  std::printf("front axle on B at %.1f s, rear at %.1f s; alarms at", front_on_b_s, rear_on_b_s);
+  for (double t : alarms_s) std::printf(" %.1f", t);
+  std::printf(" s; %d converged estimates outside both soils' bounds\n", converged_outside);
+  ASSERT_FALSE(alarms_s.empty()) << "the change was never detected";
+  EXPECT_GT(alarms_s.front(), front_on_b_s) << "a false alarm on FJS-1";
+  EXPECT_LT(alarms_s.front(), front_on_b_s + kDetectWithin_s);
+  const Estimate& last = estimates.back();
+  std::printf("last: c %.0f Pa, phi %.2f deg, K %.2f mm, flags 0x%x\n", last.c_Pa, last.phi_deg, 1e3 * last.K_m,
+              static_cast<unsigned>(last.flags));
+  EXPECT_TRUE(inside(last, kSoilB_c_Pa, kSoilB_phi_deg, kSoilB_K_m));
 }
 
 }  // namespace

@@ -135,6 +135,14 @@ class EstimationLoop {
   double newest_sample_s_ = 0.0;
   bool estimate_pending_ = false;
   bool reset_flag_ = false;
+  /// A soil boundary that one axle has crossed reaches the others after the
+  /// wheelbase: until the vehicle has travelled it since the last detected
+  /// change, the window may hold two soils under different axles, which a
+  /// single soil can fit well (the MuJoCo rover: c 3.3 kPa, phi 19.6 deg at
+  /// chi2/dof 1, with the front axle on 1.6 kPa / 30 deg and the rear on
+  /// 0.8 kPa / 37.2 deg), so no estimate is called converged.
+  double change_at_distance_m_ = -1e300;
+  double wheelbase_m_ = 0.0;
   std::int32_t last_error_ = 0;
   double step_time_s_ = 0.0;
   double cpu_load_ = 0.0;

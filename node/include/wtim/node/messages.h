@@ -34,6 +34,7 @@ struct EstimateContext {
   const estimator::Classification* terrain = nullptr;
   std::int32_t terrain_class_id = -1;
   std::int32_t extra_quality_flags = 0;  ///< stale inputs, reset, wheel disagreement
+  bool hold_converged = false;           ///< a detected change has not yet passed under every axle
   std::int32_t disagreeing_wheels = 0;   ///< bit w: wheel w disagrees
   std::int32_t wheels_used = 0;
   double residual_rms_Nm = 0.0;

@@ -71,6 +71,9 @@ class RobotInputs {
   /// Velocity of `wheel` at `time_s`; false when no ground speed lies within
   /// the alignment tolerance.
   bool wheel_velocity(std::size_t wheel, double time_s, WheelVelocity* out) const;
+  /// Distance the vehicle has travelled over the ground [m]: |v| between
+  /// consecutive ground-speed messages, over gaps of at most input_stale_s.
+  double distance_travelled_m() const { return distance_m_; }
   /// Time of the newest ground-speed message [s]; -1e300 before the first.
   double newest_ground_speed_s() const { return num_speeds_ > 0 ? speeds_[newest_].time_s : -1e300; }
   /// Load on `wheel` [N]: WTIM_WHEEL_LOAD when fresh, else the static load
@@ -109,6 +112,7 @@ class RobotInputs {
   std::array<GroundSpeed, kHistory> speeds_{};
   std::size_t num_speeds_ = 0;
   std::size_t newest_ = 0;
+  double distance_m_ = 0.0;
   wheel_load_t loads_{};
   double loads_time_s_ = -1e300;
   attitude_t attitude_{};
