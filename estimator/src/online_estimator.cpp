@@ -127,6 +127,17 @@ void OnlineEstimator::resolve_input_sigma(FitSample* s) const {
   if (!(sigma[static_cast<int>(Input::kLoad)] > 0.0)) sigma[static_cast<int>(Input::kLoad)] = in.load_std_N;
 }
 
+double OnlineEstimator::residual_sigma(const FitSample& sample, Channel channel, double sinkage_m) const {
+  const auto c = static_cast<std::size_t>(channel);
+  if (!sample.has(channel)) return 0.0;
+  FitSample s = sample;
+  resolve_sigma(&s);
+  resolve_input_sigma(&s);
+  ResidualWhitening w;
+  if (!whiten_sample(model_.with(theta_.data()), model_.options, s, sinkage_m, &w)) return s.sigma[c];
+  return std::sqrt((w.chol * w.chol.transpose())(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(c)));
+}
+
 void OnlineEstimator::check_innovations() {
   // Each new sample's innovation against the estimate of the last solve,
   // whose window did not hold it: the detector compares it with that

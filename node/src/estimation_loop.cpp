@@ -104,6 +104,7 @@ SamplePrediction EstimationLoop::predict(const WheelSample& s) {
   p.channels = predict_channels(params, config_->model.options, r.output, s.measurement.wheel_speed_rad_s);
   p.entry_angle_rad = r.output.theta_f_rad;
   p.exit_angle_rad = r.output.theta_r_rad;
+  if (estimator_.estimate().valid) p.torque_sigma_Nm = estimator_.residual_sigma(s.fit, Channel::kTorque, r.output.sinkage_m);
   return p;
 }
 

@@ -59,8 +59,7 @@ wheel_state_t make_wheel_state(const WheelSample& s, const SamplePrediction& p, 
   m.entry_angle_rad = p.entry_angle_rad;
   m.exit_angle_rad = p.exit_angle_rad;
   m.torque_residual_Nm = m.wheel_torque_Nm - m.predicted_torque_Nm;
-  const double sigma = s.fit.sigma[static_cast<std::size_t>(Channel::kTorque)];
-  m.normalized_residual = sigma > 0.0 ? m.torque_residual_Nm / sigma : 0.0;
+  m.normalized_residual = p.torque_sigma_Nm > 0.0 ? m.torque_residual_Nm / p.torque_sigma_Nm : 0.0;
   return m;
 }
 

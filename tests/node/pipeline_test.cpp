@@ -52,6 +52,35 @@ TEST(Pipeline, AWheelOutOfPhaseWithTheGroundSpeedGetsTheSpeedOfItsOwnTime) {
   EXPECT_GE(checked, 8) << "block means of 0.1 s over 1 s";
 }
 
+TEST(Pipeline, TheWheelStatesResidualIsNormalisedByTheSigmaTheFitWeighsItWith) {
+  // The built-in rover with its noise: once there is an estimate, each used
+  // sample's torque residual is divided by its sigma (the torque's with the
+  // inputs' noise), so the normalised residuals are of order one; before,
+  // they were all 0.
+  Pipeline p(test::sim_config(), /*noise=*/true);
+  p.run(10.0);
+  ASSERT_FALSE(p.out.estimates.empty());
+  const std::int64_t first_estimate_us = p.out.estimates.front().utime;
+  double sum_sq = 0.0;
+  int n = 0, zero = 0;
+  for (const wheel_state_t& w : p.out.wheel_states) {
+    constexpr std::int32_t kUnused = wheel_state_t::FLAG_STALE | wheel_state_t::FLAG_MISALIGNED |
+                                     wheel_state_t::FLAG_NOT_IN_CONTACT | wheel_state_t::FLAG_MODEL_FAILED;
+    if (w.utime <= first_estimate_us || (w.flags & kUnused) != 0) continue;
+    ++n;
+    zero += w.normalized_residual == 0.0 ? 1 : 0;
+    sum_sq += w.normalized_residual * w.normalized_residual;
+    EXPECT_TRUE(std::isfinite(w.normalized_residual));
+  }
+  ASSERT_GT(n, 100);
+  EXPECT_EQ(zero, 0);
+  const double rms = std::sqrt(sum_sq / n);
+  std::printf("%d wheel states after the first estimate: RMS normalised residual %.2f\n", n, rms);
+  constexpr double kRmsLow = 0.5, kRmsHigh = 2.0;  // the plant's noise as stated, a converging estimate
+  EXPECT_GT(rms, kRmsLow);
+  EXPECT_LT(rms, kRmsHigh);
+}
+
 TEST(Pipeline, EveryFrameAndSampleIsAccountedFor) {
   Pipeline p(test::sim_config(), /*noise=*/true);
   p.run(5.0);

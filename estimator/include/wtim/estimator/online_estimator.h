@@ -144,6 +144,11 @@ class OnlineEstimator {
   /// The prior the window is fitted with (weak, config, class or commanded).
   const Prior& prior() const { return prior_; }
   const FitModel& model() const { return model_; }
+  /// The sigma a sample's residual on `channel` has at the current estimate,
+  /// as the fit weighs it: the channel's resolved sigma with the inputs'
+  /// noise through the model at its sinkage `sinkage_m` (the innovation
+  /// covariance's diagonal).  0 when the sample has no such channel.
+  double residual_sigma(const FitSample& sample, Channel channel, double sinkage_m) const;
   int window_size() const { return window_.size(); }
 
  private:

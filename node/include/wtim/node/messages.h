@@ -23,6 +23,7 @@ struct SamplePrediction {
   ChannelPrediction<double> channels{};
   double entry_angle_rad = 0.0;
   double exit_angle_rad = 0.0;
+  double torque_sigma_Nm = 0.0;  ///< the torque residual's sigma as the fit weighs it; 0 unknown
 };
 
 wheel_state_t make_wheel_state(const WheelSample& s, const SamplePrediction& p, std::int64_t sequence,
