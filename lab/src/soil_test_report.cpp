@@ -84,6 +84,31 @@ bool wants_prior(const SoilTestReport& r, const ParamEstimate& e) {
   return e.identifiable && std::find(r.prior_params.begin(), r.prior_params.end(), e.id) != r.prior_params.end();
 }
 
+/// A plate parameter's prior sigma: the spread between trials when there is
+/// one (what the next soil will differ by), else the fit's own.
+double prior_std(const SoilTestReport& r, const ParamEstimate& e) {
+  if (r.plate_spread) {
+    if (e.id == Param::kKc) return r.plate_spread->k_c_std;
+    if (e.id == Param::kKphi) return r.plate_spread->k_phi_std;
+    if (e.id == Param::kSinkageExponent) return r.plate_spread->n_std;
+  }
+  return *e.std;
+}
+
+json spread_json(const SoilTestReport& r) {
+  if (!r.plate_spread) return {{"note", r.plate_spread_note}};
+  const PlateTrialSpread& s = *r.plate_spread;
+  return {{"trials", s.trials},
+          {"widths", s.widths},
+          {"combinations", s.combinations},
+          {"failed", s.failed},
+          {"soil.k_c", {{"mean", s.k_c_mean}, {"std", s.k_c_std}}},
+          {"soil.k_phi", {{"mean", s.k_phi_mean}, {"std", s.k_phi_std}}},
+          {"soil.sinkage_exponent", {{"mean", s.n_mean}, {"std", s.n_std}}},
+          {"correlation_k_c_k_phi", s.correlation_kc_kphi},
+          {"meaning", "every combination of one trial per plate width fitted alone; these std are the [priors] std"}};
+}
+
 }  // namespace
 
 std::vector<ParamEstimate> determined_params(const SoilTestReport& r) {
@@ -108,6 +133,7 @@ json soil_tests_json(const SoilTestReport& r) {
   json out;
   out["params"] = params;
   out["plate"] = r.plate ? plate_json(*r.plate) : json(nullptr);
+  if (r.plate) out["plate"]["between_trials"] = spread_json(r);
   out["shear"] = r.shear ? shear_json(*r.shear) : json(nullptr);
   out["samples"] = {{"plate", samples_json(r.plate_data)}, {"shear", samples_json(r.shear_data)}};
   out["errors"] = r.errors;
@@ -165,9 +191,12 @@ std::string soil_toml_snippet(const SoilTestReport& r) {
     o << fmt::format("{} = {:.6g}", soil_key(e.id), *e.value);
     o << (e.std ? fmt::format("  # std {:.3g}\n", *e.std) : std::string("  # std unknown\n"));
     if (wants_prior(r, e))
-      priors << fmt::format("{} = {{ mean = {:.6g}, std = {:.3g} }}\n", param_info(e.id).path, *e.value, *e.std);
+      priors << fmt::format("{} = {{ mean = {:.6g}, std = {:.3g} }}\n", param_info(e.id).path, *e.value, prior_std(r, e));
   }
-  if (!priors.str().empty()) o << "\n[priors]\n" << priors.str();
+  if (!priors.str().empty()) {
+    o << "\n" << (r.plate_spread ? "# plate priors' std: the spread between trials (JSON plate.between_trials)\n" : "")
+      << "[priors]\n" << priors.str();
+  }
   return o.str();
 }
 
@@ -185,7 +214,7 @@ std::string soil_config_from_base(const SoilTestReport& r, const std::string& ba
     if (!e.value) continue;
     soil.insert_or_assign(soil_key(e.id), *e.value);
     if (wants_prior(r, e))
-      prior_soil.insert_or_assign(soil_key(e.id), toml::table{{"mean", *e.value}, {"std", *e.std}});
+      prior_soil.insert_or_assign(soil_key(e.id), toml::table{{"mean", *e.value}, {"std", prior_std(r, e)}});
   }
   if (prior_soil.empty()) priors.erase("soil");
   if (priors.empty()) config.erase("priors");

@@ -15,6 +15,7 @@ if(NOT WTIM_SANITIZE)
   target_include_directories(lab_trench_bulldozing_alloc_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 endif()
 wtim_add_gtest(NAME lab_soil_tests_test SOURCES soil_tests_test.cpp LIBS wtim::lab LABELS unit)
+wtim_add_gtest(NAME lab_plate_trial_spread_test SOURCES plate_trial_spread_test.cpp LIBS wtim::lab LABELS unit)
 # wtim soil-tests end to end (the CLI, its JSON, the written config in wtim compare).
 add_test(NAME lab_soil_tests_cli_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/soil_tests_cli_test.py $<TARGET_FILE:wtim>

@@ -113,7 +113,7 @@ TEST(PlateSinkage, OneWidthReportsKcAndKphiAsNotSeparable) {
   const double k_eq = s.k_c / b + s.k_phi;
   EXPECT_LE(std::abs(f.k_equivalent - k_eq), kSigmas * f.k_equivalent_std);
   expect_recovered(f.n, s.n);
-  const nlohmann::json j = soil_tests_json(SoilTestReport{std::nullopt, std::nullopt, f, std::nullopt, {}, {}});
+  const nlohmann::json j = soil_tests_json(SoilTestReport{std::nullopt, std::nullopt, f, std::nullopt, {}, {}, std::nullopt, {}});
   EXPECT_TRUE(j["params"]["soil.k_c"]["value"].is_null());
   EXPECT_FALSE(j["params"]["soil.k_phi"]["identifiable"].get<bool>());
 }

@@ -43,6 +43,7 @@ int run_soil_tests(const SoilTestsFlags& f) {
   const ShearLaw law = f.shear_law == "wong" ? ShearLaw::kWong : ShearLaw::kJanosi;
   fit_one(
       "plate", r.plate_data, [](const auto& rows) { return lab::fit_plate_sinkage(rows); }, &r.plate, &r.errors);
+  if (r.plate) r.plate_spread = lab::plate_trial_spread(r.plate_data->rows, &r.plate_spread_note);
   fit_one(
       "shear", r.shear_data, [law](const auto& rows) { return lab::fit_shear_test(rows, law); }, &r.shear, &r.errors);
 

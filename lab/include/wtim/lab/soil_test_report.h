@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "wtim/lab/plate_sinkage_fit.h"
+#include "wtim/lab/plate_trial_spread.h"
 #include "wtim/lab/shear_test_fit.h"
 
 namespace wtim::lab {
@@ -24,6 +25,10 @@ struct SoilTestReport {
   std::vector<std::string> errors;  ///< a test whose data cannot be fitted, and why
   /// Parameters that get a [priors] entry (those among them that were determined).
   std::vector<Param> prior_params;
+  /// The spread between trials (plate_trial_spread.h): the [priors] sigma of
+  /// k_c, k_phi and n when there is one; else `plate_spread_note` says why.
+  std::optional<PlateTrialSpread> plate_spread;
+  std::string plate_spread_note;
 };
 
 /// Every determined parameter (value, std), plate ones first.

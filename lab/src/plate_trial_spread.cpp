@@ -1,0 +1,126 @@
+#include "wtim/lab/plate_trial_spread.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include "wtim/lab/plate_sinkage_fit.h"
+
+namespace wtim::lab {
+
+namespace {
+
+struct Trial {
+  double width_m = 0.0;
+  std::vector<PlateReading> readings;
+};
+
+/// The trials of each width, widths ascending; empty with `why` when the
+/// readings cannot be split so.
+std::vector<std::vector<const Trial*>> trials_by_width(const std::map<std::string, Trial>& trials, std::string* why) {
+  std::vector<std::vector<const Trial*>> out;
+  std::vector<double> widths;
+  std::vector<const Trial*> sorted;
+  for (const auto& [name, t] : trials) sorted.push_back(&t);
+  std::sort(sorted.begin(), sorted.end(), [](const Trial* a, const Trial* b) { return a->width_m < b->width_m; });
+  for (const Trial* t : sorted) {
+    if (widths.empty() || t->width_m > kDistinctWidthRatio * widths.back()) {
+      widths.push_back(t->width_m);
+      out.emplace_back();
+    }
+    out.back().push_back(t);
+  }
+  if (out.size() < 2) {
+    *why = "one plate width: k_c and k_phi do not separate, and nothing varies between trials of a fit";
+    return {};
+  }
+  for (std::size_t g = 0; g < out.size(); ++g) {
+    if (out[g].size() < 2) {
+      *why = "plate width " + std::to_string(widths[g]) + " m has " + std::to_string(out[g].size()) +
+             " trial: a spread between trials needs two of every width";
+      return {};
+    }
+  }
+  return out;
+}
+
+double mean_of(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+double covariance_of(const std::vector<double>& a, const std::vector<double>& b) {
+  const double ma = mean_of(a), mb = mean_of(b);
+  double s = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += (a[i] - ma) * (b[i] - mb);
+  return s / static_cast<double>(a.size() - 1);
+}
+
+}  // namespace
+
+std::optional<PlateTrialSpread> plate_trial_spread(const std::vector<PlateReading>& readings, std::string* why) {
+  std::map<std::string, Trial> trials;
+  for (const PlateReading& r : readings) {
+    if (r.test.empty()) {
+      *why = "readings without a `test` name: the trials cannot be told apart (line " + std::to_string(r.line) + ")";
+      return std::nullopt;
+    }
+    Trial& t = trials[r.test];
+    if (!t.readings.empty() && std::abs(r.plate_width_m - t.width_m) > (kDistinctWidthRatio - 1.0) * t.width_m) {
+      *why = "test '" + r.test + "' has plates of " + std::to_string(t.width_m) + " and " +
+             std::to_string(r.plate_width_m) + " m: one trial is one plate";
+      return std::nullopt;
+    }
+    t.width_m = r.plate_width_m;
+    t.readings.push_back(r);
+  }
+  const std::vector<std::vector<const Trial*>> groups = trials_by_width(trials, why);
+  if (groups.empty()) return std::nullopt;
+  long total = 1;
+  for (const auto& g : groups) total *= static_cast<long>(g.size());
+  if (total > kMaxTrialCombinations) {
+    *why = std::to_string(total) + " combinations of one trial per width, more than " +
+           std::to_string(kMaxTrialCombinations);
+    return std::nullopt;
+  }
+  PlateTrialSpread s;
+  s.trials = static_cast<int>(trials.size());
+  s.widths = static_cast<int>(groups.size());
+  std::vector<double> kc, kphi, n;
+  std::vector<std::size_t> pick(groups.size(), 0);
+  for (long c = 0; c < total; ++c) {
+    std::vector<PlateReading> rs;
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      const std::vector<PlateReading>& t = groups[g][pick[g]]->readings;
+      rs.insert(rs.end(), t.begin(), t.end());
+    }
+    try {
+      const PlateSinkageFit f = fit_plate_sinkage(rs);
+      if (f.quality.converged && f.k_c.value && f.k_phi.value && f.n.value) {
+        kc.push_back(*f.k_c.value);
+        kphi.push_back(*f.k_phi.value);
+        n.push_back(*f.n.value);
+      } else {
+        ++s.failed;
+      }
+    } catch (const std::invalid_argument&) {
+      ++s.failed;
+    }
+    for (std::size_t g = 0; g < groups.size() && ++pick[g] == groups[g].size(); ++g) pick[g] = 0;  // odometer
+  }
+  s.combinations = static_cast<int>(kc.size());
+  if (s.combinations < 2) {
+    *why = std::to_string(s.combinations) + " of " + std::to_string(total) + " combinations gave a fit";
+    return std::nullopt;
+  }
+  s.k_c_mean = mean_of(kc), s.k_phi_mean = mean_of(kphi), s.n_mean = mean_of(n);
+  s.k_c_std = std::sqrt(covariance_of(kc, kc));
+  s.k_phi_std = std::sqrt(covariance_of(kphi, kphi));
+  s.n_std = std::sqrt(covariance_of(n, n));
+  s.correlation_kc_kphi = s.k_c_std > 0.0 && s.k_phi_std > 0.0 ? covariance_of(kc, kphi) / (s.k_c_std * s.k_phi_std) : 0.0;
+  return s;
+}
+
+}  // namespace wtim::lab
