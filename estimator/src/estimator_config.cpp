@@ -42,6 +42,18 @@ bool apply_overrides(const ConfigReader& r, const FreeParameters& free, Prior* p
       any = true;
     }
   }
+  // A prior on a parameter this fit holds fixed is not a misspelt key: a
+  // config written by `wtim soil-tests` carries k_c, k_phi and n priors for
+  // the fits that free them, and must still serve a fit of c, phi and K.
+  // They are read (so the reader knows them) and checked, and have no effect.
+  for (const ParamInfo& info : kParamInfo) {
+    if (free.index_of(info.id) >= 0) continue;
+    const std::string base = std::string("priors.") + info.path;
+    (void)r.optional_number(base + ".mean");
+    if (const auto std = r.optional_number(base + ".std"); std && !(*std > 0.0)) {
+      throw ConfigError(r.source() + ": key '" + base + ".std' must be > 0");
+    }
+  }
   return any;
 }
 }  // namespace

@@ -285,6 +285,34 @@ TEST(SoilTestReport, ConfigFromBaseReadsBackWithTheFittedSoilAndPriors) {
   EXPECT_NE(prior.source.find("config [priors]"), std::string::npos);
 }
 
+TEST(SoilTestReport, PlatePriorsServeAFitThatHoldsThePressureLawFixed) {
+  // soil-tests writes k_c, k_phi and n priors; a fit of c, phi and K alone
+  // must still read that config (they are known keys, with no effect), and
+  // a fit that frees them takes them.
+  SoilTestReport r = full_report();
+  r.prior_params = {Param::kKc, Param::kKphi, Param::kSinkageExponent};
+  const std::string base = std::string(WTIM_SOURCE_DIR) + "/data/paper/table4_fjs1_wheel_a.toml";
+  const std::string text = soil_config_from_base(r, base);
+  {
+    const ConfigReader reader = ConfigReader::from_string(text, "soil-tests output");
+    const ModelConfig m = read_model_config(reader);
+    const estimator::FreeParameters free = estimator::FreeParameters::parse("c,phi,K");
+    const estimator::Prior prior = estimator::read_prior(reader, free, m.params, nullptr);
+    estimator::read_noise_config(reader);
+    EXPECT_NO_THROW(reader.reject_unknown());
+    EXPECT_EQ(prior.source, "weak default") << "a prior on a fixed parameter has no effect";
+  }
+  const ConfigReader reader = ConfigReader::from_string(text, "soil-tests output");
+  const ModelConfig m = read_model_config(reader);
+  const estimator::FreeParameters free = estimator::FreeParameters::parse("c,phi,K,soil.k_phi");
+  const estimator::Prior prior = estimator::read_prior(reader, free, m.params, nullptr);
+  EXPECT_DOUBLE_EQ(prior.std_si[3], *r.plate->k_phi.std);
+  // Still checked when fixed: a std <= 0 is an error whatever is free.
+  const ConfigReader bad = ConfigReader::from_string(
+      "[priors.soil.k_c]\nmean = 1.0\nstd = 0.0\n", "bad priors");
+  EXPECT_THROW(estimator::read_prior(bad, estimator::FreeParameters::parse("c,phi,K"), m.params, nullptr), ConfigError);
+}
+
 TEST(SoilTestReport, SnippetHasEveryDeterminedKeyWithItsSigma) {
   const SoilTestReport r = full_report();
   const std::string snippet = soil_toml_snippet(r);
