@@ -56,17 +56,13 @@ TEST(HilScenario, ConvergenceTwoBallastsFjs1) {
              entered ? "from " + fixed(*entered, 1) + " s" : "not inside at the end", converged);
   report.add("estimates after that time", ">= " + std::to_string(kMinEstimatesAfter), std::to_string(after),
              after >= kMinEstimatesAfter);
-  add_frame_accounting(report, run, log);
-  add_reader_allocations(report, run);
 
   const soil_estimate_t& last = log.estimates.back();
   report.figures["last_c_Pa (value, sigma, truth)"] = {last.cohesion_Pa, last.cohesion_sigma_Pa, truth.c_Pa};
   report.figures["last_phi_deg (value, sigma, truth)"] = {last.friction_angle_rad / kDegToRad, last.friction_angle_sigma_rad / kDegToRad,
                                     truth.phi_rad / kDegToRad};
   report.figures["last_K_mm (value, sigma, truth)"] = {last.shear_modulus_m * 1e3, last.shear_modulus_sigma_m * 1e3, truth.K_m * 1e3};
-  add_node_figures(report, run, log);
-  check_rig(report, log);
-  write_and_expect(report, run);
+  finish_scenario(report, run, log);
 }
 
 }  // namespace

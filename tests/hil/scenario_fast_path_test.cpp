@@ -151,11 +151,7 @@ TEST(HilScenario, FastPathKeepsItsRateAndFollowsATargetSlipStep) {
              larger);
   report.figures["feed_forwards"] = static_cast<double>(log.feed_forwards.size());
   report.figures["feed_forward_per_sample"] = ratio;
-  add_frame_accounting(report, run, log);
-  add_reader_allocations(report, run);
-  add_node_figures(report, run, log);
-  check_rig(report, log);
-  write_and_expect(report, run);
+  finish_scenario(report, run, log);
 }
 
 }  // namespace

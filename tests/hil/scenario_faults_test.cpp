@@ -235,11 +235,7 @@ TEST(HilScenario, FaultsOneAfterAnother) {
   check_health_reports(report, log);
   check_rejects_match_the_plant(report, run, log);
   check_estimates(report, log, truth, kNodeStale_s);
-  add_frame_accounting(report, run, log);
-  add_reader_allocations(report, run);
-  add_node_figures(report, run, log);
-  check_rig(report, log);
-  write_and_expect(report, run);
+  finish_scenario(report, run, log);
 }
 
 }  // namespace

@@ -76,11 +76,7 @@ TEST(HilScenario, LatencyFourWheels100Hz) {
   // (ground speed on time) for the node to use its samples and solve.
   report.add("estimates behind the percentiles", ">= " + std::to_string(kMinEstimates), std::to_string(log.estimates.size()),
              log.estimates.size() >= kMinEstimates);
-  add_frame_accounting(report, run, log);
-  add_reader_allocations(report, run);
-  add_node_figures(report, run, log);
-  check_rig(report, log);
-  write_and_expect(report, run);
+  finish_scenario(report, run, log);
 }
 
 TEST(HostTransport, LatencyFourWheels100Hz) {

@@ -101,13 +101,9 @@ TEST(HilScenario, TerrainTransitionFjs1ToFirm) {
   }
   report.add("no average of the two soils published as confident", "every QUALITY_CONVERGED estimate inside A's or B's bounds",
              std::to_string(confident_between) + " of " + std::to_string(confident) + " outside both", confident_between == 0);
-  add_frame_accounting(report, run, log);
-  add_reader_allocations(report, run);
   const soil_estimate_t& e = log.estimates.back();
   report.figures["last_estimate (c_Pa, phi_deg, K_mm)"] = {e.cohesion_Pa, e.friction_angle_rad / kDegToRad, e.shear_modulus_m * 1e3};
-  add_node_figures(report, run, log);
-  check_rig(report, log);
-  write_and_expect(report, run);
+  finish_scenario(report, run, log);
 }
 
 }  // namespace

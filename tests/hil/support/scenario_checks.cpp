@@ -1,5 +1,7 @@
 #include "scenario_checks.hpp"
 
+#include "rig_headroom.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -117,6 +119,14 @@ void write_and_expect(const ScenarioReport& report, const ScenarioRun& run) {
     EXPECT_TRUE(c.passed) << c.name << ": limit " << c.limit << ", measured " << c.measured << " (report: "
                           << (run.dir / "report.md") << ")";
   }
+}
+
+void finish_scenario(ScenarioReport& report, const ScenarioRun& run, const ScenarioLog& log) {
+  add_frame_accounting(report, run, log);
+  add_reader_allocations(report, run);
+  add_node_figures(report, run, log);
+  check_rig(report, log);
+  write_and_expect(report, run);
 }
 
 }  // namespace wtim::hil

@@ -54,4 +54,9 @@ void run_and_read(const ScenarioSpec& spec, ScenarioRun* run, ScenarioLog* log);
 /// message under WTIM_REQUIRE_VCAN=1 and skips otherwise, judging nothing.
 void write_and_expect(const ScenarioReport& report, const ScenarioRun& run);
 
+/// What every scenario ends with, after its own criteria and figures: the
+/// frame accounting, the reader's allocations, the node's figures, the rig
+/// check, then write_and_expect.
+void finish_scenario(ScenarioReport& report, const ScenarioRun& run, const ScenarioLog& log);
+
 }  // namespace wtim::hil
