@@ -28,6 +28,7 @@ def test_reads_back_its_own_message_and_the_nodes_estimates(bin_dir):
     assert p.returncode == 0, p.stderr
     r = json.loads(p.stdout.strip().splitlines()[-1])
     assert r["speed"] == 0.25
+    assert r["pitch_rate"] == 0.0125
     assert r["estimates"] >= 3 and r["types"] == ["soil_estimate_t"]
     assert all(c > 0 for c in r["cohesion_Pa"])
     assert r["node_exit"] == 0
