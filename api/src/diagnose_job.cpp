@@ -1,10 +1,12 @@
 #include "wtim/api/diagnose_job.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <fstream>
 #include <stdexcept>
 
+#include "wtim/config/hardware_facts.h"
 #include "wtim/estimator/estimator_config.h"
 #include "wtim/lab/catalogue.h"
 #include "wtim/lab/html_report.h"
@@ -80,12 +82,24 @@ DiagnoseJob run_diagnose_job(const ConfigReader& reader, const DiagnoseRequest& 
   settings.fit = estimator::read_fit_settings(reader);
   estimator::read_online_settings(reader);
   const MeasurementLimits limits = estimator::read_measurement_limits(reader);
+  const std::vector<const HardwareFact*> hardware = read_hardware_facts(reader);
   reader.reject_unknown();
   settings.free_list = request.free;
   settings.folds = request.folds;
   settings.seed = request.seed;
   settings.candidates = checked_candidates(request);
   settings.progress = request.progress;
+  nlohmann::json excluded = nlohmann::json::array();
+  for (const HardwareFact* f : hardware) {
+    if (std::find(settings.candidates.begin(), settings.candidates.end(), f->contradicts) != settings.candidates.end()) {
+      throw RequestError(std::string("--candidates names ") + f->contradicts + ", which the config rules out: hardware." +
+                         f->key + " = true (" + f->meaning + ")");
+    }
+    settings.excluded.push_back(f->contradicts);
+    excluded.push_back({{"effect", f->contradicts}, {"fact", std::string("hardware.") + f->key}});
+    notes.push_back(std::string(f->contradicts) + " not tried: the config states hardware." + f->key + " = true (" +
+                    f->meaning + ")");
+  }
 
   MeasurementTable table = read_measurements_within_limits(request.data, model, limits);
   const std::vector<estimator::FitSample> samples = fit_samples(&table, noise, model);
@@ -97,6 +111,7 @@ DiagnoseJob run_diagnose_job(const ConfigReader& reader, const DiagnoseRequest& 
     job.report = lab::diagnose_json(job.result);
     job.report["rejected_rows"] = table.rejected.size();
     job.report["notes"] = notes;
+    job.report["excluded_by_hardware"] = excluded;
   } catch (const estimator::FitError& e) {
     job.report = {{"error", e.what()}, {"rows_read", table.rows.size()}, {"rejected_rows", table.rejected.size()}};
     job.failed = true;

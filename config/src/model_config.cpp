@@ -1,5 +1,7 @@
 #include "wtim/config/model_config.h"
 
+#include "wtim/config/hardware_facts.h"
+
 #include <algorithm>
 #include <sstream>
 
@@ -161,6 +163,7 @@ ModelConfig read_model_config(const ConfigReader& r) {
   read_soil(r, c.options, &c.params);
   read_coefficients(r, &c.params, &c.options);
   read_effects(r, &c.params, &c.options);
+  (void)read_hardware_facts(r);  // known keys for every tool; the lab acts on them
   const Status st = validate_params(c.params, c.options);
   if (!st.ok()) {
     std::ostringstream os;

@@ -411,6 +411,7 @@ DiagnoseResult diagnose(const ModelConfig& model, const estimator::NoiseConfig& 
   models.push_back(b);
   for (const LabEffect& e : effect_catalogue()) {
     if (e.is_enabled(model)) continue;
+    if (std::find(settings.excluded.begin(), settings.excluded.end(), e.name) != settings.excluded.end()) continue;
     if (!settings.candidates.empty() &&
         std::find(settings.candidates.begin(), settings.candidates.end(), e.name) == settings.candidates.end()) {
       continue;

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "synthetic.h"
+#include "wtim/config/hardware_facts.h"
 #include "wtim/lab/catalogue.h"
 #include "wtim/lab/diagnose.h"
 #include "wtim/lab/report_json.h"
@@ -29,6 +30,15 @@ TEST(Catalogue, HasThePapersFourAndEveryRegisteredEffect) {
   for (const char* n : {"grousers", "sidewalls", "wong_shear", "anisotropic_shear"}) EXPECT_EQ(names.count(n), 1u) << n;
   RegisteredEffects::for_each([&names](auto effect, int, int) { EXPECT_EQ(names.count(decltype(effect)::kName), 1u); });
   EXPECT_EQ(names.size(), 4u + static_cast<std::size_t>(RegisteredEffects::kCount));
+}
+
+TEST(Catalogue, EveryHardwareFactRulesOutAnEffectOfTheCatalogue) {
+  for (const HardwareFact& f : kHardwareFacts) {
+    EXPECT_NE(find_effect(f.contradicts), nullptr) << "hardware." << f.key << " names " << f.contradicts;
+  }
+  // A fact must be a boolean; a table of them reads back.
+  EXPECT_EQ(read_hardware_facts(ConfigReader::from_string("[hardware]\nsmooth_wheel = true\n", "c.toml")).size(), 1u);
+  EXPECT_THROW(read_hardware_facts(ConfigReader::from_string("[hardware]\nsmooth_wheel = 1\n", "c.toml")), ConfigError);
 }
 
 TEST(Catalogue, EnableSwitchesExactlyThatEffect) {

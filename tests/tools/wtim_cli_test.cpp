@@ -243,6 +243,36 @@ TEST(WtimDiagnose, ExactDataGiveFiniteNumbersAndAVerdictInWords) {
   EXPECT_TRUE(all_finite(nlohmann::json::parse(c.out), &where)) << where;
 }
 
+TEST(WtimDiagnose, AStatedSmoothWheelRulesOutTheLugsWithANote) {
+  // [hardware] smooth_wheel = true: grousers is not tried, the notes say why,
+  // and asking for it anyway is a contradiction named with both.  Every other
+  // tool reads the same config (fit here).
+  const std::string path = std::string(WTIM_BINARY_DIR) + "/wtim_cli_test.smooth.csv";
+  std::ofstream(path) << wtim("sweep --config " + kWheelA + " --load 50,70 --slip 0:0.6:0.1 --as-measurements").out;
+  const std::string config = std::string(WTIM_BINARY_DIR) + "/wtim_cli_test.smooth.toml";
+  {
+    std::ifstream in(kWheelA);
+    std::stringstream text;
+    text << in.rdbuf() << "\n[hardware]\nsmooth_wheel = true\n";
+    std::ofstream(config) << text.str();
+  }
+  const CliRun r = wtim("diagnose --config " + config + " --data " + path + " --folds 2 --quiet --candidates grousers,sidewalls");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("hardware.smooth_wheel"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("grousers"), std::string::npos) << r.err;
+  const CliRun d = wtim("diagnose --config " + config + " --data " + path + " --folds 2 --quiet --candidates sidewalls");
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  const nlohmann::json j = nlohmann::json::parse(d.out);
+  ASSERT_EQ(j["excluded_by_hardware"].size(), 1u);
+  EXPECT_EQ(j["excluded_by_hardware"][0]["effect"], "grousers");
+  EXPECT_EQ(j["excluded_by_hardware"][0]["fact"], "hardware.smooth_wheel");
+  bool noted = false;
+  for (const auto& n : j["notes"]) noted = noted || n.get<std::string>().find("grousers not tried") != std::string::npos;
+  EXPECT_TRUE(noted) << j["notes"].dump();
+  for (const auto& c : j["candidates"]) EXPECT_NE(c["effect"], "grousers");
+  EXPECT_EQ(wtim("fit --config " + config + " --data " + path).exit_code, 0);
+}
+
 TEST(WtimFit, StartValuesAndFreeListsAreValidated) {
   const std::string data = synthetic_csv("start");
   const CliRun start = wtim("fit --config " + kWheelA + " --data " + data + " --start soil.sinkage_exponent=0");

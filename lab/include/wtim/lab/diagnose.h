@@ -29,6 +29,7 @@ struct DiagnoseSettings {
   /// ...and lower BIC by at least this much, to be recommended.
   double min_bic_drop = 10.0;
   std::vector<std::string> candidates;  ///< names to try; empty = every catalogue effect not enabled
+  std::vector<std::string> excluded;    ///< names never tried: the config's [hardware] rules them out
   std::function<void(const std::string&)> progress;  ///< called before each fit
   /// Priors of a fit's free parameters at its start (a config's [priors], as
   /// `wtim fit` reads them); empty: estimator::weak_prior.
