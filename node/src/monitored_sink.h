@@ -51,7 +51,10 @@ class MonitoredSink : public MessageSink {
   }
   void write_row(const soil_estimate_t& m) {
     constexpr double kDeg = kRadToDeg;
-    *csv_ << std::setprecision(10) << utime_to_s(m.utime) << "," << m.sequence << "," << m.cohesion_Pa << ","
+    // Unix seconds to the microsecond: 10 significant digits, the others'
+    // precision, would cut a time of 1.7e9 s to whole seconds.
+    *csv_ << std::fixed << std::setprecision(6) << utime_to_s(m.utime) << std::defaultfloat << std::setprecision(10)
+          << "," << m.sequence << "," << m.cohesion_Pa << ","
           << m.cohesion_sigma_Pa << "," << m.friction_angle_rad * kDeg << "," << m.friction_angle_sigma_rad * kDeg
           << "," << m.shear_modulus_m << "," << m.shear_modulus_sigma_m << "," << m.terrain_class_id << ","
           << m.terrain_class_confidence << "," << m.quality_flags << "\n";

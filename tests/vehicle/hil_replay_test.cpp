@@ -105,6 +105,10 @@ TEST(RoverAsHilPlant, NodeReplayLandsOnTheTruthSoilWithoutADrawbarSensor) {
 
   const std::vector<Estimate> estimates = read_estimates(csv);
   ASSERT_FALSE(estimates.empty()) << "no soil estimate in " << csv;
+  // At 10 Hz, each estimate's time is its own: the CSV keeps Unix time to the us.
+  for (std::size_t i = 1; i < estimates.size(); ++i) {
+    ASSERT_GT(estimates[i].time_s, estimates[i - 1].time_s) << "row " << i + 1 << " of " << csv;
+  }
 
   // The truth is the scenario's soil file, read as the simulation reads it.
   const Params<double> truth = load_model_config(spec.soil_file).params;
