@@ -23,24 +23,6 @@ struct PlateResidual {
   }
 };
 
-std::vector<double> distinct_widths(const std::vector<PlateReading>& rs) {
-  std::vector<double> w;
-  for (const PlateReading& r : rs) w.push_back(r.plate_width_m);
-  std::sort(w.begin(), w.end());
-  std::vector<double> out;
-  for (double b : w) {
-    if (out.empty() || b > kDistinctWidthRatio * out.back()) out.push_back(b);
-  }
-  return out;
-}
-
-int width_group(const std::vector<double>& widths, double b) {
-  for (std::size_t g = widths.size(); g-- > 0;) {
-    if (b >= widths[g]) return static_cast<int>(g);
-  }
-  return 0;
-}
-
 /// Start values, linear: ln p = a_g + n ln z (one intercept per width group),
 /// then k_g = exp(a_g) = k_c / b_g + k_phi.
 void start_values(const std::vector<PlateReading>& rs, const std::vector<double>& widths, double* k_c, double* k_phi,
@@ -74,6 +56,24 @@ void start_values(const std::vector<PlateReading>& rs, const std::vector<double>
 }
 
 }  // namespace
+
+std::vector<double> distinct_widths(const std::vector<PlateReading>& rs) {
+  std::vector<double> w;
+  for (const PlateReading& r : rs) w.push_back(r.plate_width_m);
+  std::sort(w.begin(), w.end());
+  std::vector<double> out;
+  for (double b : w) {
+    if (out.empty() || b > kDistinctWidthRatio * out.back()) out.push_back(b);
+  }
+  return out;
+}
+
+int width_group(const std::vector<double>& widths, double b) {
+  for (std::size_t g = widths.size(); g-- > 0;) {
+    if (b >= widths[g]) return static_cast<int>(g);
+  }
+  return 0;
+}
 
 PlateSinkageFit fit_plate_sinkage(const std::vector<PlateReading>& rs) {
   if (rs.size() < 3)

@@ -16,25 +16,17 @@ struct Trial {
   std::vector<PlateReading> readings;
 };
 
-/// The trials of each width, widths ascending; empty with `why` when the
-/// readings cannot be split so.
-std::vector<std::vector<const Trial*>> trials_by_width(const std::map<std::string, Trial>& trials, std::string* why) {
-  std::vector<std::vector<const Trial*>> out;
-  std::vector<double> widths;
-  std::vector<const Trial*> sorted;
-  for (const auto& [name, t] : trials) sorted.push_back(&t);
-  std::sort(sorted.begin(), sorted.end(), [](const Trial* a, const Trial* b) { return a->width_m < b->width_m; });
-  for (const Trial* t : sorted) {
-    if (widths.empty() || t->width_m > kDistinctWidthRatio * widths.back()) {
-      widths.push_back(t->width_m);
-      out.emplace_back();
-    }
-    out.back().push_back(t);
-  }
-  if (out.size() < 2) {
+/// The trials of each distinct width (plate_sinkage_fit.h's rule), widths
+/// ascending; empty with `why` when there are not two of every width.
+std::vector<std::vector<const Trial*>> trials_by_width(const std::vector<PlateReading>& readings,
+                                                       const std::map<std::string, Trial>& trials, std::string* why) {
+  const std::vector<double> widths = distinct_widths(readings);
+  if (widths.size() < 2) {
     *why = "one plate width: k_c and k_phi do not separate, and nothing varies between trials of a fit";
     return {};
   }
+  std::vector<std::vector<const Trial*>> out(widths.size());
+  for (const auto& [name, t] : trials) out[static_cast<std::size_t>(width_group(widths, t.width_m))].push_back(&t);
   for (std::size_t g = 0; g < out.size(); ++g) {
     if (out[g].size() < 2) {
       *why = "plate width " + std::to_string(widths[g]) + " m has " + std::to_string(out[g].size()) +
@@ -76,7 +68,7 @@ std::optional<PlateTrialSpread> plate_trial_spread(const std::vector<PlateReadin
     t.width_m = r.plate_width_m;
     t.readings.push_back(r);
   }
-  const std::vector<std::vector<const Trial*>> groups = trials_by_width(trials, why);
+  const std::vector<std::vector<const Trial*>> groups = trials_by_width(readings, trials, why);
   if (groups.empty()) return std::nullopt;
   long total = 1;
   for (const auto& g : groups) total *= static_cast<long>(g.size());

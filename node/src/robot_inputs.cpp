@@ -71,7 +71,6 @@ InputReject RobotInputs::on_body_rate(const body_rate_t& m) {
   if (pitch_rate_[0].valid && t <= pitch_rate_[0].time_s) return count(InputReject::kOutOfOrder);
   pitch_rate_[1] = pitch_rate_[0];
   pitch_rate_[0] = {t, m.pitch_rate_rad_s, m.sigma_rad_s > 0.0 ? m.sigma_rad_s : 0.0, true};
-  body_rate_time_s_ = t;
   return InputReject::kNone;
 }
 
@@ -206,7 +205,7 @@ std::int32_t RobotInputs::stale_inputs(double now_s) const {
   if (num_speeds_ == 0 || !fresh(speeds_[newest_].time_s, now_s, timeout)) bits |= kInputGroundSpeed;
   if (stale(loads_time_s_)) bits |= kInputWheelLoad;
   if (stale(attitude_time_s_)) bits |= kInputAttitude;
-  if (stale(body_rate_time_s_)) bits |= kInputBodyRate;
+  if (stale(pitch_rate_[0].time_s)) bits |= kInputBodyRate;
   if (stale(drawbar_time_s_)) bits |= kInputDrawbar;
   if (stale(sinkage_time_s_)) bits |= kInputSinkage;
   return bits;

@@ -67,7 +67,6 @@ void SampleAverager::accumulate(const WheelSample& s) {
   sum_.velocity.sigma_m_s += s.velocity.sigma_m_s;
   sum_.load_sigma_N += s.load_sigma_N;
   sum_.pitch_rate_sigma_rad_s += s.pitch_rate_sigma_rad_s;
-  sum_.pitch_rate_used = sum_.pitch_rate_used || s.pitch_rate_used;
   sum_.block_samples = n_;
   // Samples interpolate between ground-speed messages; a new earlier
   // message is a new, independent speed error.

@@ -42,7 +42,6 @@ WheelSample build_sample(const drivers::WheelMeasurement& m, const RobotInputs& 
   if (const TimedValue* q = inputs.pitch_rate_rad_s(m.time_s)) {
     spin_over_ground_rad_s += q->value;
     out.pitch_rate_sigma_rad_s = q->sigma;
-    out.pitch_rate_used = true;
   }
   s.slip = slip_from_speeds(spin_over_ground_rad_s, out.velocity.v_x_m_s, radius_m);
   s.slip_angle_rad = slip_angle_from_velocity(out.velocity.v_x_m_s, out.velocity.v_y_m_s);
@@ -62,13 +61,12 @@ void set_input_noise(const NodeConfig& config, WheelSample* s) {
   estimator::FitSample& f = s->fit;
   const double speed_std = s->velocity.sigma_m_s > 0.0 ? s->velocity.sigma_m_s : cfg.ground_speed_std_m_s;
   const double block_speed_std = speed_std / std::sqrt(static_cast<double>(std::max(s->block_speed_messages, 1)));
-  const double block_omega_std = cfg.omega_std_rad_s / std::sqrt(static_cast<double>(std::max(s->block_samples, 1)));
-  // The gyro's error adds to the encoder's in the spin over ground (both white per sample).
-  const double spin_std = std::hypot(cfg.omega_std_rad_s, s->pitch_rate_sigma_rad_s) /
-                          std::sqrt(static_cast<double>(std::max(s->block_samples, 1)));
+  // The spin over ground: the encoder's error, and the gyro's when its pitch
+  // rate was added (its sigma is 0 otherwise), both white per CAN sample.
+  const double block_spin_std = std::hypot(cfg.omega_std_rad_s, s->pitch_rate_sigma_rad_s) /
+                                std::sqrt(static_cast<double>(std::max(s->block_samples, 1)));
   double slip_std = estimator::slip_sigma_from_speeds(f.omega_rad_s, s->velocity.v_x_m_s,
-                                                      config.model.params.radius_m(),
-                                                      s->pitch_rate_used ? spin_std : block_omega_std, block_speed_std);
+                                                      config.model.params.radius_m(), block_spin_std, block_speed_std);
   if (!(slip_std > 0.0) || !std::isfinite(slip_std)) slip_std = cfg.slip_std;
   double angle_std =
       estimator::slip_angle_sigma_from_velocity(s->velocity.v_x_m_s, s->velocity.v_y_m_s, block_speed_std);

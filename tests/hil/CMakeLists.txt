@@ -89,6 +89,7 @@ function(wtim_add_hil_scenario)
                         wtim_warnings)
   target_compile_definitions(hil_${ARG_NAME}_test PRIVATE WTIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              WTIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  target_include_directories(hil_${ARG_NAME}_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   add_dependencies(hil_${ARG_NAME}_test wtim-node wtim-plant)
   wtim_add_hil_test(NAME scenario_${ARG_NAME} COMMAND $<TARGET_FILE:hil_${ARG_NAME}_test> --gtest_filter=HilScenario.*
                     TIMEOUT ${ARG_TIMEOUT})

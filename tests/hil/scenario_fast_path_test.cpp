@@ -14,12 +14,12 @@
 
 #include <chrono>
 #include <fstream>
-#include <sstream>
 #include <thread>
 
 #include <lcm/lcm-cpp.hpp>
 
 #include "support/hil_env.hpp"
+#include "text_file.h"
 #include "support/rig_headroom.hpp"
 #include "support/scenario.hpp"
 #include "support/scenario_checks.hpp"
@@ -43,10 +43,7 @@ constexpr double kGuestContactPeriod_s = 0.02;  ///< wtim-plant --contact-period
 
 /// four_wheels_node.toml with WTIM_TRACTION_FF on every raw sample (the product's default).
 std::filesystem::path fast_path_config(const std::filesystem::path& dir) {
-  std::ifstream in(std::string(WTIM_SOURCE_DIR) + "/hil/scenarios/four_wheels_node.toml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string s = text.str();
+  std::string s = ::wtim::test::read_text_file(std::string(WTIM_SOURCE_DIR) + "/hil/scenarios/four_wheels_node.toml");
   const std::string from = "traction_ff_hz = 2.0";
   const std::size_t at = s.find(from);
   EXPECT_NE(at, std::string::npos) << "four_wheels_node.toml no longer sets " << from;

@@ -1,5 +1,6 @@
 #include "node_test_support.h"
 
+#include "text_file.h"
 #include "wtim/sim/sim_settings.h"
 
 #include <fstream>
@@ -14,13 +15,6 @@ NodeConfig config_from_text(const std::string& text) {
 }
 
 namespace {
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
 
 void replace_once(std::string* text, const std::string& from, const std::string& to) {
   const std::size_t at = text->find(from);
@@ -38,7 +32,7 @@ std::string rear_drivetrain_keys() {
 }  // namespace
 
 std::string sim_config_text_with(const std::string& from, const std::string& to) {
-  std::string text = read_text(sim_config_path());
+  std::string text = ::wtim::test::read_text_file(sim_config_path());
   replace_once(&text, from, to);
   return text;
 }
@@ -56,7 +50,7 @@ std::string mirrored_mixed_node_text() {
 }
 
 void write_mirrored_mixed_plant(const std::string& plant_path) {
-  std::string t = read_text(std::string(WTIM_SOURCE_DIR) + "/data/plant/rover4_rear_heavy.toml");
+  std::string t = ::wtim::test::read_text_file(std::string(WTIM_SOURCE_DIR) + "/data/plant/rover4_rear_heavy.toml");
   const std::string front = "torque_constant_Nm_per_A = 0.0306\ngear_ratio = 20.0\nefficiency = 0.9\n";
   for (const char* table : {"[plant.wheels.front_left]", "[plant.wheels.rear_left]"}) {
     replace_once(&t, table, std::string(table) + "\ndirection = -1");

@@ -142,11 +142,12 @@ TEST_F(RobotInputsTest, SlipIsTakenFromTheSpinOverGroundWhenThePitchRateIsPublis
   const WheelSample s = build_sample(m, inputs, config, false);
   EXPECT_NEAR(s.fit.slip, 0.3, kTol);
   EXPECT_EQ(s.fit.omega_rad_s, m.wheel_speed_rad_s) << "the drivetrain's losses follow the hinge";
-  EXPECT_TRUE(s.pitch_rate_used);
   EXPECT_EQ(s.pitch_rate_sigma_rad_s, 0.002);
   m.time_s = 3.0 + 2 * config.timeouts.align_tolerance_s;  // the rate is too old for this one
   inputs.on_ground_speed(vehicle_speed(m.time_s, 0.1));
-  EXPECT_FALSE(build_sample(m, inputs, config, false).pitch_rate_used);
+  const WheelSample late = build_sample(m, inputs, config, false);
+  EXPECT_NEAR(late.fit.slip, hinge_slip, kTol);
+  EXPECT_EQ(late.pitch_rate_sigma_rad_s, 0.0);
 }
 
 TEST_F(RobotInputsTest, BodyRatesAreCheckedAndTheNearerOfTheNewestTwoIsUsed) {

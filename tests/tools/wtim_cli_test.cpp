@@ -15,6 +15,7 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include "text_file.h"
 #include "wtim/io/measurement_csv.h"
 #include "wtim/io/provenance.h"
 
@@ -167,11 +168,8 @@ TEST(WtimSweep, ChannelsChooseTheMeasuredColumns) {
 }
 
 TEST(WtimSweep, MeasurementsIncludeMeasurementModelEffects) {
-  std::ifstream in(kWheelA);
-  std::stringstream text;
-  text << in.rdbuf();
   const std::string cfg = std::string(WTIM_BINARY_DIR) + "/wtim_cli_friction.toml";
-  std::ofstream(cfg) << text.str() << "\n[effects.drivetrain_friction]\ncoulomb_Nm = 0.5\n";
+  std::ofstream(cfg) << ::wtim::test::read_text_file(kWheelA) << "\n[effects.drivetrain_friction]\ncoulomb_Nm = 0.5\n";
   const std::string args = " --load 64.68 --slip 0.1:0.5:0.2 --as-measurements --channels torque";
   std::istringstream with_out(wtim("sweep --config " + cfg + args).out);
   std::istringstream base_out(wtim("sweep --config " + kWheelA + args).out);
@@ -250,12 +248,7 @@ TEST(WtimDiagnose, AStatedSmoothWheelRulesOutTheLugsWithANote) {
   const std::string path = std::string(WTIM_BINARY_DIR) + "/wtim_cli_test.smooth.csv";
   std::ofstream(path) << wtim("sweep --config " + kWheelA + " --load 50,70 --slip 0:0.6:0.1 --as-measurements").out;
   const std::string config = std::string(WTIM_BINARY_DIR) + "/wtim_cli_test.smooth.toml";
-  {
-    std::ifstream in(kWheelA);
-    std::stringstream text;
-    text << in.rdbuf() << "\n[hardware]\nsmooth_wheel = true\n";
-    std::ofstream(config) << text.str();
-  }
+  std::ofstream(config) << ::wtim::test::read_text_file(kWheelA) << "\n[hardware]\nsmooth_wheel = true\n";
   const CliRun r = wtim("diagnose --config " + config + " --data " + path + " --folds 2 --quiet --candidates grousers,sidewalls");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("hardware.smooth_wheel"), std::string::npos) << r.err;
@@ -309,18 +302,11 @@ std::string with_cell(const std::string& csv, int row, const std::string& column
   return out;
 }
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Issue 14, item 4: one row the model cannot evaluate is rejected with its
 // line and reason, and the fit goes on with the rest.
 TEST(WtimFit, ARowTheModelCannotEvaluateIsRejectedNotTheWholeFit) {
   const std::string path = std::string(WTIM_BINARY_DIR) + "/wtim_cli_test.beta90.csv";
-  std::ofstream(path) << with_cell(read_file(synthetic_csv("beta90_src")), 3, "slip_angle_deg", "90");
+  std::ofstream(path) << with_cell(::wtim::test::read_text_file(synthetic_csv("beta90_src")), 3, "slip_angle_deg", "90");
   const CliRun r = wtim("fit --config " + kWheelA + " --data " + path);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
@@ -338,11 +324,11 @@ TEST(WtimFit, ARowTheModelCannotEvaluateIsRejectedNotTheWholeFit) {
 // true, solver.converged false, nothing identifiable.
 TEST(WtimFit, ASolveThatNeverLeftItsStartIsReportedAsFailed) {
   const std::string path = std::string(WTIM_BINARY_DIR) + "/wtim_cli_test.fltmax.csv";
-  std::ofstream(path) << with_cell(read_file(synthetic_csv("fltmax_src")), 3, "drawbar_N", "3.4e38");
+  std::ofstream(path) << with_cell(::wtim::test::read_text_file(synthetic_csv("fltmax_src")), 3, "drawbar_N", "3.4e38");
   // [limits] would reject the cell at the edge; widened, the solver's own
   // check is what must catch it.
   const std::string config = std::string(WTIM_BINARY_DIR) + "/wtim_cli_test.wide_limits.toml";
-  std::ofstream(config) << read_file(kWheelA) << "\n[limits]\ndrawbar_N = 1e39\n";
+  std::ofstream(config) << ::wtim::test::read_text_file(kWheelA) << "\n[limits]\ndrawbar_N = 1e39\n";
   const CliRun r = wtim("fit --config " + config + " --data " + path + " --start c=5000,phi=20,K=0.05");
   EXPECT_EQ(r.exit_code, 2) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
@@ -365,7 +351,7 @@ TEST(WtimSweep, TheProductOfTheAxesIsCapped) {
 // with its line and value, and the fit goes on with the rest.
 TEST(WtimFit, ACellBeyondThePhysicalLimitsIsRejectedWithItsLine) {
   const std::string path = std::string(WTIM_BINARY_DIR) + "/wtim_cli_test.limits.csv";
-  std::ofstream(path) << with_cell(read_file(synthetic_csv("limits_src")), 3, "drawbar_N", "1e10");
+  std::ofstream(path) << with_cell(::wtim::test::read_text_file(synthetic_csv("limits_src")), 3, "drawbar_N", "1e10");
   const CliRun r = wtim("fit --config " + kWheelA + " --data " + path + " --start c=5000,phi=20,K=0.05");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
@@ -376,7 +362,7 @@ TEST(WtimFit, ACellBeyondThePhysicalLimitsIsRejectedWithItsLine) {
       << j["samples"]["rejected"][0]["reason"];
   EXPECT_NEAR(j["params"]["soil.friction_angle_deg"]["value"].get<double>(), 37.2, 1.5);
   // A stated sigma of 1e-300 (a null sigma in the report) is rejected too.
-  std::ofstream(path) << with_cell(read_file(synthetic_csv("limits_src")), 5, "drawbar_std_N", "1e-300");
+  std::ofstream(path) << with_cell(::wtim::test::read_text_file(synthetic_csv("limits_src")), 5, "drawbar_std_N", "1e-300");
   const CliRun tiny = wtim("compare --config " + kWheelA + " --data " + path);
   EXPECT_NE(tiny.err.find("'drawbar_std_N' has 1e-300"), std::string::npos) << tiny.err;
 }

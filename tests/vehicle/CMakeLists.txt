@@ -18,6 +18,7 @@ endif()
 if(TARGET wtim::vehicle_hil)
   wtim_add_gtest(NAME vehicle_hil_replay_test SOURCES hil_replay_test.cpp LIBS wtim::vehicle wtim::node LABELS slow)
   add_dependencies(vehicle_hil_replay_test wtim-vehicle wtim-node)
+  target_include_directories(vehicle_hil_replay_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   wtim_add_gtest(NAME vehicle_hil_test SOURCES hil_test.cpp LIBS wtim::vehicle_hil)
   if(NOT WTIM_SANITIZE)
     wtim_add_gtest(NAME vehicle_hil_alloc_test SOURCES hil_allocation_test.cpp

@@ -12,13 +12,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "text_file.h"
 #include "wtim/config/model_config.h"
 #include "wtim/constants.h"
 #include "wtim/node/node_config.h"
+#include "wtim/params.h"
 #include "wtim/vehicle/vehicle_spec.h"
 
 namespace wtim::vehicle {
@@ -36,6 +37,15 @@ struct Estimate {
   double c_Pa = 0, phi_deg = 0, K_m = 0;
   int flags = 0;
 };
+
+/// Issue 3's accuracy bound around a truth, from the parameter table's
+/// targets (2 sigma: phi 1.5 deg, K 15 %, c the larger of 0.3 kPa and 30 %),
+/// in the CSV's units (Pa, deg, m).
+double bound_c_Pa(double c_Pa) { return param_info(Param::kCohesion).accuracy.two_sigma_at(c_Pa); }
+double bound_phi_deg(double phi_deg) {
+  return param_info(Param::kFrictionAngle).accuracy.two_sigma_at(phi_deg * kPi / 180.0) * 180.0 / kPi;
+}
+double bound_K_m(double K_m) { return param_info(Param::kShearModulus).accuracy.two_sigma_at(K_m); }
 
 int run(const std::string& command) {
   std::printf("+ %s\n", command.c_str());
@@ -115,8 +125,7 @@ TEST(RoverAsHilPlant, NodeReplayLandsOnTheTruthSoilWithoutADrawbarSensor) {
   const double c_truth = truth[Param::kCohesion];
   const double phi_truth_deg = truth[Param::kFrictionAngle] * 180.0 / kPi;
   const double K_truth_m = truth[Param::kShearModulus];
-  // Issue 3's accuracy goal.
-  const double phi_tol_deg = 1.5, K_tol_m = 0.15 * K_truth_m, c_tol_Pa = std::max(300.0, 0.30 * c_truth);
+  const double phi_tol_deg = bound_phi_deg(phi_truth_deg), K_tol_m = bound_K_m(K_truth_m), c_tol_Pa = bound_c_Pa(c_truth);
 
   const Estimate& last = estimates.back();
   std::printf(
@@ -147,13 +156,6 @@ TEST(RoverAsHilPlant, NodeReplayLandsOnTheTruthSoilWithoutADrawbarSensor) {
   EXPECT_LT(worst_c, c_tol_Pa);
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 /// Replaces the value of `key = ...` on its line in a TOML text.
 void set_value(std::string* toml, const std::string& key, const std::string& value) {
   const std::size_t at = toml->find("\n" + key + " = ");
@@ -175,8 +177,8 @@ double time_at_x(const std::string& trajectory_csv, double x_m, double offset_m)
 }
 
 bool inside(const Estimate& e, double c_Pa, double phi_deg, double K_m) {
-  return std::abs(e.phi_deg - phi_deg) <= 1.5 && std::abs(e.K_m - K_m) <= 0.15 * K_m &&
-         std::abs(e.c_Pa - c_Pa) <= std::max(300.0, 0.30 * c_Pa);
+  return std::abs(e.phi_deg - phi_deg) <= bound_phi_deg(phi_deg) && std::abs(e.K_m - K_m) <= bound_K_m(K_m) &&
+         std::abs(e.c_Pa - c_Pa) <= bound_c_Pa(c_Pa);
 }
 
 TEST(RoverAsHilPlant, ASoilStepOnItsCourseIsDetectedAndFollowed) {
@@ -193,12 +195,12 @@ TEST(RoverAsHilPlant, ASoilStepOnItsCourseIsDetectedAndFollowed) {
   std::filesystem::create_directories(dir);
   constexpr double kStepX_m = 4.0, kFrontAxle_m = 0.30, kRearAxle_m = -0.20;
   constexpr double kSoilB_c_Pa = 1600.0, kSoilB_phi_deg = 30.0, kSoilB_K_m = 0.012;
-  std::string soil_b = read_text(WTIM_SOURCE_DIR "/data/paper/table4_fjs1_wheel_a.toml");
+  std::string soil_b = ::wtim::test::read_text_file(WTIM_SOURCE_DIR "/data/paper/table4_fjs1_wheel_a.toml");
   set_value(&soil_b, "cohesion", std::to_string(kSoilB_c_Pa));
   set_value(&soil_b, "friction_angle_deg", std::to_string(kSoilB_phi_deg));
   set_value(&soil_b, "shear_modulus", std::to_string(kSoilB_K_m));
   std::ofstream(dir + "/soil_b.toml") << soil_b;
-  std::string vehicle = read_text(WTIM_SOURCE_DIR "/data/vehicle/rover4-hil.toml");
+  std::string vehicle = ::wtim::test::read_text_file(WTIM_SOURCE_DIR "/data/vehicle/rover4-hil.toml");
   set_value(&vehicle, "soil", "\"" WTIM_SOURCE_DIR "/data/paper/table4_fjs1_wheel_a.toml\"");
   vehicle += "\n[[terrain.patch]]\nsoil = \"" + dir + "/soil_b.toml\"\nx_range = [" + std::to_string(kStepX_m) +
              ", 40.0]\ny_range = [-2.0, 2.0]\n";
@@ -222,12 +224,13 @@ TEST(RoverAsHilPlant, ASoilStepOnItsCourseIsDetectedAndFollowed) {
   constexpr int kConverged = 1;              // QUALITY_CONVERGED
   constexpr double kStartUp_s = 5.0;         // the node's own first estimate is a reset
   constexpr double kDetectWithin_s = 10.0;   // of the front axle's entry (issue 16, item 4)
+  const Params<double> a = load_model_config(spec.soil_file).params;  // FJS-1, before the step
   std::vector<double> alarms_s;
   int converged_outside = 0;
   for (const Estimate& e : estimates) {
     const double t = e.time_s - spec.hil.epoch_s;
     if ((e.flags & kReset) && t > kStartUp_s) alarms_s.push_back(t);
-    if ((e.flags & kConverged) && !inside(e, 800.0, 37.2, 0.020) &&
+    if ((e.flags & kConverged) && !inside(e, a[Param::kCohesion], a[Param::kFrictionAngle] * 180.0 / kPi, a[Param::kShearModulus]) &&
         !inside(e, kSoilB_c_Pa, kSoilB_phi_deg, kSoilB_K_m)) {
       ++converged_outside;
     }

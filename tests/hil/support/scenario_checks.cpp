@@ -41,6 +41,8 @@ std::int64_t rejected_total(const health_t& h) {
   return std::accumulate(std::begin(h.can_rejected), std::end(h.can_rejected), std::int64_t{0});
 }
 
+namespace {
+
 void add_frame_accounting(ScenarioReport& report, const ScenarioRun& run, const ScenarioLog& log) {
   const health_t& h = log.healths.back();
   const std::int64_t accounted = h.can_frames_accepted + rejected_total(h) + h.can_error_frames;
@@ -92,6 +94,8 @@ void add_node_figures(ScenarioReport& report, const ScenarioRun& run, const Scen
     report.figures["latency_can_frame_to_estimate_p99_ms"] = latency->p99_ms;
   }
 }
+
+}  // namespace
 
 void run_and_read(const ScenarioSpec& spec, ScenarioRun* run, ScenarioLog* log) {
   *run = run_scenario(spec);

@@ -31,19 +31,6 @@ std::optional<double> entered_for_good(const ScenarioLog& log, const SoilTruth& 
 
 std::int64_t rejected_total(const health_t& h);
 
-/// The node's last health (its shutdown flush, which counts every frame)
-/// against the plant's summary: every frame written to vcan0 was received,
-/// and every received frame was accepted or rejected by reason.
-void add_frame_accounting(ScenarioReport& report, const ScenarioRun& run, const ScenarioLog& log);
-
-/// Scenario 5: the heap allocations of the node's CAN reader thread, counted
-/// by the LD_PRELOAD probe from the thread's first loop to the node's exit.
-void add_reader_allocations(ScenarioReport& report, const ScenarioRun& run);
-
-/// Figures every report has: bus time and frames, estimates, the node's
-/// queue, step time, CPU and latency (its exit summary).
-void add_node_figures(ScenarioReport& report, const ScenarioRun& run, const ScenarioLog& log);
-
 /// Runs `spec` and reads its logs into `run` and `log`; a fatal test failure
 /// (use under ASSERT_NO_FATAL_FAILURE) when the run or its logs fail, or
 /// hold no soil estimate or no health message.
@@ -54,9 +41,14 @@ void run_and_read(const ScenarioSpec& spec, ScenarioRun* run, ScenarioLog* log);
 /// message under WTIM_REQUIRE_VCAN=1 and skips otherwise, judging nothing.
 void write_and_expect(const ScenarioReport& report, const ScenarioRun& run);
 
-/// What every scenario ends with, after its own criteria and figures: the
-/// frame accounting, the reader's allocations, the node's figures, the rig
-/// check, then write_and_expect.
+/// What every scenario ends with, after its own criteria and figures:
+/// - frame accounting: every frame written to vcan0 received by the node or
+///   counted as a kernel drop (the node's exit summary against the plant's),
+///   and every received frame accepted or rejected by reason (the last health);
+/// - the heap allocations of the node's CAN reader thread (scenario 5's
+///   LD_PRELOAD probe, from the thread's first loop to the node's exit);
+/// - the figures every report has (bus, estimates, queue, step time, CPU,
+///   latency), the rig check, then write_and_expect.
 void finish_scenario(ScenarioReport& report, const ScenarioRun& run, const ScenarioLog& log);
 
 }  // namespace wtim::hil

@@ -95,33 +95,41 @@ std::optional<NodeLatency> node_latency(const std::filesystem::path& node_out) {
   return std::nullopt;
 }
 
-std::optional<long> node_queue_overflows(const std::filesystem::path& node_out) {
+namespace {
+
+/// The node's exit-summary line ("summary: ..."), if it printed one.
+std::optional<std::string> summary_line(const std::filesystem::path& node_out) {
   std::ifstream in(node_out);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("summary:", 0) != 0) continue;
-    const std::size_t end = line.rfind(" queue overflows");
-    if (end == std::string::npos) return std::nullopt;
-    const std::size_t start = line.rfind(' ', end - 1);
-    return std::strtol(line.c_str() + start + 1, nullptr, 10);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("summary:", 0) == 0) return line;
   }
   return std::nullopt;
 }
 
+/// The count printed just before `label` in `line` ("... 12 queue overflows").
+std::optional<long long> count_before(const std::string& line, const std::string& label) {
+  const std::size_t end = line.rfind(" " + label);
+  if (end == std::string::npos) return std::nullopt;
+  return std::strtoll(line.c_str() + line.rfind(' ', end - 1) + 1, nullptr, 10);
+}
+
+}  // namespace
+
+std::optional<long> node_queue_overflows(const std::filesystem::path& node_out) {
+  const std::optional<std::string> line = summary_line(node_out);
+  if (!line) return std::nullopt;
+  const std::optional<long long> n = count_before(*line, "queue overflows");
+  if (!n) return std::nullopt;
+  return static_cast<long>(*n);
+}
+
 std::optional<NodeFrameCounts> node_frame_counts(const std::filesystem::path& node_out) {
-  std::ifstream in(node_out);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("summary:", 0) != 0) continue;
-    const std::size_t frames = line.find(" CAN frames");
-    const std::size_t drops = line.rfind(" kernel drops");
-    if (frames == std::string::npos || drops == std::string::npos) return std::nullopt;
-    NodeFrameCounts n;
-    n.received = std::strtoll(line.c_str() + line.rfind(' ', frames - 1) + 1, nullptr, 10);
-    n.kernel_drops = std::strtoll(line.c_str() + line.rfind(' ', drops - 1) + 1, nullptr, 10);
-    return n;
-  }
-  return std::nullopt;
+  const std::optional<std::string> line = summary_line(node_out);
+  if (!line) return std::nullopt;
+  const std::optional<long long> received = count_before(*line, "CAN frames");
+  const std::optional<long long> drops = count_before(*line, "kernel drops");
+  if (!received || !drops) return std::nullopt;
+  return NodeFrameCounts{*received, *drops};
 }
 
 }  // namespace wtim::hil

@@ -18,6 +18,11 @@ namespace wtim::lab {
 /// Widths closer than this ratio count as one plate.
 constexpr double kDistinctWidthRatio = 1.05;
 
+/// The distinct plate widths of `readings`, ascending (kDistinctWidthRatio).
+std::vector<double> distinct_widths(const std::vector<PlateReading>& readings);
+/// The index of the distinct width (of `widths`) that `b` belongs to.
+int width_group(const std::vector<double>& widths, double b);
+
 struct PlateSinkageFit {
   std::vector<double> widths_m;  ///< distinct plate widths, ascending
   bool separable = false;        ///< >= 2 distinct widths: k_c and k_phi apart

@@ -118,7 +118,6 @@ class RobotInputs {
   attitude_t attitude_{};
   double attitude_time_s_ = -1e300;
   std::array<TimedValue, 2> pitch_rate_{};  ///< newest, and the one before
-  double body_rate_time_s_ = -1e300;
   std::array<TimedValue, drivers::kMaxWheels> drawbar_{};
   std::array<TimedValue, drivers::kMaxWheels> lateral_{};
   std::array<TimedValue, drivers::kMaxWheels> sinkage_{};

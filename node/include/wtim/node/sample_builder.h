@@ -30,8 +30,7 @@ struct WheelSample {
   double load_sigma_N = 0.0;     ///< WTIM_WHEEL_LOAD's sigma, 0 when unknown or from the config
   int block_samples = 1;         ///< CAN samples in this (block mean) sample
   int block_speed_messages = 1;  ///< distinct ground-speed messages they came from
-  bool pitch_rate_used = false;  ///< slip from the encoder plus WTIM_BODY_RATE's pitch rate
-  double pitch_rate_sigma_rad_s = 0.0;  ///< its sigma, 0 when unknown
+  double pitch_rate_sigma_rad_s = 0.0;  ///< WTIM_BODY_RATE's sigma when its pitch rate was added for slip; else 0
   /// True when `fit` may go to the estimator (aligned, not stale).
   bool usable() const { return (flags & (kFlagStale | kFlagMisaligned)) == 0; }
 };
