@@ -86,7 +86,7 @@ Params<double> EstimationLoop::current_params() const {
   return e.valid ? estimator_.model().with(e.value_si.data()) : config_->model.params;
 }
 
-SamplePrediction EstimationLoop::predict(const WheelSample& s) {
+SamplePrediction EstimationLoop::predict(const WheelSample& s, bool used) {
   SamplePrediction p;
   const std::size_t w = s.measurement.wheel_index;
   EquilibriumSettings settings;
@@ -104,7 +104,7 @@ SamplePrediction EstimationLoop::predict(const WheelSample& s) {
   p.channels = predict_channels(params, config_->model.options, r.output, s.measurement.wheel_speed_rad_s);
   p.entry_angle_rad = r.output.theta_f_rad;
   p.exit_angle_rad = r.output.theta_r_rad;
-  if (estimator_.estimate().valid) p.torque_sigma_Nm = estimator_.residual_sigma(s.fit, Channel::kTorque, r.output.sinkage_m);
+  if (used && estimator_.estimate().valid) p.torque_sigma_Nm = estimator_.residual_sigma(s.fit, Channel::kTorque, r.output.sinkage_m);
   return p;
 }
 
@@ -123,7 +123,9 @@ void EstimationLoop::on_measurement(const drivers::WheelMeasurement& m) {
 
 void EstimationLoop::release_aligned(double now_s) {
   drivers::WheelMeasurement m;
-  while (aligner_.pop_ready(inputs_->newest_ground_speed_s(), now_s, config_->timeouts.align_tolerance_s, &m)) {
+  const Timeouts& t = config_->timeouts;
+  const double wait_s = std::min(t.align_wait_s, t.align_tolerance_s);
+  while (aligner_.pop_ready(inputs_->newest_ground_speed_s(), now_s, wait_s, &m)) {
     process(m);
   }
 }
@@ -152,7 +154,7 @@ void EstimationLoop::process(const drivers::WheelMeasurement& m) {
 
 void EstimationLoop::publish_wheel_state(const WheelSample& s, bool used) {
   const std::size_t w = s.measurement.wheel_index;
-  const SamplePrediction p = predict(s);
+  const SamplePrediction p = predict(s, used);
   if (p.valid && used) residuals_.add(w, s.measurement.wheel_torque_Nm - p.channels.torque_Nm);
   sink_->publish(make_wheel_state(s, p, wheel_sequence_[w]++, s.measurement.time_s));
 }
@@ -208,6 +210,7 @@ void EstimationLoop::solve() {
   const std::uint64_t changes_before = estimator_.changes_detected();
   const bool solved = estimator_.update();
   step_time_s_ = seconds_since(t0);
+  if (solved) solved_newest_sample_s_ = newest_sample_s_;
   counters_.changes_detected = estimator_.changes_detected();
   if (estimator_.changes_detected() != changes_before) {
     // The window restarted at the change: subscribers see it as a reset.
@@ -284,7 +287,7 @@ void EstimationLoop::publish_estimate(double now_s) {
   for (std::size_t w = 0; w < config_->wheels.num_wheels; ++w) used += residuals_.seen[w] && !stale_[w] ? 1 : 0;
   c.wheels_used = used;
   c.residual_rms_Nm = residuals_.rms_Nm(config_->wheels.num_wheels);
-  c.newest_sample_s = newest_sample_s_;
+  c.newest_sample_s = solved_newest_sample_s_;
   sink_->publish(make_soil_estimate(c, soil_sequence_++, now_s));
   last_estimate_pub_s_ = now_s;
   estimate_pending_ = false;

@@ -241,6 +241,7 @@ void read_node_table(const ConfigReader& r, NodeConfig* c) {
   c->timeouts.wheel_stale_s = positive(r, "node.wheel_stale_s", c->timeouts.wheel_stale_s);
   c->timeouts.input_stale_s = positive(r, "node.input_stale_s", c->timeouts.input_stale_s);
   c->timeouts.align_tolerance_s = positive(r, "node.align_tolerance_s", c->timeouts.align_tolerance_s);
+  c->timeouts.align_wait_s = positive(r, "node.align_wait_s", c->timeouts.align_wait_s);
   FeedForwardSettings& ff = c->feed_forward;
   ff.target_slip = r.number_or("node.target_slip", ff.target_slip);
   ff.slip_from = r.number_or("node.ff_slip_from", ff.slip_from);

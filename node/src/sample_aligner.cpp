@@ -13,11 +13,11 @@ bool SampleAligner::push(const drivers::WheelMeasurement& m, drivers::WheelMeasu
   return full;
 }
 
-bool SampleAligner::pop_ready(double newest_input_s, double now_s, double tolerance_s,
+bool SampleAligner::pop_ready(double newest_input_s, double now_s, double wait_s,
                               drivers::WheelMeasurement* out) {
   if (size_ == 0) return false;
   const drivers::WheelMeasurement& m = ring_[head_];
-  if (newest_input_s < m.time_s && now_s - m.time_s < tolerance_s) return false;
+  if (newest_input_s < m.time_s && now_s - m.time_s < wait_s) return false;
   return pop(out);
 }
 

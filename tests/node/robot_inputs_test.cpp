@@ -186,15 +186,16 @@ TEST_F(RobotInputsTest, TheDistanceTravelledIsTheSpeedIntegratedOverMessagesWith
 TEST(SampleAligner, HoldsAMeasurementUntilTheGroundSpeedOfItsTimeHasCome) {
   SampleAligner a;
   drivers::WheelMeasurement m, out, early;
-  constexpr double kTolerance_s = 0.05;
+  constexpr double kWait_s = 0.03;
+  constexpr double kJustPast_s = 1e-9;  ///< 10.004 + 0.03 - 10.004 rounds below 0.03
   m.time_s = 10.004;
   EXPECT_FALSE(a.push(m, &early));
-  EXPECT_FALSE(a.pop_ready(10.0, 10.004, kTolerance_s, &out)) << "the newest speed is older than it";
-  EXPECT_TRUE(a.pop_ready(10.01, 10.01, kTolerance_s, &out)) << "the speed after it has come";
+  EXPECT_FALSE(a.pop_ready(10.0, 10.004, kWait_s, &out)) << "the newest speed is older than it";
+  EXPECT_TRUE(a.pop_ready(10.01, 10.01, kWait_s, &out)) << "the speed after it has come";
   EXPECT_EQ(out.time_s, 10.004);
   a.push(m, &early);
-  EXPECT_FALSE(a.pop_ready(10.0, 10.004 + 0.9 * kTolerance_s, kTolerance_s, &out));
-  EXPECT_TRUE(a.pop_ready(10.0, 10.004 + kTolerance_s, kTolerance_s, &out)) << "no speed will come in time";
+  EXPECT_FALSE(a.pop_ready(10.0, 10.004 + 0.9 * kWait_s, kWait_s, &out));
+  EXPECT_TRUE(a.pop_ready(10.0, 10.004 + kWait_s + kJustPast_s, kWait_s, &out)) << "waited long enough: it goes with the speed there is";
   for (std::size_t i = 0; i < SampleAligner::kCapacity; ++i) {
     m.time_s = 20.0 + 1e-3 * static_cast<double>(i);
     EXPECT_FALSE(a.push(m, &early));

@@ -97,7 +97,11 @@ class EstimationLoop {
   void publish_health(double now_s, const CanStats& can);
   void update_frame_rates(double now_s, const CanStats& can);
   bool any_wheel_stale() const;
-  SamplePrediction predict(const WheelSample& s);
+  /// The model's prediction for `s` at the current estimate; the torque's σ
+  /// only for a sample the fit uses (`used`): a Jet pass through the model
+  /// per raw sample the node could not use was the work that, under TCG,
+  /// held the loop for 2 s after a stall (HIL scenario 5, p99 1.6 s).
+  SamplePrediction predict(const WheelSample& s, bool used);
   void publish_wheel_state(const WheelSample& s, bool used);
   /// Builds the measurements whose ground speed has come (SampleAligner).
   void release_aligned(double now_s);
@@ -133,6 +137,9 @@ class EstimationLoop {
   bool table_due_ = false;  ///< a solve gave a new estimate: tabulate it
   double ff_table_build_s_ = 0.0;
   double newest_sample_s_ = 0.0;
+  /// newest_sample_s_ when the pending estimate was solved: samples pushed
+  /// between its solve and its publication are not in it.
+  double solved_newest_sample_s_ = 0.0;
   bool estimate_pending_ = false;
   bool reset_flag_ = false;
   /// A soil boundary that one axle has crossed reaches the others after the

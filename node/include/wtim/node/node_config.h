@@ -76,6 +76,12 @@ struct Timeouts {
   double wheel_stale_s = 0.25;     ///< watchdog: no frame of a wheel for this long
   double input_stale_s = 0.5;      ///< an LCM input channel is stale after this long
   double align_tolerance_s = 0.05; ///< a sample needs a ground speed this close in time
+  /// The longest a wheel measurement is held for the ground speed of its own
+  /// time (sample_aligner.h), never more than align_tolerance_s.  One period
+  /// of a 50 Hz ground speed plus 10 ms of transport: the hold is latency on
+  /// the estimation path, and a source that is late by more than this is
+  /// better taken as it is (held) than waited for.
+  double align_wait_s = 0.03;
 };
 
 inline constexpr double kMaxTractionFfHz = 1000.0;

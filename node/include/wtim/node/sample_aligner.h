@@ -10,9 +10,12 @@
 // 0.3-0.7 N.m, the misfit of the rover replay (issue 16).  Held here, a
 // measurement is built once a ground-speed message at or after its time has
 // come, between the two messages around it (RobotInputs interpolates), or
-// after the alignment tolerance, as before.  The price is at most one
-// ground-speed period of latency on the estimation path; the feed-forward
-// fast path does not wait.  This is the delayed fusion horizon of PX4 EKF2's
+// after `align_wait_s` with the speed there is, as before.  The price is up to
+// that wait of latency on the estimation path; the feed-forward fast path
+// does not wait.  The wait is its own bound, not the alignment tolerance: in
+// the HIL guest the ground speed comes late and in bursts, and held for the
+// guest's 0.25 s tolerance every estimate came 0.3 s after its newest frame
+// (p99 1.5 s once, over scenario 5's limit).  This is the delayed fusion horizon of PX4 EKF2's
 // buffers, for one kind of measurement.
 #pragma once
 
@@ -33,9 +36,8 @@ class SampleAligner {
   /// true): it is built with what is there, and counted.
   bool push(const drivers::WheelMeasurement& m, drivers::WheelMeasurement* overflow);
   /// The oldest measurement, once the ground speed has reached its time
-  /// (`newest_input_s` >= its time) or it is older than `tolerance_s` at
-  /// `now_s` (nothing newer will align it).
-  bool pop_ready(double newest_input_s, double now_s, double tolerance_s, drivers::WheelMeasurement* out);
+  /// (`newest_input_s` >= its time) or it has waited `wait_s` at `now_s`.
+  bool pop_ready(double newest_input_s, double now_s, double wait_s, drivers::WheelMeasurement* out);
   /// The oldest, whatever its state (at shutdown).
   bool pop(drivers::WheelMeasurement* out);
   std::size_t size() const { return size_; }
