@@ -90,6 +90,7 @@ bool LcmBus::open(const std::string& url, const ChannelNames& names, std::string
 bool LcmFeedForwardSink::open(const std::string& url, const ChannelNames& names, FeedForwardInputs* inputs,
                               std::size_t num_wheels, std::string* error) {
   channel_ = names.of(LcmChannel::kTractionFf);
+  encoded_.resize(static_cast<std::size_t>(traction_ff_t{}.getEncodedSize()));
   inputs_ = inputs;
   num_wheels_ = num_wheels;
   const std::string u = url.empty() ? kDefaultLcmUrl : url;
@@ -110,7 +111,8 @@ void LcmFeedForwardSink::on_command(const lcm_recv_buf_t* rbuf, const char* /*ch
 }
 
 bool LcmFeedForwardSink::publish(const traction_ff_t& m) {
-  if (lcm_->publish(channel_, &m) != 0) return false;
+  const int size = m.encode(encoded_.data(), 0, static_cast<int>(encoded_.size()));
+  if (size < 0 || lcm_->publish(channel_, encoded_.data(), static_cast<unsigned>(size)) != 0) return false;
   published_.fetch_add(1, std::memory_order_relaxed);
   return true;
 }

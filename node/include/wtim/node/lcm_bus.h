@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <lcm/lcm-cpp.hpp>
 
@@ -89,6 +90,9 @@ class LcmFeedForwardSink : public FeedForwardSink {
 
   std::unique_ptr<lcm::LCM> lcm_;
   std::string channel_;
+  /// traction_ff_t is of fixed size: encoded here, on the fast path, where
+  /// lcm-cpp's publish(channel, msg) would `new` a buffer per message.
+  std::vector<std::uint8_t> encoded_;
   FeedForwardInputs* inputs_ = nullptr;
   std::size_t num_wheels_ = 0;
   std::atomic<std::uint64_t> published_{0};  ///< read by the main thread at the end
