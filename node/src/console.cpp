@@ -25,15 +25,32 @@ constexpr std::array<FlagName, 6> kFlagNames = {{
     {soil_estimate_t::QUALITY_AT_BOUND, "at bound"},
 }};
 
+/// "wheel 3 disagrees", "wheels 0 and 2 disagree", "wheels 0, 1 and 3 disagree";
+/// the bare words when the mask is empty.
+std::string disagreeing_words(std::int32_t mask) {
+  std::string list;
+  int n = 0, last = -1;
+  for (int w = 0; w < 31; ++w) {
+    if ((mask & (std::int32_t{1} << w)) == 0) continue;
+    if (last >= 0) list += (n > 1 ? ", " : "") + std::to_string(last);
+    last = w;
+    ++n;
+  }
+  if (n == 0) return "wheel disagrees";
+  if (n == 1) return "wheel " + std::to_string(last) + " disagrees";
+  return "wheels " + list + " and " + std::to_string(last) + " disagree";
+}
+
 }  // namespace
 
-std::string describe_quality_flags(std::int32_t flags) {
+std::string describe_quality_flags(std::int32_t flags, std::int32_t disagreeing_wheels) {
   std::string out;
   auto add = [&out](const std::string& w) { out += (out.empty() ? "" : ", ") + w; };
   std::int32_t known = 0;
   for (const FlagName& f : kFlagNames) {
     known |= f.bit;
-    if ((flags & f.bit) != 0) add(f.words);
+    if ((flags & f.bit) == 0) continue;
+    add(f.bit == soil_estimate_t::QUALITY_WHEEL_DISAGREES ? disagreeing_words(disagreeing_wheels) : f.words);
   }
   for (int bit = 0; bit < 31; ++bit) {
     const std::int32_t b = std::int32_t{1} << bit;

@@ -47,7 +47,7 @@ class MonitoredSink : public MessageSink {
          << m.friction_angle_sigma_rad * kDeg << " deg, K = " << std::setprecision(2) << m.shear_modulus_m * 1e3
          << " +- " << m.shear_modulus_sigma_m * 1e3 << " mm; class " << class_names_.of(m.terrain_class_id) << " ("
          << std::setprecision(2) << m.terrain_class_confidence << "), " << (converged ? "converged" : "settling")
-         << "; flags: " << describe_quality_flags(m.quality_flags) << "\n";
+         << "; flags: " << describe_quality_flags(m.quality_flags, m.disagreeing_wheels) << "\n";
   }
   void write_row(const soil_estimate_t& m) {
     constexpr double kDeg = kRadToDeg;

@@ -11,9 +11,10 @@
 namespace wtim::node {
 
 /// The set flags of soil_estimate_t.quality_flags as words, in bit order,
-/// e.g. "converged, wheel disagrees"; "none" when no flag is set, and an
-/// unknown bit as "bit N".
-std::string describe_quality_flags(std::int32_t flags);
+/// e.g. "converged, wheel 3 disagrees"; "none" when no flag is set, and an
+/// unknown bit as "bit N".  `disagreeing_wheels` (soil_estimate_t's mask,
+/// bit w for wheel_index w) names the wheels of QUALITY_WHEEL_DISAGREES.
+std::string describe_quality_flags(std::int32_t flags, std::int32_t disagreeing_wheels = 0);
 
 /// Class names by their LCM number (soil_estimate_t.terrain_class_id).
 class ClassNames {
