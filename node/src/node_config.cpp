@@ -94,8 +94,10 @@ drivers::DrivetrainConfig read_drivetrain(const ConfigReader& r, const std::stri
   drivers::DrivetrainConfig d;
   d.torque_constant_Nm_per_A = positive(r, table + ".torque_constant_Nm_per_A", 0.0);
   d.gear_ratio = positive(r, table + ".gear_ratio", d.gear_ratio);
-  d.efficiency = positive(r, table + ".efficiency", d.efficiency);
-  if (d.efficiency > 1.0) fail(r, table + ".efficiency", "must be in (0, 1], got " + format_number(d.efficiency));
+  d.efficiency = r.number_or(table + ".efficiency", d.efficiency);
+  if (!(d.efficiency > 0.0 && d.efficiency <= 1.0)) {
+    fail(r, table + ".efficiency", "must be in (0, 1], got " + format_number(d.efficiency));
+  }
   return d;
 }
 

@@ -40,6 +40,10 @@ TEST(NodeConfig, BadValuesNameTheirKey) {
   expect_refused(sim_config_text_with("static_load_N = [50.0, 50.0, 79.36, 79.36]", "static_load_N = [64.68]"),
                  "wheels.static_load_N", "1");
   expect_refused(sim_config_text_with("node_ids      = [1, 2, 3, 4]", "node_ids = [1, 2, 3, 3]"), "wheels", "3");
+  expect_refused(sim_config_text_with("static_load_N = [50.0, 50.0, 79.36, 79.36]", "static_load_N = [50.0, 50.0, 0.0, 79.36]"),
+                 "wheels.static_load_N", "entry 2 must be > 0, got 0");
+  expect_refused(sim_config_text_with("static_load_N = [50.0, 50.0, 79.36, 79.36]", "static_load_N = [50.0, -5.0, 79.36, 79.36]"),
+                 "wheels.static_load_N", "got -5");
   // The key a config has (issue 14, item 12: the error named 'wheels.wheels.node_id').
   expect_refused(sim_config_text_with("node_ids      = [1, 2, 3, 4]", "node_ids = [1, 2, 3, 3]"), "'wheels.node_ids'",
                  "used by two wheels");
@@ -100,6 +104,10 @@ TEST(NodeConfig, PerWheelHardwareErrorsNameTheKeyAndValue) {
                  "one entry per wheel (4), got 1");
   expect_refused(with("gear_ratio = 32\n", "gear_ratio = 0.0\n"), "drivetrains.rear.gear_ratio", "must be > 0, got 0");
   expect_refused(with("efficiency = 0.8", "efficiency = 1.2"), "drivetrains.rear.efficiency", "(0, 1], got 1.2");
+  expect_refused(with("efficiency = 0.8", "efficiency = 0.0"), "drivetrains.rear.efficiency", "(0, 1], got 0");
+  expect_refused(with("efficiency = 0.8", "efficiency = -0.5"), "drivetrains.rear.efficiency", "(0, 1], got -0.5");
+  expect_refused(with("torque_constant_Nm_per_A = 0.05", "torque_constant_Nm_per_A = 0.0"),
+                 "drivetrains.rear.torque_constant_Nm_per_A", "must be > 0, got 0");
   expect_refused(with("torque_constant_Nm_per_A = 0.05", "torque_constant_Nm_per_A = -1"),
                  "drivetrains.rear.torque_constant_Nm_per_A", "got -1");
   expect_refused(with("[drivetrain]\n", "[drivetrain]\ngear_ratio = 20.0\n"), "drivetrain.gear_ratio", "is unused");
@@ -120,6 +128,7 @@ TEST(NodeConfig, TheRobotTemplateLoadsAndStatesTheDefaults) {
   EXPECT_EQ(c.timeouts.wheel_stale_s, d.timeouts.wheel_stale_s);
   EXPECT_EQ(c.timeouts.input_stale_s, d.timeouts.input_stale_s);
   EXPECT_EQ(c.timeouts.align_tolerance_s, d.timeouts.align_tolerance_s);
+  EXPECT_EQ(c.timeouts.align_wait_s, d.timeouts.align_wait_s);
   EXPECT_EQ(c.feed_forward.target_slip, d.feed_forward.target_slip);
   EXPECT_EQ(c.feed_forward.slip_from, d.feed_forward.slip_from);
   EXPECT_EQ(c.feed_forward.slip_to, d.feed_forward.slip_to);
@@ -145,6 +154,14 @@ TEST(NodeConfig, TheRobotTemplateLoadsAndStatesTheDefaults) {
   EXPECT_EQ(c.online.change.exceed_probability, o.change.exceed_probability);
   EXPECT_EQ(c.online.residual.huber_threshold, o.residual.huber_threshold);
   EXPECT_EQ(c.online.multi_start, o.multi_start);
+  EXPECT_EQ(c.online.sandwich, o.sandwich);
+  EXPECT_EQ(c.real_time.estimation_nice, d.real_time.estimation_nice);
+  const ModelOptions m;
+  EXPECT_EQ(c.model.options.slip_definition, m.slip_definition);
+  EXPECT_EQ(c.model.options.grid.theta_nodes, m.grid.theta_nodes);
+  EXPECT_EQ(c.model.options.grid.y_nodes, m.grid.y_nodes);
+  const ChannelNames names;
+  for (const LcmChannelInfo& info : kLcmChannelInfo) EXPECT_EQ(c.channels.of(info.id), names.of(info.id)) << info.key;
   EXPECT_EQ(c.wheels.wheels[0].direction, -1);
   EXPECT_EQ(c.wheels.wheels[1].direction, 1);
 }
