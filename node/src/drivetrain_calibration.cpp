@@ -25,7 +25,8 @@ using Points = std::array<std::vector<FrictionPoint>, drivers::kMaxWheels>;
 void command_speed(const NodeConfig& config, CanReader* reader, double wheel_speed_rad_s) {
   for (std::size_t w = 0; w < config.wheels.num_wheels; ++w) {
     const drivers::WheelChannel& c = config.wheels.wheels[w];
-    const auto motor_rev_s = static_cast<float>(wheel_speed_rad_s * c.drivetrain.gear_ratio / drivers::kTwoPi);
+    // Mirrored motors get the negated command, so that every wheel turns forward.
+    const auto motor_rev_s = static_cast<float>(c.direction * wheel_speed_rad_s * c.drivetrain.gear_ratio / drivers::kTwoPi);
     drivers::CanFrame f;
     if (drivers::odrive::encode_set_input_vel(c.node_id, motor_rev_s, 0.0F, f)) reader->send(f);
   }

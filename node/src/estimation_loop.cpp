@@ -5,6 +5,7 @@
 #include <cmath>
 #include <exception>
 
+#include "wtim/constants.h"
 #include "wtim/estimator/estimator_config.h"
 #include "wtim/measurement.h"
 
@@ -12,7 +13,9 @@ namespace wtim::node {
 
 namespace {
 
-/// Disagreement gate of ResidualTracker, in standard errors of the mean.
+/// Disagreement gate of ResidualTracker, in standard errors of the mean:
+/// a white Gaussian residual passes it with probability 6e-5 per wheel and
+/// estimate (two-sided).
 constexpr double kDisagreeSigmas = 4.0;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -21,36 +24,68 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 bool due(double last_s, double now_s, double rate_hz) { return now_s - last_s >= 1.0 / rate_hz; }
 
+/// The median of the first `n` (1..kMaxWheels) entries, which it sorts.  An
+/// insertion sort: GCC 12 reports a false array-bounds error for std::sort on
+/// a prefix of a std::array.
+double median_of(std::array<double, drivers::kMaxWheels>* v, std::size_t n) {
+  std::array<double, drivers::kMaxWheels>& a = *v;
+  for (std::size_t i = 1; i < n; ++i) {
+    for (std::size_t j = i; j > 0 && a[j - 1] > a[j]; --j) std::swap(a[j - 1], a[j]);
+  }
+  return n % 2 == 1 ? a[n / 2] : 0.5 * (a[n / 2 - 1] + a[n / 2]);
+}
+
 }  // namespace
 
 void ResidualTracker::add(std::size_t wheel, double residual_Nm) {
-  const double a = seen[wheel] ? 1.0 / kSamples : 1.0;
+  count[wheel] += 1.0;
+  const double a = 1.0 / std::min(count[wheel], kSamples);
   mean_Nm[wheel] += a * (residual_Nm - mean_Nm[wheel]);
   mean_sq_Nm2[wheel] += a * (residual_Nm * residual_Nm - mean_sq_Nm2[wheel]);
-  seen[wheel] = true;
 }
 
 double ResidualTracker::rms_Nm(std::size_t num_wheels) const {
   double sum = 0.0;
   int n = 0;
   for (std::size_t w = 0; w < num_wheels; ++w) {
-    if (seen[w]) sum += mean_sq_Nm2[w], ++n;
+    if (seen(w)) sum += mean_sq_Nm2[w], ++n;
   }
   return n > 0 ? std::sqrt(sum / n) : 0.0;
 }
 
 std::int32_t ResidualTracker::disagreeing_wheels(std::size_t num_wheels) const {
-  double sum = 0.0;
-  int n = 0;
+  // Each wheel against the median of the others' means, so that one wheel
+  // that stands out does not drag the reference of the rest with it (with a
+  // mean over the fleet, a 0.5 N.m offset on one wheel of four flagged all
+  // four).  Two wheels cannot say which of them is off: both are flagged.
+  // The samples behind an exponential mean of memory N: (2N - 1), so that
+  // its variance is sigma^2 / that; a plain mean of n < N has n.
+  constexpr double kSteadySamples = 2.0 * kSamples - 1.0;
+  std::array<double, drivers::kMaxWheels> variance{};  // of each wheel's mean
+  std::array<bool, drivers::kMaxWheels> tested{};
   for (std::size_t w = 0; w < num_wheels; ++w) {
-    if (seen[w]) sum += mean_Nm[w], ++n;
+    tested[w] = count[w] >= kMinSamples;
+    const double scatter = std::max(mean_sq_Nm2[w] - mean_Nm[w] * mean_Nm[w], 0.0);
+    variance[w] = scatter / (count[w] < kSamples ? count[w] : kSteadySamples);
   }
-  if (n < 2) return 0;
-  const double fleet = sum / n;
-  const double standard_error = rms_Nm(num_wheels) / std::sqrt(kSamples);
   std::int32_t mask = 0;
+  std::array<double, drivers::kMaxWheels> others{};
   for (std::size_t w = 0; w < num_wheels; ++w) {
-    if (seen[w] && std::abs(mean_Nm[w] - fleet) > kDisagreeSigmas * standard_error) mask |= std::int32_t{1} << w;
+    if (!tested[w]) continue;
+    std::size_t n = 0;
+    double others_variance = 0.0;
+    for (std::size_t o = 0; o < num_wheels; ++o) {
+      if (o == w || !tested[o]) continue;
+      others[n++] = mean_Nm[o];
+      others_variance += variance[o];
+    }
+    if (n == 0) continue;
+    const double median = median_of(&others, n);
+    // A median of n means varies as pi/2 sigma^2 / n (asymptotically; 0.45
+    // sigma^2 against 0.52 for n = 3); one other wheel is itself.
+    const double median_variance = (n == 1 ? 1.0 : 0.5 * kPi / static_cast<double>(n)) * others_variance / static_cast<double>(n);
+    const double standard_error = std::sqrt(variance[w] + median_variance);
+    if (std::abs(mean_Nm[w] - median) > kDisagreeSigmas * standard_error) mask |= std::int32_t{1} << w;
   }
   return mask;
 }
@@ -155,7 +190,9 @@ void EstimationLoop::process(const drivers::WheelMeasurement& m) {
 void EstimationLoop::publish_wheel_state(const WheelSample& s, bool used) {
   const std::size_t w = s.measurement.wheel_index;
   const SamplePrediction p = predict(s, used);
-  if (p.valid && used) residuals_.add(w, s.measurement.wheel_torque_Nm - p.channels.torque_Nm);
+  // Against an estimate only: residuals against the config's start soil
+  // lingered in the means and flagged the demo's wheels for its first 16 s.
+  if (p.valid && used && estimator_.estimate().valid) residuals_.add(w, s.measurement.wheel_torque_Nm - p.channels.torque_Nm);
   sink_->publish(make_wheel_state(s, p, wheel_sequence_[w]++, s.measurement.time_s));
 }
 
@@ -284,7 +321,7 @@ void EstimationLoop::publish_estimate(double now_s) {
   if (c.disagreeing_wheels != 0) q |= soil_estimate_t::QUALITY_WHEEL_DISAGREES;
   c.extra_quality_flags = q;
   int used = 0;
-  for (std::size_t w = 0; w < config_->wheels.num_wheels; ++w) used += residuals_.seen[w] && !stale_[w] ? 1 : 0;
+  for (std::size_t w = 0; w < config_->wheels.num_wheels; ++w) used += residuals_.seen(w) && !stale_[w] ? 1 : 0;
   c.wheels_used = used;
   c.residual_rms_Nm = residuals_.rms_Nm(config_->wheels.num_wheels);
   c.newest_sample_s = solved_newest_sample_s_;

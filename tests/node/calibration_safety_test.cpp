@@ -81,5 +81,31 @@ TEST(CalibrationSafety, AStopLeavesEveryDriveAtZeroAndIdle) {
   }
 }
 
+TEST(CalibrationSafety, AMirroredMotorIsCommandedSoThatItsWheelTurnsForward) {
+  const NodeConfig c = test::config_from_text(test::mirrored_mixed_node_text());
+  RobotBus bus;
+  CalibrationOptions o;
+  o.wheel_speeds_rad_s = {2.0};
+  o.settle_s = o.measure_s = 0.01;  // no drive answers here: only the commands are looked at
+  o.confirmed = true;
+  std::istringstream in;
+  std::ostringstream out, err;
+  run_calibration(c, o, bus, in, out, err);
+  std::set<int> checked;
+  for (const drivers::CanFrame& f : bus.sent()) {
+    const int node = static_cast<int>(f.id >> 5), cmd = static_cast<int>(f.id & 0x1F);
+    const float rev_s = drivers::load_f32_le(&f.data[0]);
+    if (cmd != static_cast<int>(drivers::odrive::Command::kSetInputVel) || rev_s == 0.0F || checked.count(node)) continue;
+    checked.insert(node);
+    for (std::size_t w = 0; w < c.wheels.num_wheels; ++w) {
+      const drivers::WheelChannel& wheel = c.wheels.wheels[w];
+      if (wheel.node_id != node) continue;
+      EXPECT_FLOAT_EQ(rev_s, static_cast<float>(wheel.direction * 2.0 * wheel.drivetrain.gear_ratio / drivers::kTwoPi))
+          << "wheel " << w << ", direction " << int(wheel.direction);
+    }
+  }
+  EXPECT_EQ(checked.size(), c.wheels.num_wheels);
+}
+
 }  // namespace
 }  // namespace wtim::node

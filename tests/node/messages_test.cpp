@@ -2,6 +2,9 @@
 // disagrees, travel with the estimate.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <random>
+
 #include "wtim/estimator/free_parameters.h"
 #include "wtim/node/estimation_loop.h"
 #include "wtim/node/messages.h"
@@ -41,6 +44,32 @@ TEST(ResidualTracker, NamesTheWheelThatStandsOut) {
     for (std::size_t w = 0; w < 4; ++w) agree.add(w, 0.01 * ((i + static_cast<int>(w)) % 3 - 1));
   }
   EXPECT_EQ(agree.disagreeing_wheels(4), 0);
+  ResidualTracker pair;  // two wheels cannot say which of them is off
+  for (int i = 0; i < 200; ++i) {
+    for (std::size_t w = 0; w < 2; ++w) pair.add(w, (w == 1 ? 0.5 : 0.0) + 0.01 * ((i + static_cast<int>(w)) % 3 - 1));
+  }
+  EXPECT_EQ(pair.disagreeing_wheels(2), 0b11);
+}
+
+// The gate's error rate, measured: white Gaussian residuals whose scatter
+// differs between wheels, as a rear-heavy rover's do, tested as the node
+// tests them (after every tenth sample).  Stated: 6e-5 per wheel and test.
+TEST(ResidualTracker, FalseAlarmRateOnAgreeingWheelsWithUnequalNoise) {
+  constexpr std::array<double, 4> kSigma_Nm = {0.01, 0.01, 0.02, 0.02};
+  constexpr int kSamplesPerWheel = 100000;
+  constexpr int kTestEvery = 10;
+  constexpr double kMaxFlaggedFraction = 1e-3;  ///< 4 wheels x 6e-5, with room for the tests' overlap
+  std::mt19937 rng(7);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  ResidualTracker t;
+  int tests = 0, flagged = 0;
+  for (int i = 0; i < kSamplesPerWheel; ++i) {
+    for (std::size_t w = 0; w < kSigma_Nm.size(); ++w) t.add(w, kSigma_Nm[w] * unit(rng));
+    if (i % kTestEvery != 0) continue;
+    ++tests;
+    flagged += t.disagreeing_wheels(kSigma_Nm.size()) != 0 ? 1 : 0;
+  }
+  EXPECT_LT(static_cast<double>(flagged) / tests, kMaxFlaggedFraction) << flagged << " of " << tests;
 }
 
 }  // namespace

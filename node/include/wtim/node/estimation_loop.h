@@ -42,16 +42,21 @@ class MessageSink {
 };
 
 /// Per-wheel running statistics of the torque residual, for
-/// QUALITY_WHEEL_DISAGREES and residual_rms_Nm.
+/// QUALITY_WHEEL_DISAGREES and residual_rms_Nm: a plain mean over a wheel's
+/// first kSamples residuals, then an exponential one of that memory.
 struct ResidualTracker {
   static constexpr double kSamples = 50.0;  ///< effective memory of the running means
+  /// Fewest residuals of a wheel before it is tested at all.
+  static constexpr double kMinSamples = 10.0;
   std::array<double, drivers::kMaxWheels> mean_Nm{};
   std::array<double, drivers::kMaxWheels> mean_sq_Nm2{};
-  std::array<bool, drivers::kMaxWheels> seen{};
+  std::array<double, drivers::kMaxWheels> count{};
   void add(std::size_t wheel, double residual_Nm);
+  bool seen(std::size_t wheel) const { return count[wheel] > 0.0; }
   double rms_Nm(std::size_t num_wheels) const;
   /// Bit w set: wheel w's mean residual stands out from the fleet's by more
-  /// than kSigmas standard errors of a mean over kSamples.
+  /// than kDisagreeSigmas standard errors of that mean, from the wheel's own
+  /// scatter (the wheels' noise differs with their load).
   std::int32_t disagreeing_wheels(std::size_t num_wheels) const;
   bool wheel_disagrees(std::size_t num_wheels) const { return disagreeing_wheels(num_wheels) != 0; }
   void reset() { *this = ResidualTracker{}; }
