@@ -93,6 +93,11 @@ std::map<ProbeKey, int> BusProbe::needed() const {
 void BusProbe::add(const drivers::CanFrame& frame) {
   drivers::WheelMeasurement unused;
   front_end_.handle(frame, unused);
+  drivers::BusErrorEvent e;
+  if (drivers::decode_error_frame(frame, e) && e.has_error_counters) {
+    tx_error_count_ = e.tx_error_count;
+    rx_error_count_ = e.rx_error_count;
+  }
   ProbeCount& c = counts_[classify(frame)];
   if (c.frames == 0) c.first_ns = frame.timestamp_ns;
   c.last_ns = frame.timestamp_ns;
@@ -151,6 +156,10 @@ nlohmann::json BusProbe::report(double listened_s) const {
             {"error_frames", s.error_frames},
             {"bus_off_count", s.bus_off_count},
             {"restarts", s.restart_count},
+            // The controller's counters (error-active below 128, bus-off at 256
+            // transmit errors); null until an error frame has carried them.
+            {"tx_error_count", tx_error_count_ < 0 ? nlohmann::json() : nlohmann::json(tx_error_count_)},
+            {"rx_error_count", rx_error_count_ < 0 ? nlohmann::json() : nlohmann::json(rx_error_count_)},
             {"decoded", s.frames_accepted},
             {"rejected", rejected},
             {"unmapped_nodes", s.unmapped_nodes}}}};

@@ -2,6 +2,8 @@
 // type, against what the config needs.
 #include <gtest/gtest.h>
 
+#include <linux/can/error.h>
+
 #include "node_test_support.h"
 #include "wtim/drivers/odrive_can_simple.hpp"
 #include "wtim/node/bus_probe.h"
@@ -46,6 +48,24 @@ TEST(BusProbe, EveryNeededMessageAtItsRateIsComplete) {
   ASSERT_TRUE(r["nodes"].contains(node));
   for (const auto& m : r["nodes"][node]) EXPECT_NEAR(m["rate_hz"].get<double>(), 100.0, 1e-6) << m.dump();
   EXPECT_EQ(r["bus"]["state"], "error_active");
+}
+
+TEST(BusProbe, ReportsTheControllersErrorCountersFromErrorFrames) {
+  const NodeConfig c = test::sim_config();
+  BusProbe p(c);
+  EXPECT_TRUE(p.report(1.0)["bus"]["tx_error_count"].is_null()) << "none seen yet";
+  drivers::CanFrame e;
+  e.error = true;
+  e.len = CAN_ERR_DLC;
+  e.id = CAN_ERR_CRTL | CAN_ERR_CNT;
+  e.data[1] = CAN_ERR_CRTL_TX_WARNING;
+  e.data[6] = 97;  // tx
+  e.data[7] = 12;  // rx
+  p.add(e);
+  const nlohmann::json r = p.report(1.0);
+  EXPECT_EQ(r["bus"]["tx_error_count"], 97) << r.dump(2);
+  EXPECT_EQ(r["bus"]["rx_error_count"], 12);
+  EXPECT_EQ(r["bus"]["error_frames"], 1);
 }
 
 TEST(BusProbe, AMissingMessageIsNamedWithItsWheelAndNode) {

@@ -22,6 +22,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "wtim/drivers/bus_event.hpp"
 #include "wtim/drivers/can_frame.hpp"
 #include "wtim/node/can_front_end.h"
 #include "wtim/node/can_source.h"
@@ -59,6 +60,9 @@ class BusProbe {
   const NodeConfig& config_;
   CanFrontEnd front_end_;
   std::map<ProbeKey, ProbeCount> counts_;
+  /// The controller's transmit and receive error counters, from the newest
+  /// error frame that carried them (CAN_ERR_CNT); -1 until one has.
+  int tx_error_count_ = -1, rx_error_count_ = -1;
 };
 
 /// wtim-node --probe's exit code when something the config needs is missing.
