@@ -13,6 +13,7 @@ wtim_add_library(estimator
     src/noise_model.cpp
     src/input_noise.cpp
     src/errors_in_variables.cpp
+    src/row_group_cost.cpp
     src/window_solver.cpp
     src/posterior.cpp
     src/sandwich.cpp

@@ -1,12 +1,14 @@
 #include "wtim/estimator/window_solver.h"
 
 #include <algorithm>
+#include <array>
 #include <memory>
 #include <vector>
 
 #include <ceres/ceres.h>
 #include <ceres/normal_prior.h>
 
+#include "wtim/estimator/row_group_cost.h"
 #include "solver_setup.h"
 #include "wtim/equilibrium.h"
 
@@ -126,14 +128,23 @@ SolveOutcome solve_window(const FitModel& m, const Prior& prior, const SolverBud
   const double r = m.params.radius_m();
   ceres::Problem problem;
   auto* ordering = new ceres::ParameterBlockOrdering;
-  for (int i = 0; i < n; ++i) {
-    problem.AddResidualBlock(make_window_cost(m, samples[i], memo != nullptr ? memo[i] : nullptr,
-                                              whitening != nullptr ? &whitening[i] : nullptr),
-                             nullptr, theta, &sinkage_m[i]);
-    sinkage_m[i] = std::clamp(sinkage_m[i], kMinSinkageFraction * r, kMaxLatentSinkageFraction * r);
-    problem.SetParameterLowerBound(&sinkage_m[i], 0, kMinSinkageFraction * r);
-    problem.SetParameterUpperBound(&sinkage_m[i], 0, kMaxLatentSinkageFraction * r);
-    ordering->AddElementToGroup(&sinkage_m[i], 0);
+  constexpr int kGroup = RowGroupCost::kRowsPerBlock;
+  for (int first = 0; first < n; first += kGroup) {
+    const int count = std::min(kGroup, n - first);
+    std::array<std::unique_ptr<ceres::CostFunction>, kGroup> rows;
+    for (int j = 0; j < count; ++j) {
+      const int i = first + j;
+      rows[static_cast<std::size_t>(j)].reset(make_window_cost(m, samples[i], memo != nullptr ? memo[i] : nullptr,
+                                                               whitening != nullptr ? &whitening[i] : nullptr));
+      sinkage_m[i] = std::clamp(sinkage_m[i], kMinSinkageFraction * r, kMaxLatentSinkageFraction * r);
+    }
+    double* sinkages = &sinkage_m[first];  // the group's, contiguous
+    problem.AddResidualBlock(new RowGroupCost(std::move(rows), count, m.free.size()), nullptr, theta, sinkages);
+    for (int j = 0; j < count; ++j) {
+      problem.SetParameterLowerBound(sinkages, j, kMinSinkageFraction * r);
+      problem.SetParameterUpperBound(sinkages, j, kMaxLatentSinkageFraction * r);
+    }
+    ordering->AddElementToGroup(sinkages, 0);
   }
   detail::add_prior_and_bounds(m, prior, &problem, theta);
   ordering->AddElementToGroup(theta, 1);
