@@ -1,5 +1,7 @@
 #include "wtim/node/lcm_bus.h"
 
+#include <arpa/inet.h>
+
 #include <climits>
 #include <cstdint>
 
@@ -59,6 +61,16 @@ DispatchResult dispatch_decoded(const ChannelNames& names, const std::string& ch
   return DispatchResult::kNotAnInput;
 }
 
+/// The host of a udpm://HOST:PORT?... URL is an IPv4 multicast address: only
+/// then is a missing multicast route the likely reason LCM could not open it.
+bool is_multicast_address(const std::string& url) {
+  const std::string rest = url.substr(std::string("udpm://").size());
+  const std::string host = rest.substr(0, rest.find_first_of(":?"));
+  in_addr a{};
+  if (::inet_pton(AF_INET, host.c_str(), &a) != 1) return false;
+  return (ntohl(a.s_addr) >> 28) == 0xE;  // 224.0.0.0/4
+}
+
 }  // namespace
 
 DispatchResult dispatch_input(const ChannelNames& names, const std::string& channel, const void* data,
@@ -77,7 +89,10 @@ bool LcmBus::open(const std::string& url, const ChannelNames& names, std::string
   lcm_ = std::make_unique<lcm::LCM>(u);
   if (lcm_->good()) return true;
   *error = "cannot open LCM URL '" + u + "' (--lcm-url, or the config's key 'node.lcm_url'; LCM's own reason is printed above).";
-  if (u.rfind("udpm://", 0) == 0) {
+  if (u.rfind("udpm://", 0) == 0 && !is_multicast_address(u)) {
+    *error += " A udpm URL needs an IPv4 multicast address (224.0.0.0 to 239.255.255.255) and a port, e.g. "
+              "udpm://239.255.76.67:7667?ttl=0.";
+  } else if (u.rfind("udpm://", 0) == 0) {
     *error +=
         " udpm needs a multicast route: on one host, `sudo ip route add 224.0.0.0/4 dev lo` "
         "(or in a private network namespace: `unshare -rn sh -c 'ip link set lo up && ip route add "

@@ -161,6 +161,14 @@ TEST(NodeEndToEnd, NoMulticastRouteSaysHowToFixIt) {
   EXPECT_NE(r.out.find("ip route add 224.0.0.0/4"), std::string::npos) << r.out;
 }
 
+TEST(NodeEndToEnd, AMalformedUdpmAddressIsNamedAsSuch) {
+  const fs::path dir = scratch("badudpm");
+  const ShellResult r = shell(kNode + " --sim --duration 1 --lcm-url udpm://999.1.1.1:7667", dir);
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("IPv4 multicast address"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("ip route add"), std::string::npos) << "a route would not help: " << r.out;
+}
+
 TEST(NodeEndToEnd, BadCommandLinesAndConfigsAreNamed) {
   const fs::path dir = scratch("badcli");
   ShellResult r = shell(kNode, dir);
