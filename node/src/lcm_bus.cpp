@@ -103,12 +103,16 @@ bool LcmBus::open(const std::string& url, const ChannelNames& names, std::string
 }
 
 bool LcmFeedForwardSink::open(const std::string& url, const ChannelNames& names, FeedForwardInputs* inputs,
-                              std::size_t num_wheels, std::string* error) {
+                              std::size_t num_wheels, std::string* error, LcmBus* main_bus) {
   channel_ = names.of(LcmChannel::kTractionFf);
   encoded_.resize(static_cast<std::size_t>(traction_ff_t{}.getEncodedSize()));
   inputs_ = inputs;
   num_wheels_ = num_wheels;
   const std::string u = url.empty() ? kDefaultLcmUrl : url;
+  if (main_bus != nullptr && u.rfind("file://", 0) == 0) {
+    shared_ = main_bus;  // one writer of the log file; no commands come from it
+    return true;
+  }
   lcm_ = std::make_unique<lcm::LCM>(u);
   if (!lcm_->good()) {
     *error = "cannot open LCM URL '" + u + "' for the fast path's WTIM_TRACTION_FF";
@@ -127,9 +131,19 @@ void LcmFeedForwardSink::on_command(const lcm_recv_buf_t* rbuf, const char* /*ch
 
 bool LcmFeedForwardSink::publish(const traction_ff_t& m) {
   const int size = m.encode(encoded_.data(), 0, static_cast<int>(encoded_.size()));
-  if (size < 0 || lcm_->publish(channel_, encoded_.data(), static_cast<unsigned>(size)) != 0) return false;
+  if (size < 0) return false;
+  const auto n = static_cast<unsigned>(size);
+  if (shared_ != nullptr ? !shared_->publish_encoded(channel_, encoded_.data(), n)
+                         : lcm_->publish(channel_, encoded_.data(), n) != 0) {
+    return false;
+  }
   published_.fetch_add(1, std::memory_order_relaxed);
   return true;
+}
+
+bool LcmBus::publish_encoded(const std::string& channel, const void* data, unsigned size) {
+  const std::lock_guard<std::mutex> lock(publish_mutex_);
+  return lcm_->publish(channel, data, size) == 0;
 }
 
 void LcmBus::subscribe_inputs(EstimationLoop* loop) {

@@ -57,7 +57,7 @@ int run_node(const NodeConfig& config, const RunOptions& options, CanSource& can
   LcmFeedForwardSink ff_sink;
   std::string error;
   if (!ff_sink.open(options.lcm_url.empty() ? config.lcm_url : options.lcm_url, config.channels,
-                    &loop.feed_forward_inputs(), config.wheels.num_wheels, &error)) {
+                    &loop.feed_forward_inputs(), config.wheels.num_wheels, &error, &bus)) {
     err << "wtim-node: " << error << "\n";
     return 1;
   }

@@ -22,6 +22,7 @@
 #include "shell_support.h"
 
 #include "wtim/health_t.hpp"
+#include "wtim/io/lcm_log.h"
 #include "wtim/lcm_inputs/channels.h"
 #include "wtim/node/node_config.h"
 #include "wtim/sim/sim_settings.h"
@@ -159,6 +160,26 @@ TEST(NodeEndToEnd, NoMulticastRouteSaysHowToFixIt) {
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_NE(r.out.find("multicast route"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("ip route add 224.0.0.0/4"), std::string::npos) << r.out;
+}
+
+// --lcm-url file://: the node's estimation thread and its fast path both
+// publish, through one writer of the file (two instances each opened it for
+// writing and overwrote each other's events).
+TEST(NodeEndToEnd, AFileUrlLogsEveryChannelWithoutCorruption) {
+  const fs::path dir = scratch("filelog");
+  const fs::path log = dir / "out.lcmlog";
+  const ShellResult r = shell(kNode + " --sim --duration 4 --quiet --lcm-url 'file://" + log.string() + "?mode=w'", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  LcmLogReader reader;
+  std::string error;
+  ASSERT_TRUE(reader.open(log.string(), &error)) << error;
+  std::map<std::string, int> events;
+  LcmLogEvent e;
+  while (reader.next(&e)) ++events[e.channel];
+  EXPECT_TRUE(reader.corruptions().empty()) << reader.corruptions().size() << " corrupt regions";
+  EXPECT_GT(events[channel::kTractionFf], 1000) << "the fast path, on every raw sample";
+  EXPECT_GT(events[channel::kSoilEstimate], 3);
+  EXPECT_GT(events[channel::kHealth], 3);
 }
 
 TEST(NodeEndToEnd, AMalformedUdpmAddressIsNamedAsSuch) {

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -49,12 +50,17 @@ class LcmBus : public MessageSink {
 
   std::uint64_t published() const { return published_; }
   std::uint64_t publish_failures() const { return publish_failures_; }
-  /// Any message: raw publish for tools (e.g. the replay of non-CAN inputs).
+  /// Raw access for tests, on the main thread (publications through it are
+  /// not serialised with the fast path's).
   lcm::LCM& lcm() { return *lcm_; }
+  /// An encoded message from another thread (the fast path's, when both
+  /// write one log file), serialised with this bus's own publications.
+  bool publish_encoded(const std::string& channel, const void* data, unsigned size);
 
  private:
   template <typename Message>
   void send(const std::string& channel, const Message& m) {
+    const std::lock_guard<std::mutex> lock(publish_mutex_);
     if (lcm_->publish(channel, &m) == 0) {
       ++published_;
     } else {
@@ -66,6 +72,7 @@ class LcmBus : public MessageSink {
   std::unique_ptr<lcm::LCM> lcm_;
   ChannelNames names_;
   std::unique_ptr<InputHandlers> handlers_;  ///< lcm-cpp keeps it by pointer
+  std::mutex publish_mutex_;  ///< uncontended unless the fast path shares this instance
   std::uint64_t published_ = 0;
   std::uint64_t publish_failures_ = 0;
 };
@@ -74,21 +81,29 @@ class LcmBus : public MessageSink {
 /// fast-path thread publishes while the estimation thread uses LcmBus, and
 /// one instance is not shared across threads.  (With memq:// the two
 /// instances are two queues: its messages reach no subscriber of the other.)
+/// With file:// it publishes through the node's LcmBus instead: two
+/// instances would each open the log file for writing, the second truncating
+/// the first's, and their events overwrote each other (found reading such a
+/// log back: a corrupt region).
 class LcmFeedForwardSink : public FeedForwardSink {
  public:
   /// Also subscribes to the command channel: COMMAND_SET_TARGET_SLIP goes
   /// into `inputs` on the fast path's thread.
+  /// `main_bus`: the node's bus, which a file:// URL shares.
   bool open(const std::string& url, const ChannelNames& names, FeedForwardInputs* inputs, std::size_t num_wheels,
-            std::string* error);
+            std::string* error, LcmBus* main_bus = nullptr);
   bool publish(const traction_ff_t& m) override;
   int command_fd() const override { return lcm_ ? lcm_->getFileno() : -1; }
-  void handle_commands() override { lcm_->handleTimeout(0); }
+  void handle_commands() override {
+    if (lcm_) lcm_->handleTimeout(0);
+  }
   std::uint64_t published() const { return published_.load(std::memory_order_relaxed); }
 
  private:
   static void on_command(const lcm_recv_buf_t* rbuf, const char* channel, void* self);
 
-  std::unique_ptr<lcm::LCM> lcm_;
+  std::unique_ptr<lcm::LCM> lcm_;  ///< null when publishing through `shared_`
+  LcmBus* shared_ = nullptr;
   std::string channel_;
   /// traction_ff_t is of fixed size: encoded here, on the fast path, where
   /// lcm-cpp's publish(channel, msg) would `new` a buffer per message.
