@@ -30,6 +30,7 @@ class TransportSink : public plant::FrameSink {
 bool SimCanSource::init(const SimSettings& sim, std::string* error) {
   try {
     plant_config_ = plant::load_plant_config(sim.plant_path);
+    ground_speed_from_plant_ = sim.ground_speed_from_plant;
   } catch (const std::exception& e) {
     *error = e.what();
     return false;
@@ -54,7 +55,7 @@ void SimCanSource::start() {
 
 void SimCanSource::poll_inputs(RobotInputs* inputs) {
   plant::RobotInputs in;
-  while (inputs_.pop(in)) feed(in, plant_config_, inputs);
+  while (inputs_.pop(in)) feed(in, plant_config_, ground_speed_from_plant_, inputs);
 }
 
 std::unique_ptr<node::CanSource> open_sim(const std::string& config_path, std::ostream& err) {
@@ -97,9 +98,9 @@ void SimCanSource::run() {
   }
 }
 
-void feed(const plant::RobotInputs& in, const plant::PlantConfig& config, RobotInputs* inputs) {
+void feed(const plant::RobotInputs& in, const plant::PlantConfig& config, bool with_ground_speed, RobotInputs* inputs) {
   const PlantMessages m = plant_messages(in, config);
-  inputs->on_ground_speed(m.ground_speed);
+  if (with_ground_speed) inputs->on_ground_speed(m.ground_speed);
   for (const drawbar_t& d : m.drawbar) inputs->on_drawbar(d);
   for (const sinkage_t& s : m.sinkage) inputs->on_sinkage(s);
 }

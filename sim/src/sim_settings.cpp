@@ -9,6 +9,7 @@ SimSettings read_sim_settings(const ConfigReader& r, const std::string& base_dir
   const std::optional<std::string> plant = r.optional_string("sim.plant");
   if (!plant || plant->empty()) r.fail("sim.plant", "is required for --sim: the path of a [plant] config");
   s.plant_path = node::resolve_path(base_dir, *plant);
+  s.ground_speed_from_plant = r.choice_or("sim.ground_speed", {"plant", "lcm"}, "plant") == "plant";
   r.reject_unknown("sim");
   return s;
 }

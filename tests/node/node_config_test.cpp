@@ -195,6 +195,14 @@ TEST(SimSettings, TheSimTableIsTheSimTargetsToRead) {
   }
   const sim::SimSettings s = sim::read_sim_settings(ConfigReader::from_string(sim_config_text_with("", ""), "sim.toml"), "/base");
   EXPECT_EQ(s.plant_path, "/base/../plant/rover4_rear_heavy.toml");
+  EXPECT_TRUE(s.ground_speed_from_plant);
+  const auto lcm = sim::read_sim_settings(
+      ConfigReader::from_string(sim_config_text_with("[sim]\n", "[sim]\nground_speed = \"lcm\"\n"), "sim.toml"), "/base");
+  EXPECT_FALSE(lcm.ground_speed_from_plant);
+  EXPECT_THROW(sim::read_sim_settings(
+                   ConfigReader::from_string(sim_config_text_with("[sim]\n", "[sim]\nground_speed = \"wheels\"\n"), "sim.toml"),
+                   "/base"),
+               ConfigError);
   EXPECT_THROW(sim::read_sim_settings(ConfigReader::from_string("[node]\n", "x.toml"), "/base"), ConfigError);
 }
 

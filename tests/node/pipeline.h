@@ -75,7 +75,7 @@ struct Pipeline {
         if (lose && lose(f)) continue;
         if (front_end->handle(f, m)) loop.on_measurement(m);
       }
-      if (step_ % input_every == 0) sim::feed(plant.inputs(), plant_config, &loop.inputs());
+      if (step_ % input_every == 0) sim::feed(plant.inputs(), plant_config, true, &loop.inputs());
       loop.tick(t, front_end->stats());
     }
   }

@@ -1,6 +1,7 @@
 """wtim.lcm: live LCM through liblcm, in a private network namespace (the
 udpm multicast needs a route; ../shared/notes/vcan-under-qemu.md)."""
 import json
+import math
 import os
 import pathlib
 import shutil
@@ -18,7 +19,7 @@ def netns_available():
         subprocess.run(["unshare", "-rn", "true"], capture_output=True).returncode == 0
 
 
-def test_reads_back_its_own_message_and_the_nodes_estimates(bin_dir):
+def test_reads_back_its_own_message_and_the_nodes_estimates_fed_by_it(bin_dir):
     if not netns_available():
         if os.environ.get("WTIM_REQUIRE_TOOLS") == "1":
             pytest.fail("unshare and ip are required (WTIM_REQUIRE_TOOLS=1)")
@@ -32,6 +33,14 @@ def test_reads_back_its_own_message_and_the_nodes_estimates(bin_dir):
     assert r["estimates"] >= 3 and r["types"] == ["soil_estimate_t"]
     assert all(c > 0 for c in r["cohesion_Pa"])
     assert r["node_exit"] == 0
+    # End to end: a node whose only ground speed is the example's, over LCM,
+    # recovers the plant's FJS-1 (c 800 Pa, phi 37.2 deg) within issue 3's
+    # accuracy targets (the parameter table's: c 300 Pa, phi 1.5 deg).
+    assert r["fed_node_exit"] == 0
+    assert r["fed_estimates"] >= 3
+    assert not r["fed_last_stale"]
+    assert abs(r["fed_last_cohesion_Pa"] - 800.0) < 300.0
+    assert abs(math.degrees(r["fed_last_friction_angle_rad"]) - 37.2) < 1.5
 
 
 def test_callback_errors_surface_in_handle():

@@ -52,6 +52,7 @@ class SimCanSource : public node::CanSource {
   void run();
 
   plant::PlantConfig plant_config_;
+  bool ground_speed_from_plant_ = true;
   plant::WheelPlant plant_;
   std::unique_ptr<drivers::FdTransport> node_end_;
   std::unique_ptr<drivers::FdTransport> plant_end_;
@@ -61,9 +62,10 @@ class SimCanSource : public node::CanSource {
   std::thread thread_;
 };
 
-/// Feeds every input of `in` (ground speed, per-wheel drawbar and sinkage
-/// where the plant has those sensors) into `inputs`.
-void feed(const plant::RobotInputs& in, const plant::PlantConfig& config, RobotInputs* inputs);
+/// Feeds every input of `in` (the ground speed unless `with_ground_speed` is
+/// false, per-wheel drawbar and sinkage where the plant has those sensors)
+/// into `inputs`.
+void feed(const plant::RobotInputs& in, const plant::PlantConfig& config, bool with_ground_speed, RobotInputs* inputs);
 
 /// `--sim`: the source of the [sim] plant of the node config file at
 /// `config_path`, or nullptr with the reason on `err`.

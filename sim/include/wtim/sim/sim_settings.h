@@ -2,6 +2,9 @@
 // here, by the sim target, from the same file as the node's own tables (the
 // node delegates [sim] and knows no plant):
 //   [sim] plant = "<path of a [plant] config>", relative to the node config
+//         ground_speed = "plant" (default) | "lcm": "lcm" feeds the plant's
+//         ground speed to nobody, so that the node takes WTIM_GROUND_SPEED from
+//         LCM as on a robot (to test a ground-speed publisher end to end)
 #pragma once
 
 #include <string>
@@ -12,6 +15,7 @@ namespace wtim::sim {
 
 struct SimSettings {
   std::string plant_path;  ///< resolved against the node config's folder
+  bool ground_speed_from_plant = true;
 };
 
 /// Reads [sim] of `r` (relative paths against `base_dir`); rejects unknown
