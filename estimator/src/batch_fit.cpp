@@ -255,7 +255,12 @@ FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
   // Errors shared by neighbouring rows (a slip error that drifts along the
   // sweep) make the information overstate the data: the sandwich says so.
   if (q.scores.rows() == n) {
-    const Sandwich hac = sandwich_covariance(r.posterior.covariance_si, input.prior, q.scores.data(), n, input.free.size());
+    // The bread is the covariance at the stated noise: the scores carry the
+    // residuals' own size, so a residual-scaled bread counted chi2/dof twice
+    // more (a fit at chi2/dof 9 reported sigmas 9x too wide).  The sandwich
+    // must still exceed what is reported without it, scaled or not.
+    const Sandwich hac = sandwich_covariance(stated.covariance_si, input.prior, q.scores.data(), n, input.free.size(),
+                                             &r.posterior.covariance_si);
     r.sandwich_bandwidth = hac.bandwidth;
     r.sandwich_ratio = hac.largest_ratio;
     if (hac.used) {

@@ -104,6 +104,28 @@ TEST(BatchFit, ReportsWhereTheNoiseSigmaCameFrom) {
               0.35 * run.drawbar_sigma_N);
 }
 
+// Noise stated at a third of the truth: chi2/dof near 9, so the covariance
+// is residual-scaled, and its sigmas must be those of a fit told the true
+// noise.  (The sandwich's bread was the scaled covariance, which counted
+// chi2/dof twice more: sigmas 9x too wide.)
+TEST(BatchFit, NoiseStatedAtAThirdGivesTheSigmasOfTheTrueNoise) {
+  constexpr double kUnderstatement = 3.0;
+  constexpr double kSigmaRatioTolerance = 0.3;  ///< the scale is itself estimated from 48 rows
+  const ModelConfig truth = paper_config("table4_fjs1_wheel_a.toml");
+  const test::SyntheticRun run = test::synthetic_run(truth, fjs1_spec());
+  const FitResult told = fit_batch(input_for(perturbed_fjs1(), run.samples));
+  std::vector<FitSample> understated = run.samples;
+  for (FitSample& f : understated) {
+    for (double& sd : f.sigma) sd /= kUnderstatement;
+  }
+  const FitResult r = fit_batch(input_for(perturbed_fjs1(), understated));
+  EXPECT_NE(r.covariance_kind, CovarianceKind::kStatedNoise);
+  EXPECT_GT(r.chi2_per_dof, 4.0);
+  for (int i = 0; i < r.free.size(); ++i) {
+    EXPECT_NEAR(r.posterior.std_si[i] / told.posterior.std_si[i], 1.0, kSigmaRatioTolerance) << r.free.path(i);
+  }
+}
+
 TEST(BatchFit, TooFewSamplesOrNoChannelSaysWhatIsMissing) {
   const ModelConfig truth = paper_config("table4_fjs1_wheel_a.toml");
   std::vector<FitSample> two = test::synthetic_run(truth, fjs1_spec()).samples;

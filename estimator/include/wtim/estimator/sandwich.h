@@ -34,8 +34,11 @@ struct Sandwich {
 };
 
 /// `scores` is n x k, row-major, in sample (time) order; `covariance_si` the
-/// model-based C.  Fewer than 2k samples: not used.
+/// model-based C at the stated noise, the sandwich's bread.  `reference`, when
+/// given, is the covariance it must exceed to be used, and what it falls back
+/// to (a residual-scaled C); by default the bread.  Fewer than 2k samples:
+/// not used.
 Sandwich sandwich_covariance(const Eigen::MatrixXd& covariance_si, const Prior& prior, const double* scores, int n,
-                             int k);
+                             int k, const Eigen::MatrixXd* reference = nullptr);
 
 }  // namespace wtim::estimator
