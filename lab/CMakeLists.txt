@@ -4,7 +4,7 @@
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 wtim_add_library(lab
-  SOURCES src/catalogue.cpp src/residuals.cpp src/diagnose.cpp src/model_selection.cpp src/report_json.cpp src/html_report.cpp
+  SOURCES src/catalogue.cpp src/residuals.cpp src/prediction_sigma.cpp src/diagnose.cpp src/model_selection.cpp src/report_json.cpp src/html_report.cpp
           src/soil_test_data.cpp src/soil_test_least_squares.cpp src/plate_sinkage_fit.cpp src/plate_trial_spread.cpp src/shear_test_fit.cpp
           src/soil_test_report.cpp
   PUBLIC wtim::estimator wtim::io nlohmann_json::nlohmann_json

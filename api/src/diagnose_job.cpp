@@ -15,12 +15,18 @@
 namespace wtim::api {
 
 namespace {
-/// One row per sample: inputs, measured, baseline and after predictions.
+/// One row per sample: inputs, measured, baseline and after predictions;
+/// then each prediction's sigma from its fit's covariance (empty: unknown).
 bool write_residuals_csv(const std::string& path, const lab::DiagnoseResult& r) {
   std::ofstream o(path);
   o << "slip,slip_angle_deg,load_N,status_baseline,status_after";
   for (const char* c : kChannelColumns) o << ",measured_" << c << ",sigma_" << c << ",baseline_" << c << ",after_" << c;
+  for (const char* c : kChannelColumns) o << ",sigma_baseline_" << c << ",sigma_after_" << c;
   o << "\n";
+  const auto sigma_cell = [&o](const std::vector<lab::ChannelArray>& v, std::size_t i, std::size_t k) {
+    o << ",";
+    if (i < v.size() && v[i][k] >= 0.0) o << v[i][k];
+  };
   for (std::size_t i = 0; i < r.samples_used.size(); ++i) {
     const estimator::FitSample& s = r.samples_used[i];
     o << s.slip << "," << s.slip_angle_rad / kDegToRad << "," << s.load_N << "," << r.baseline_eval[i].status << ","
@@ -35,6 +41,15 @@ bool write_residuals_csv(const std::string& path, const lab::DiagnoseResult& r) 
       if (r.baseline_eval[i].ok()) o << r.baseline_eval[i].predicted[k];
       o << ",";
       if (r.after_eval[i].ok()) o << r.after_eval[i].predicted[k];
+    }
+    for (std::size_t k = 0; k < kNumChannels; ++k) {
+      const bool has = s.has(static_cast<int>(k));
+      if (!has) {
+        o << ",,";
+        continue;
+      }
+      sigma_cell(r.baseline_prediction_sigma, i, k);
+      sigma_cell(r.after_prediction_sigma, i, k);
     }
     o << "\n";
   }

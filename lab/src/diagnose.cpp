@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "wtim/estimator/prior.h"
+#include "wtim/lab/prediction_sigma.h"
 
 namespace wtim::lab {
 
@@ -51,6 +52,7 @@ estimator::FitResult fit(const ModelConfig& model, const FreeParameters& free, c
 struct Contender {
   std::string name;
   ModelConfig full;  ///< the full-data fit (params), once made
+  Eigen::MatrixXd covariance_si;  ///< of the full-data fit's free parameters
   FreeParameters free;
   std::function<ModelConfig(const Params<double>& baseline)> start_from;
   bool ok = true;
@@ -80,12 +82,14 @@ Contender candidate(const LabEffect& e, const FreeParameters& base_free, const M
     try {
       if (st.progress) st.progress("fitting " + e.name + " (start " + std::to_string(a + 1) + ") on all samples");
       ModelConfig fitted = trial;
-      fitted.params = fit(trial, c.free, {}, samples, st).params;
+      const estimator::FitResult f = fit(trial, c.free, {}, samples, st);
+      fitted.params = f.params;
       int n = 0;
       const double z = normalised_rms(samples, evaluate_samples(fitted, samples), &n);
       if (std::isfinite(z) && z * z * n < best_chi2) {
         best_chi2 = z * z * n;
         c.full = fitted;
+        c.covariance_si = f.posterior.covariance_si;
         c.start_index = static_cast<int>(a);
       }
     } catch (const std::exception& ex) {
@@ -191,6 +195,7 @@ ModelScore score(const Contender& m, const std::vector<Params<double>>& fold_bas
   s.effect = m.name;
   s.free = m.free.ids();
   s.model = m.full;
+  s.covariance_si = m.covariance_si;
   s.start_index = m.start_index;
   s.held_out.resize(group_count);
   if (!m.ok) {
@@ -406,7 +411,9 @@ DiagnoseResult diagnose(const ModelConfig& model, const estimator::NoiseConfig& 
   b.name = "baseline";
   b.free = base_free;
   b.full = model;
-  b.full.params = fit(model, base_free, {}, samples, settings).params;
+  const estimator::FitResult base_fit = fit(model, base_free, {}, samples, settings);
+  b.full.params = base_fit.params;
+  b.covariance_si = base_fit.posterior.covariance_si;
   b.start_from = [&model](const Params<double>&) { return model; };  // the baseline's folds start from the config
   models.push_back(b);
   for (const LabEffect& e : effect_catalogue()) {
@@ -435,6 +442,10 @@ DiagnoseResult diagnose(const ModelConfig& model, const estimator::NoiseConfig& 
   channel_verdicts(&r);
   const ModelConfig& after = r.recommended >= 0 ? r.candidates.front().model : r.baseline.model;
   r.after_eval = evaluate_samples(after, samples);
+  const ModelScore& after_score_of = r.recommended >= 0 ? r.candidates.front() : r.baseline;
+  r.baseline_prediction_sigma = prediction_sigma(r.baseline.model, base_free, r.baseline.covariance_si, samples);
+  r.after_prediction_sigma =
+      prediction_sigma(after, FreeParameters::of(after_score_of.free), after_score_of.covariance_si, samples);
   r.after_analysis = analyse_residuals(samples, r.after_eval, model.params.radius_m());
   const double after_score = r.recommended >= 0 ? r.candidates.front().cv_score : r.baseline.cv_score;
   if (after_score > kNearNoise) {

@@ -1,5 +1,6 @@
 #include "wtim/lab/report_json.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <ostream>
@@ -95,6 +96,13 @@ json diagnose_json(const DiagnoseResult& r) {
               {"aic", s.aic},         {"bic", s.bic},       {"free", params_json(s.model, s.free)},
               {"seconds", s.seconds}};
     if (!s.ok) o["error"] = s.error;
+    // One sigma of each free parameter, in config units, from the full-data fit.
+    json free_std = json::object();
+    for (std::size_t i = 0; i < s.free.size() && static_cast<Eigen::Index>(i) < s.covariance_si.rows(); ++i) {
+      const auto k = static_cast<Eigen::Index>(i);
+      free_std[param_info(s.free[i]).path] = std::sqrt(std::max(s.covariance_si(k, k), 0.0)) / param_info(s.free[i]).config_to_si;
+    }
+    o["free_std"] = free_std;
     o["failed"] = !s.ok;
     o["plausible"] = s.ok && s.plausible();
     json implausible = json::array();

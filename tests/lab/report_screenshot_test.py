@@ -45,9 +45,15 @@ def main(wtim, source, work):
     assert os.path.exists(page), "no report.html"
     with open(page) as f:
         expected = len(re.findall(r'<img class="plot"', f.read()))
-    assert expected == 4, "expected 4 plots in the page, found %d" % expected
+    assert expected == 5, "expected 5 plots in the page, found %d" % expected
     with open(page) as f:
         html_text = f.read()
+    for section in ("verdict", "parameters", "r2-by-slip-angle", "data-flags", "rejected-rows", "sigma-sources"):
+        assert 'id="%s"' % section in html_text, "the page has no %s section" % section
+    assert "&plusmn;" in html_text, "the parameter table gives no sigma"
+    with open(os.path.join(out, "residuals.csv")) as f:
+        header = f.readline().strip().split(",")
+    assert "sigma_baseline_drawbar_N" in header and "sigma_after_drawbar_N" in header, header
     with open(os.path.join(out, "report.json")) as f:
         commit = json.load(f)["provenance"]["commit"]
     assert 'id="provenance"' in html_text and commit in html_text, "the page names no provenance (commit %s)" % commit

@@ -49,6 +49,7 @@ struct ModelScore {
   std::string error;   ///< why it could not be scored
   ModelConfig model;   ///< the full-data fit's parameters
   std::vector<Param> free;
+  Eigen::MatrixXd covariance_si;  ///< of `free`, from the full-data fit
   ChannelArray cv_rms{};        ///< held-out RMS per channel [channel unit]
   double cv_score = 0.0;        ///< held-out RMS of r / sigma over all channels
   int cv_failed = 0;            ///< held-out samples the model could not evaluate
@@ -100,6 +101,8 @@ struct DiagnoseResult {
   std::array<ScoringSigmaSource, kNumChannels> sigma_source{};
   std::array<double, kNumChannels> scoring_sigma{};  ///< a channel's pooled or residual sigma (0: per sample)
   std::vector<SampleEvaluation> after_eval;
+  /// Each row's prediction sigma from the fit's covariance (prediction_sigma.h; -1: unknown).
+  std::vector<ChannelArray> baseline_prediction_sigma, after_prediction_sigma;
   ResidualAnalysis after_analysis;     ///< with the recommended effect (the baseline's when none)
   std::vector<estimator::FitSample> samples_used;  ///< with the sigmas the scores used
 };
