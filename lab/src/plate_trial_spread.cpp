@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "wtim/lab/plate_sinkage_fit.h"
+#include "wtim/lab/soil_test_report.h"
 
 namespace wtim::lab {
 
@@ -90,7 +91,11 @@ std::optional<PlateTrialSpread> plate_trial_spread(const std::vector<PlateReadin
     }
     try {
       const PlateSinkageFit f = fit_plate_sinkage(rs);
-      if (f.quality.converged && f.k_c.value && f.k_phi.value && f.n.value) {
+      // A combination is a result by the whole run's own rule: converged,
+      // and inside the physical bounds (implausible_results).
+      SoilTestReport one;
+      one.plate = f;
+      if (implausible_results(one).empty() && f.k_c.value && f.k_phi.value && f.n.value) {
         kc.push_back(*f.k_c.value);
         kphi.push_back(*f.k_phi.value);
         n.push_back(*f.n.value);

@@ -62,6 +62,25 @@ TEST(PlateTrialSpread, TheSpreadScalesWithTheVariationBetweenTrials) {
   EXPECT_GT(twenty->k_phi_std, 0.05 * kKphi);
 }
 
+TEST(PlateTrialSpread, ACombinationOutsideThePhysicalBoundsIsNoResult) {
+  // One trial of the narrowest plate reads 2000x too stiff (a unit slip in
+  // its log): every combination with it fits k_phi beyond the parameter
+  // table's bound of 1e9, and the whole run's own check refuses each.
+  constexpr double kAbsurd = 2000.0;
+  std::vector<PlateReading> rs = trials(0.1, 7);
+  const std::string bad = rs.front().test;
+  for (PlateReading& r : rs) {
+    if (r.test == bad) r.pressure_Pa *= kAbsurd;
+  }
+  std::string why;
+  const std::optional<PlateTrialSpread> s = plate_trial_spread(rs, &why);
+  ASSERT_TRUE(s) << why;
+  const int with_bad = kTrialsPerWidth * kTrialsPerWidth;  // the bad trial, then any one of each other width
+  EXPECT_EQ(s->failed, with_bad);
+  EXPECT_EQ(s->combinations, 27 - with_bad);
+  EXPECT_LT(s->k_phi_mean, 2.0 * kKphi) << "only the combinations without the bad trial";
+}
+
 TEST(PlateTrialSpread, IdenticalTrialsSpreadOnlyByTheirReadingNoise) {
   // No variation between trials: each combination sees a third of the
   // readings, so its own sigma is sqrt(3) times the pooled fit's, and the
