@@ -6,6 +6,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "wtim/api/reference_prior.h"
+
 #include "wtim/config/hardware_facts.h"
 #include "wtim/estimator/estimator_config.h"
 #include "wtim/lab/catalogue.h"
@@ -92,6 +94,12 @@ DiagnoseJob run_diagnose_job(const ConfigReader& reader, const DiagnoseRequest& 
   std::vector<std::string> notes;
   const std::shared_ptr<const estimator::SoilLibrary> library = load_prior_library(reader, &notes);
   settings.prior = read_config_priors(reader, model.params, library);  // as wtim fit reads [priors]
+  if (!request.reference.empty()) {
+    const ReferenceFit reference = read_reference_fit(request.reference);
+    settings.prior = with_reference(reference, settings.prior);
+    notes.push_back("prior: the soil of the reference fit " + request.reference + " (" +
+                    std::to_string(reference.params.size()) + " parameters, with its covariance)");
+  }
   settings.library = library.get();  // the classes a plausible soil lies in
   settings.prior_class = estimator::read_prior_class(reader).value_or("");
   settings.fit = estimator::read_fit_settings(reader);

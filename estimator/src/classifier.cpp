@@ -101,12 +101,13 @@ bool data_likelihood(const Eigen::VectorXd& x, const Eigen::MatrixXd& cov, const
   const Eigen::VectorXd xs = x.cwiseQuotient(scale);
   Eigen::VectorXd h = j * xs;
   if (fit_prior != nullptr) {
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double sd = fit_prior->std_si[static_cast<std::size_t>(i)] / scale[i];
-      if (!(sd > 0.0) || !std::isfinite(sd)) continue;  // no prior on it: nothing to take out
-      j(i, i) -= 1.0 / (sd * sd);
-      h[i] -= fit_prior->mean_si[static_cast<std::size_t>(i)] / scale[i] / (sd * sd);
-    }
+    // The prior's information in the scaled coordinates (S Lambda S), and its
+    // part of h (S Lambda mu); a parameter without a prior has none.
+    const Eigen::MatrixXd lambda = prior_information(*fit_prior, static_cast<int>(n));
+    Eigen::VectorXd mean(n);
+    for (Eigen::Index i = 0; i < n; ++i) mean[i] = fit_prior->mean_si[static_cast<std::size_t>(i)];
+    j -= scale.asDiagonal() * lambda * scale.asDiagonal();
+    h -= scale.asDiagonal() * (lambda * mean);
   }
   Eigen::MatrixXd jp, jinv;
   int rank = 0;

@@ -40,9 +40,11 @@ bool Posterior::all_identifiable() const {
 
 Posterior analyse_posterior(const Eigen::MatrixXd& data_information, const Prior& prior, double identifiable_ratio) {
   const auto k = data_information.rows();
-  Eigen::VectorXd d(k);
-  for (Eigen::Index i = 0; i < k; ++i) d[i] = prior.std_si[static_cast<std::size_t>(i)];
-  const Eigen::MatrixXd hn = d.asDiagonal() * data_information * d.asDiagonal() + Eigen::MatrixXd::Identity(k, k);
+  // Prior-normalised coordinates: theta = L u with L L^T the prior's
+  // covariance (diag of its sigmas when it is diagonal), where the prior is
+  // the identity and Hn = L^T I L + 1.
+  const Eigen::MatrixXd l = prior_sqrt_covariance(prior, static_cast<int>(k));
+  const Eigen::MatrixXd hn = l.transpose() * data_information * l + Eigen::MatrixXd::Identity(k, k);
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (hn + hn.transpose()));
   Posterior post;
   post.eigenvalues = eig.eigenvalues();
@@ -62,9 +64,10 @@ Posterior analyse_posterior(const Eigen::MatrixXd& data_information, const Prior
   // Hn^-1 = V diag(1/lambda) V^T; every lambda >= 1 because of the prior.
   const Eigen::MatrixXd cov_n =
       post.eigenvectors * post.eigenvalues.cwiseInverse().asDiagonal() * post.eigenvectors.transpose();
-  post.covariance_si = d.asDiagonal() * cov_n * d.asDiagonal();
+  post.covariance_si = l * cov_n * l.transpose();
   post.std_si = post.covariance_si.diagonal().cwiseSqrt();
-  post.std_ratio = cov_n.diagonal().cwiseSqrt();
+  post.std_ratio.resize(k);
+  for (Eigen::Index i = 0; i < k; ++i) post.std_ratio[i] = post.std_si[i] / prior.std_si[static_cast<std::size_t>(i)];
   post.correlation = post.covariance_si;
   for (Eigen::Index i = 0; i < k; ++i) {
     for (Eigen::Index j = 0; j < k; ++j) post.correlation(i, j) /= post.std_si[i] * post.std_si[j];
@@ -111,11 +114,9 @@ Posterior with_covariance(Posterior post, const Eigen::MatrixXd& covariance_si, 
 GaussNewtonStep gauss_newton_step(const Eigen::VectorXd& data_gradient, const Posterior& post, const Prior& prior,
                                   const double* theta) {
   const auto k = data_gradient.size();
-  Eigen::VectorXd g = data_gradient;
-  for (Eigen::Index i = 0; i < k; ++i) {
-    const auto j = static_cast<std::size_t>(i);
-    g[i] += (theta[j] - prior.mean_si[j]) / (prior.std_si[j] * prior.std_si[j]);
-  }
+  Eigen::VectorXd offset(k);
+  for (Eigen::Index i = 0; i < k; ++i) offset[i] = theta[i] - prior.mean_si[static_cast<std::size_t>(i)];
+  const Eigen::VectorXd g = data_gradient + prior_information(prior, static_cast<int>(k)) * offset;
   GaussNewtonStep step;
   step.delta_si = -post.covariance_si * g;
   step.cost_decrease = -0.5 * g.dot(step.delta_si);

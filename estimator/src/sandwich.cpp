@@ -70,7 +70,7 @@ Sandwich sandwich_covariance(const Eigen::MatrixXd& covariance_si, const Prior& 
     const Eigen::MatrixXd gamma = s.bottomRows(n - l).transpose() * s.topRows(n - l);
     omega += w * (gamma + gamma.transpose());
   }
-  for (int i = 0; i < k; ++i) omega(i, i) += 1.0 / std::pow(prior.std_si[static_cast<std::size_t>(i)], 2);
+  omega += prior_information(prior, k);
   out.covariance_si = covariance_si * omega * covariance_si;
   out.covariance_si = 0.5 * (out.covariance_si + out.covariance_si.transpose());
   for (int i = 0; i < k; ++i) {

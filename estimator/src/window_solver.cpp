@@ -17,10 +17,15 @@ namespace wtim::estimator {
 namespace detail {
 
 namespace {
+/// A with A^T A = the prior's information, so that NormalPrior's cost
+/// |A (x - mean)|^2 is the prior's: 1/sigma on the diagonal of a diagonal prior.
 Eigen::MatrixXd prior_sqrt_information(const Prior& prior, int n) {
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
-  for (int i = 0; i < n; ++i) a(i, i) = 1.0 / prior.std_si[static_cast<std::size_t>(i)];
-  return a;
+  if (prior.covariance_si.rows() != n) {
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+    for (int i = 0; i < n; ++i) a(i, i) = 1.0 / prior.std_si[static_cast<std::size_t>(i)];
+    return a;
+  }
+  return Eigen::LLT<Eigen::MatrixXd>(prior_information(prior, n)).matrixU();
 }
 
 Eigen::VectorXd prior_mean(const Prior& prior, int n) {

@@ -266,6 +266,36 @@ TEST(WtimDiagnose, AStatedSmoothWheelRulesOutTheLugsWithANote) {
   EXPECT_EQ(wtim("fit --config " + config + " --data " + path).exit_code, 0);
 }
 
+// Issue 15, item 3: the soil of a reference fit (another wheel on the same
+// soil) as the prior, with its covariance; a bad reference is named.
+TEST(WtimDiagnose, AReferenceFitsSoilAndCovarianceAreThePrior) {
+  const std::string data = synthetic_csv("reference");
+  const std::string fit_json = std::string(WTIM_BINARY_DIR) + "/wtim_cli_test.reference.json";
+  const CliRun f = wtim("fit --config " + kWheelA + " --data " + data + " --quiet --output " + fit_json);
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  const nlohmann::json reference = nlohmann::json::parse(::wtim::test::read_text_file(fit_json));
+  const CliRun d = wtim("diagnose --config " + kWheelA + " --data " + data + " --folds 2 --quiet --candidates sidewalls " +
+                        "--reference " + fit_json);
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  const nlohmann::json j = nlohmann::json::parse(d.out);
+  bool noted = false;
+  for (const auto& n : j["notes"]) noted = noted || n.get<std::string>().find("reference fit") != std::string::npos;
+  EXPECT_TRUE(noted) << j["notes"].dump();
+  // The same data again, now with their own soil as the prior: the baseline's
+  // sigma can only shrink (by about 1/sqrt(2): two equal informations).
+  constexpr double kSqrtHalf = 0.7071, kTolerance = 0.05;
+  for (const auto& [path, sd] : j["baseline"]["fit"]["free_std"].items()) {
+    const double ref = reference["params"][path]["std"].get<double>();
+    EXPECT_NEAR(sd.get<double>() / ref, kSqrtHalf, kTolerance) << path;
+  }
+  const std::string bad = std::string(WTIM_BINARY_DIR) + "/wtim_cli_test.bad_reference.json";
+  std::ofstream(bad) << R"({"free": ["soil.nonsense"], "params": {}, "correlation": [[1.0]]})";
+  const CliRun e = wtim("diagnose --config " + kWheelA + " --data " + data + " --quiet --reference " + bad);
+  EXPECT_NE(e.exit_code, 0);
+  EXPECT_NE(e.err.find("--reference"), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("soil.nonsense"), std::string::npos) << e.err;
+}
+
 TEST(WtimFit, StartValuesAndFreeListsAreValidated) {
   const std::string data = synthetic_csv("start");
   const CliRun start = wtim("fit --config " + kWheelA + " --data " + data + " --start soil.sinkage_exponent=0");

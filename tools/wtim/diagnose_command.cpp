@@ -19,7 +19,7 @@ namespace wtim::cli {
 
 namespace {
 struct DiagnoseFlags {
-  std::string config, data, free = estimator::kDefaultFreeList, candidates, out, python = "/usr/bin/python3";
+  std::string config, data, free = estimator::kDefaultFreeList, candidates, out, python = "/usr/bin/python3", reference;
   int folds = 5;
   unsigned seed = 1;
   bool quiet = false;
@@ -46,6 +46,7 @@ api::DiagnoseRequest request_of(const DiagnoseFlags& f) {
   request.argument_prefix = "--";
   std::istringstream names(f.candidates);
   for (std::string name; std::getline(names, name, ',');) request.candidates.push_back(name);
+  request.reference = f.reference;
   if (!f.quiet) {
     const auto t0 = std::chrono::steady_clock::now();
     request.progress = [t0](const std::string& what) {
@@ -97,6 +98,10 @@ void add_diagnose_command(CLI::App& app, int* exit_code) {
   cmd->add_option("--candidates", f->candidates,
                   "comma-separated effects to try (default: all not enabled): " + api::candidate_names());
   cmd->add_option("--out", f->out, "folder for report.json, residuals.csv and report.html");
+  cmd->add_option("--reference", f->reference,
+                  "JSON of a `wtim fit` of the same soil (another wheel): its soil and covariance are the prior, "
+                  "so that the lab looks for what differs")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--python", f->python, "Python with matplotlib for the HTML report")->capture_default_str();
   cmd->add_flag("--quiet", f->quiet, "no progress on stderr");
   cmd->callback([f, exit_code] { *exit_code = run_diagnose(*f); });

@@ -22,6 +22,9 @@ struct DiagnoseRequest {
   int folds = 5;
   unsigned seed = 1;
   std::vector<std::string> candidates;  ///< effect names; empty: every one not enabled
+  /// A reference fit (`wtim fit`'s JSON) whose soil and covariance are the
+  /// prior of the parameters it shares (reference_prior.h); empty: none.
+  std::string reference;
   std::function<void(const std::string&)> progress;
   std::string argument_prefix;  ///< prefixed to "candidates" in messages: "--" on the command line
 };
