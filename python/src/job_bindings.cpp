@@ -107,8 +107,9 @@ class DiagnosisCore {
 
 DiagnosisCore diagnose(const std::string& toml_text, const std::string& config_name, const std::string& csv_text,
                        const std::string& data_name, const std::string& free, int folds, unsigned seed,
-                       const std::vector<std::string>& candidates) {
+                       const std::vector<std::string>& candidates, const std::string& reference) {
   api::DiagnoseRequest request;
+  request.reference = reference;
   request.data = source_of(csv_text, data_name);
   request.free = free;
   request.folds = folds;
@@ -130,7 +131,8 @@ void register_jobs(py::module_& m) {
       .def_property_readonly("rejections", &DiagnosisCore::rejections)
       .def("write_report", &DiagnosisCore::write_report, py::arg("dir"), py::arg("python"));
   m.def("diagnose", &diagnose, py::arg("toml_text"), py::arg("config_name"), py::arg("csv_text"),
-        py::arg("data_name"), py::arg("free"), py::arg("folds"), py::arg("seed"), py::arg("candidates"));
+        py::arg("data_name"), py::arg("free"), py::arg("folds"), py::arg("seed"), py::arg("candidates"),
+        py::arg("reference") = "");
   m.attr("CANDIDATES") = api::candidate_names();
   std::vector<std::string> channels(kChannelColumns.begin(), kChannelColumns.end());
   m.attr("CHANNEL_COLUMNS") = channels;

@@ -1,7 +1,10 @@
 """wtim.fit, wtim.compare and wtim.diagnose: the `wtim fit`, `compare` and
 `diagnose` commands on a pandas DataFrame, through the same C++ (wtim::api).
 Their JSON is each result's `.json`; the tables are DataFrames."""
+import contextlib
 import json
+import os
+import tempfile
 
 import numpy as np
 import pandas as pd
@@ -208,15 +211,34 @@ class Diagnosis:
         return self.json[key]
 
 
-def diagnose(df, model, free=_DEFAULT_FREE, folds=5, seed=1, candidates=None):
+@contextlib.contextmanager
+def _reference_file(reference):
+    """The path of a reference fit's JSON: a FitResult's, written to a
+    temporary file for the call, or the path given ("" for none)."""
+    if reference is None:
+        yield ""
+    elif isinstance(reference, FitResult):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "reference_fit.json")
+            with open(path, "w") as f:
+                json.dump(reference.json, f)
+            yield path
+    else:
+        yield os.fspath(reference)
+
+
+def diagnose(df, model, free=_DEFAULT_FREE, folds=5, seed=1, candidates=None, reference=None):
     """Fits the baseline, scores every candidate effect (or `candidates`) by
     cross-validation, and recommends one or none.  The valid candidate names
-    are wtim.diagnose.candidates."""
+    are wtim.diagnose.candidates.  `reference`: a FitResult of another wheel
+    on the same soil (wtim.fit), or the path of `wtim fit`'s JSON, whose soil
+    and covariance are the prior (`wtim diagnose --reference`)."""
     model = _model_of(model)
     if isinstance(candidates, str):
         candidates = [c for c in candidates.split(",") if c]
-    core = _wtim.diagnose(model.toml, model.source, _csv_of(df), _DATA_NAME, _free_list(free), int(folds), int(seed),
-                          list(candidates or []))
+    with _reference_file(reference) as reference_path:
+        core = _wtim.diagnose(model.toml, model.source, _csv_of(df), _DATA_NAME, _free_list(free), int(folds),
+                              int(seed), list(candidates or []), reference_path)
     rejected = _rejected_frame(core.rejections, df.index)
     if core.failed:
         raise FitFailed(json.loads(core.report_json()), rejected)

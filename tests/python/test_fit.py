@@ -116,3 +116,18 @@ def test_diagnosis_report_folder(run1, wheel_a, tmp_path):
     assert json.loads((tmp_path / "lab" / "report.json").read_text())["samples"] == d["samples"]
     residuals = pd.read_csv(tmp_path / "lab" / "residuals.csv")
     assert len(residuals) == len(run1)
+
+
+def test_diagnose_takes_a_reference_fit_as_the_soil_prior(run1, wheel_a, tmp_path):
+    # A FitResult or the path of its JSON: the same prior (wtim diagnose --reference).
+    ref = wtim.fit(run1, wheel_a)
+    by_result = wtim.diagnose(run1, wheel_a, candidates=["wong_shear"], folds=3, reference=ref)
+    assert any("reference fit" in n for n in by_result["notes"])
+    path = tmp_path / "ref.json"
+    path.write_text(json.dumps(ref.json))
+    by_path = wtim.diagnose(run1, wheel_a, candidates=["wong_shear"], folds=3, reference=path)
+    assert by_path["baseline"]["fit"]["free_std"] == by_result["baseline"]["fit"]["free_std"]
+    for name, sd in by_path["baseline"]["fit"]["free_std"].items():
+        assert sd < ref.params.loc[name, "std"], name  # the same data twice: narrower
+    with pytest.raises(ValueError, match="--reference"):
+        wtim.diagnose(run1, wheel_a, candidates=["wong_shear"], folds=3, reference=tmp_path / "missing.json")
