@@ -12,23 +12,41 @@ void start_if_unset(ModelConfig* m, Param id, double value) {
   if (!((*m).params[id] > 0.0)) m->params[id] = value;
 }
 
+/// After `enable` (lugs on the configured rim): lugs of `fraction` of the
+/// rim instead, still on it.
+void set_lugs_on_rim(ModelConfig* m, double fraction) {
+  const double rim = m->params.radius_m() - m->params[Param::kGrouserHeight];
+  m->params[Param::kGrouserHeight] = fraction * rim;
+  m->params[Param::kRadius] = rim + m->params[Param::kGrouserHeight];
+}
+
 std::vector<LabEffect> paper_effects() {
   std::vector<LabEffect> out;
   out.push_back(LabEffect{
       "grousers", "contact_geometry", "wheel.grouser_height > 0",
       "lugged-wheel stresses: grouser-tip shear radius, soil trapped between lugs and lug-face thrust (eq 28-33)",
       "Ding et al., the WTIM paper, eq 28-33",
-      {Param::kGrouserHeight, Param::kGrouserAreaRatio},
+      // The radius is freed with the lugs (issue 15, item 6): the model's r is
+      // the lug-tip radius, and a config without lugs states the rim.  Kept
+      // at the configured value, lugs could only grow inward from it, and
+      // data from a lugged wheel whose rim the config states stayed 8x the
+      // noise after the "right" recommendation.
+      {Param::kGrouserHeight, Param::kGrouserAreaRatio, Param::kRadius},
       {},
       [](const ModelConfig& m) { return m.params.has_grousers(); },
       [](ModelConfig* m) {
-        m->params[Param::kGrouserHeight] = 0.05 * m->params.radius_m();  // lugs of 5 % of r
+        // Lugs of 5 % of the configured radius, on it as the rim: tip = rim + h_g.
+        m->params[Param::kGrouserHeight] = 0.05 * m->params.radius_m();
+        m->params[Param::kRadius] += m->params[Param::kGrouserHeight];
         start_if_unset(m, Param::kGrouserAreaRatio, 0.1);
       },
-      {[](ModelConfig* m) { m->params[Param::kGrouserHeight] = 0.1 * m->params.radius_m(); },
+      {[](ModelConfig* m) { set_lugs_on_rim(m, 0.1); },
        [](ModelConfig* m) {
-         m->params[Param::kGrouserHeight] = 0.1 * m->params.radius_m();
+         set_lugs_on_rim(m, 0.1);
          m->params[Param::kGrouserAreaRatio] = 0.3;
+       },
+       [](ModelConfig* m) {  // the configured radius as the tip radius (the lugs within it)
+         m->params[Param::kRadius] -= m->params[Param::kGrouserHeight];
        }}});
   out.push_back(LabEffect{
       "sidewalls", "wrench", "wheel.sidewalls = true",

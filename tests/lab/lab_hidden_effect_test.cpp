@@ -110,6 +110,18 @@ TEST(HiddenEffect, Grousers) {
             kSigmaA, {}});
 }
 
+// Issue 15, item 6: the config states the rim of a wheel that has lugs
+// (tip radius = rim + h_g); the lugged candidate must explain it to the noise.
+TEST(HiddenEffect, GrousersOnTheConfiguredRim) {
+  run_case({"grousers_on_rim", "table4_fjs1_wheel_a.toml", "grousers",
+            [](ModelConfig* m) {
+              m->params[Param::kGrouserHeight] = 0.008;
+              m->params[Param::kGrouserAreaRatio] = 0.11;
+              m->params[Param::kRadius] += 0.008;
+            },
+            kSigmaA, {}});
+}
+
 TEST(HiddenEffect, WongShear) {
   run_case({"wong_shear", "table4_fjs1_wheel_a.toml", "wong_shear",
             [](ModelConfig* m) {
