@@ -179,6 +179,7 @@ void EstimationLoop::process(const drivers::WheelMeasurement& m) {
   set_input_noise(*config_, &block);  // the block's own: its errors average as their sources do
   if (estimator_.push(block.fit) == estimator::PushResult::kAccepted) {
     ++counters_.samples_used;
+    wheel_fused_[w] = true;
     // The estimate's age is that of the newest CAN frame it contains.
     newest_sample_s_ = std::max(newest_sample_s_, block.fit.time_s);
   } else {
@@ -252,6 +253,7 @@ void EstimationLoop::solve() {
   if (estimator_.changes_detected() != changes_before) {
     // The window restarted at the change: subscribers see it as a reset.
     residuals_.reset();
+    wheel_fused_.fill(false);
     reset_flag_ = true;
     change_at_distance_m_ = inputs_->distance_travelled_m();
   }
@@ -321,7 +323,7 @@ void EstimationLoop::publish_estimate(double now_s) {
   if (c.disagreeing_wheels != 0) q |= soil_estimate_t::QUALITY_WHEEL_DISAGREES;
   c.extra_quality_flags = q;
   int used = 0;
-  for (std::size_t w = 0; w < config_->wheels.num_wheels; ++w) used += residuals_.seen(w) && !stale_[w] ? 1 : 0;
+  for (std::size_t w = 0; w < config_->wheels.num_wheels; ++w) used += wheel_fused_[w] && !stale_[w] ? 1 : 0;
   c.wheels_used = used;
   c.residual_rms_Nm = residuals_.rms_Nm(config_->wheels.num_wheels);
   c.newest_sample_s = solved_newest_sample_s_;
@@ -416,6 +418,7 @@ void EstimationLoop::on_command(const command_t& c) {
     return;
   }
   residuals_.reset();
+  wheel_fused_.fill(false);
   for (SampleAverager& a : averagers_) a.clear();
   terrain_ = estimator::Classification{};
   reset_flag_ = true;

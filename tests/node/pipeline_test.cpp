@@ -193,6 +193,17 @@ TEST(Pipeline, ASilentWheelIsFlaggedAndItsReturnIsHeldOff) {
   EXPECT_EQ(last.wheel_frame_gaps[0], 0);
 }
 
+TEST(Pipeline, EveryEstimateCountsTheWheelsFusedIntoIt) {
+  // The first estimate too: the wheels whose samples its window holds, not
+  // those with a residual against an earlier estimate (there is none).
+  Pipeline p(test::sim_config(), false);
+  p.run(4.0);
+  ASSERT_FALSE(p.out.estimates.empty());
+  for (const soil_estimate_t& e : p.out.estimates) {
+    EXPECT_EQ(e.wheels_used, static_cast<int>(p.config.wheels.num_wheels)) << "estimate " << e.sequence;
+  }
+}
+
 TEST(Pipeline, EstimatesWhileAWheelIsStaleAreFlagged) {
   Pipeline p(test::sim_config(), false);
   p.run(6.0);

@@ -124,6 +124,10 @@ class EstimationLoop {
   estimator::Classification terrain_;
   NodeCounters counters_;
   ResidualTracker residuals_;
+  /// Wheels with a sample in the estimator since the last restart (a reset
+  /// or a detected change): soil_estimate_t.wheels_used.  Not the residual
+  /// tracker's, which starts only with the first estimate.
+  std::array<bool, drivers::kMaxWheels> wheel_fused_{};
   SampleAligner aligner_;
   std::array<SampleAverager, drivers::kMaxWheels> averagers_{};
   std::array<bool, drivers::kMaxWheels> stale_{};
