@@ -190,7 +190,17 @@ void EstimationLoop::process(const drivers::WheelMeasurement& m) {
 
 void EstimationLoop::publish_wheel_state(const WheelSample& s, bool used) {
   const std::size_t w = s.measurement.wheel_index;
-  const SamplePrediction p = predict(s, used);
+  // A sample the node cannot use goes out without a prediction: its slip or
+  // its wheel is not to be trusted, and a solve per raw sample (400/s on four
+  // wheels, against 40 block means) was what, under TCG, kept the loop
+  // behind after a stall once the misaligned samples came one by one (HIL
+  // scenario 5, p99 1.3 s).
+  SamplePrediction p;
+  if (s.usable()) {
+    p = predict(s, used);
+  } else {
+    p.attempted = false;
+  }
   // Against an estimate only: residuals against the config's start soil
   // lingered in the means and flagged the demo's wheels for its first 16 s.
   if (p.valid && used && estimator_.estimate().valid) residuals_.add(w, s.measurement.wheel_torque_Nm - p.channels.torque_Nm);

@@ -42,7 +42,7 @@ wheel_state_t make_wheel_state(const WheelSample& s, const SamplePrediction& p, 
   m.sample_utime = s_to_utime(s.measurement.time_s);
   m.sequence = sequence;
   m.wheel_index = static_cast<std::int8_t>(s.measurement.wheel_index);
-  m.flags = s.flags | (p.valid ? 0 : kFlagModelFailed);
+  m.flags = s.flags | (p.valid || !p.attempted ? 0 : kFlagModelFailed);
   m.wheel_speed_rad_s = s.measurement.wheel_speed_rad_s;
   m.motor_current_A = s.measurement.motor_current_A;
   m.wheel_torque_Nm = s.measurement.wheel_torque_Nm;

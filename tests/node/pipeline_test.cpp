@@ -225,6 +225,26 @@ TEST(Pipeline, EstimatesWhileAWheelIsStaleAreFlagged) {
   EXPECT_GT(unflagged_after, 0) << "the flag outlived the fault";
 }
 
+TEST(Pipeline, ASampleTheNodeCannotUseGoesOutWithoutAPrediction) {
+  // Stale while its drive reboots: each raw sample is reported, with its
+  // flag, no prediction and no model failure (no solve per raw sample).
+  Pipeline p(test::sim_config(), false);
+  p.run(6.0);
+  p.plant.reboot(0, p.now_s(), 1.0);
+  const std::size_t before = p.out.wheel_states.size();
+  p.run(3.0);
+  int stale = 0;
+  for (std::size_t i = before; i < p.out.wheel_states.size(); ++i) {
+    const wheel_state_t& w = p.out.wheel_states[i];
+    if ((w.flags & wheel_state_t::FLAG_STALE) == 0) continue;
+    ++stale;
+    EXPECT_EQ(w.flags & wheel_state_t::FLAG_MODEL_FAILED, 0) << "sample " << w.sequence;
+    EXPECT_EQ(w.predicted_torque_Nm, 0.0);
+    EXPECT_EQ(w.torque_residual_Nm, 0.0);
+  }
+  EXPECT_GT(stale, 10);
+}
+
 /// Frames per second each of the plant's drives sends.
 double plant_frame_rate_hz(const plant::MessageRates& r) {
   return r.encoder_hz + r.iq_hz + r.heartbeat_hz + r.torques_hz + r.bus_voltage_hz;

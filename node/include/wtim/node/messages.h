@@ -20,6 +20,9 @@ namespace wtim::node {
 /// What the model predicts for one sample at the current estimate.
 struct SamplePrediction {
   bool valid = false;
+  /// False for a sample the node cannot use (stale, misaligned): it is sent
+  /// without a prediction, which is not a model failure.
+  bool attempted = true;
   ChannelPrediction<double> channels{};
   double entry_angle_rad = 0.0;
   double exit_angle_rad = 0.0;
