@@ -28,6 +28,7 @@ set(WTIM_NODE_SOURCES
   src/drivetrain_calibration.cpp
   src/bus_probe.cpp
   src/fast_path.cpp
+  src/feed_forward_tabulator.cpp
   src/real_time.cpp)
 wtim_add_library(node
   SOURCES ${WTIM_NODE_SOURCES}

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <utility>
 
 #include "wtim/constants.h"
 #include "wtim/estimator/estimator_config.h"
@@ -280,21 +281,32 @@ void EstimationLoop::solve() {
   table_due_ = e.valid;
 }
 
+void EstimationLoop::feed_forward_on_thread() {
+  ff_on_thread_ = true;
+  tabulator_ = std::make_unique<FeedForwardTabulator>(ff_inputs_.get(), feed_forward_grid(*config_));
+}
+
+double EstimationLoop::feed_forward_table_build_s() const {
+  return tabulator_ ? tabulator_->last_build_s() : ff_table_build_s_;
+}
+
 void EstimationLoop::tabulate_feed_forward() {
-  const auto t0 = std::chrono::steady_clock::now();
   const estimator::OnlineEstimate& e = estimator_.estimate();
-  estimator::EstimateView view;
-  view.model = &estimator_.model();
-  view.theta_si = e.value_si.data();
-  view.covariance_si = e.covariance_si.topLeftCorner(e.size, e.size);
-  view.range = {e.slip_min, e.slip_max, e.load_min_N, e.load_max_N};
-  estimator::FeedForwardTable& table = ff_inputs_->table().back();
-  table.build(view, feed_forward_grid(*config_));
+  TableRequest r;
+  r.model = estimator_.model();
+  r.theta_si = e.value_si;
+  r.covariance_si = e.covariance_si.topLeftCorner(e.size, e.size);
+  r.range = {e.slip_min, e.slip_max, e.load_min_N, e.load_max_N};
   // The soil_estimate_t of this solve: published already, or the next one.
-  table.estimate_sequence = estimate_pending_ ? soil_sequence_ : soil_sequence_ - 1;
-  ff_inputs_->table().publish();
-  ff_table_build_s_ = seconds_since(t0);
+  r.estimate_sequence = estimate_pending_ ? soil_sequence_ : soil_sequence_ - 1;
   table_due_ = false;
+  if (tabulator_) {
+    tabulator_->request(std::move(r));
+    return;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  build_table(r, feed_forward_grid(*config_), &ff_inputs_->table());
+  ff_table_build_s_ = seconds_since(t0);
 }
 
 void EstimationLoop::update_feed_forward_inputs(double now_s) {

@@ -12,6 +12,7 @@
 
 #include "node_test_support.h"
 #include "pipeline.h"
+#include "wtim/node/feed_forward_tabulator.h"
 #include "wtim/node/latency_histogram.h"
 #include "wtim/node/latest_value.h"
 #include "wtim/node/real_time.h"
@@ -117,6 +118,40 @@ TEST(FastPath, ItsTorqueFollowsACommandedTargetSlipAndRefusesABadOne) {
   p.run(0.5);
   EXPECT_EQ(p.loop.counters().input_rejects, refused + 2);
   EXPECT_EQ(p.out.feed_forwards.back().target_slip[1], 0.5) << "a refused command changes nothing";
+}
+
+/// A request at the sim config's own soil, with a small covariance.
+TableRequest request_at_config(const NodeConfig& c, std::int64_t sequence) {
+  TableRequest r;
+  r.model = estimator::FitModel{c.model.params, c.model.options, c.free, {}};
+  for (int i = 0; i < c.free.size(); ++i) r.theta_si[static_cast<std::size_t>(i)] = c.model.params[c.free.id(i)];
+  r.covariance_si = Eigen::MatrixXd::Identity(c.free.size(), c.free.size()) * 1e-6;
+  r.estimate_sequence = sequence;
+  return r;
+}
+
+TEST(FeedForwardTabulator, BuildsOnItsOwnThreadAndTheNewestRequestWins) {
+  // The estimation thread hands a request over and goes on; requests that
+  // came while a build ran are superseded by the newest, never queued.
+  const NodeConfig c = test::sim_config();
+  FeedForwardInputs inputs(c);
+  FeedForwardTabulator tabulator(&inputs, feed_forward_grid(c));
+  constexpr int kRequests = 5;
+  for (int i = 1; i <= kRequests; ++i) tabulator.request(request_at_config(c, i));
+  tabulator.wait_idle();
+  ASSERT_TRUE(inputs.table().update());
+  EXPECT_EQ(inputs.table().front().estimate_sequence, kRequests) << "the newest one";
+  EXPECT_GE(tabulator.built(), 1u);
+  EXPECT_LE(tabulator.built(), static_cast<std::uint64_t>(kRequests));
+  EXPECT_GT(tabulator.last_build_s(), 0.0);
+  // The same table as one built in line, as a replay does.
+  FeedForwardInputs in_line(c);
+  build_table(request_at_config(c, kRequests), feed_forward_grid(c), &in_line.table());
+  ASSERT_TRUE(in_line.table().update());
+  const estimator::FeedForwardPoint a = inputs.table().front().at(60.0, 0.2), b = in_line.table().front().at(60.0, 0.2);
+  ASSERT_TRUE(a.valid && b.valid);
+  EXPECT_EQ(a.torque_Nm.value, b.torque_Nm.value);
+  EXPECT_EQ(a.max_drawbar_N.value, b.max_drawbar_N.value);
 }
 
 TEST(RealTime, ASettingTheProcessMayNotUseIsALineNotAFailure) {

@@ -22,6 +22,7 @@
 #include "wtim/estimator/soil_library.h"
 #include "wtim/node/can_front_end.h"
 #include "wtim/node/fast_path.h"
+#include "wtim/node/feed_forward_tabulator.h"
 #include "wtim/node/messages.h"
 #include "wtim/node/node_config.h"
 #include "wtim/node/robot_inputs.h"
@@ -82,9 +83,10 @@ class EstimationLoop {
   /// and calls feed_forward_on_thread(); otherwise (a replay, tests) the
   /// fast path runs here, on each measurement, publishing through the sink.
   FeedForwardInputs& feed_forward_inputs() { return *ff_inputs_; }
-  void feed_forward_on_thread() { ff_on_thread_ = true; }
+  /// Also moves the table's build to a thread of its own (feed_forward_tabulator.h).
+  void feed_forward_on_thread();
   const FeedForwardPath& feed_forward_path() const { return *ff_path_; }
-  double feed_forward_table_build_s() const { return ff_table_build_s_; }  ///< the last tabulation's time
+  double feed_forward_table_build_s() const;  ///< the last tabulation's time
 
   NodeCounters& counters() { return counters_; }
   const estimator::OnlineEstimator& estimator() const { return estimator_; }
@@ -142,6 +144,7 @@ class EstimationLoop {
   double last_estimate_pub_s_ = -1e300, last_health_pub_s_ = -1e300;
   std::unique_ptr<FeedForwardInputs> ff_inputs_;
   std::unique_ptr<FeedForwardPath> ff_path_;  ///< used here unless ff_on_thread_
+  std::unique_ptr<FeedForwardTabulator> tabulator_;  ///< live only; after ff_inputs_, so destroyed before it
   bool ff_on_thread_ = false;
   bool table_due_ = false;  ///< a solve gave a new estimate: tabulate it
   double ff_table_build_s_ = 0.0;
