@@ -20,8 +20,9 @@ void build_table(const TableRequest& r, const estimator::FeedForwardGrid& grid,
   table->publish();
 }
 
-FeedForwardTabulator::FeedForwardTabulator(FeedForwardInputs* inputs, estimator::FeedForwardGrid grid)
-    : inputs_(inputs), grid_(std::move(grid)), thread_([this] { run(); }) {}
+FeedForwardTabulator::FeedForwardTabulator(FeedForwardInputs* inputs, estimator::FeedForwardGrid grid,
+                                           RealTimeSettings rt)
+    : inputs_(inputs), grid_(std::move(grid)), rt_(rt), thread_([this] { run(); }) {}
 
 FeedForwardTabulator::~FeedForwardTabulator() {
   {
@@ -48,6 +49,7 @@ void FeedForwardTabulator::wait_idle() {
 
 void FeedForwardTabulator::run() {
   pthread_setname_np(pthread_self(), "wtim-ff-table");
+  (void)lower_estimation_priority(rt_);  // raising a nice value needs no privilege: it does not fail
   TableRequest r;
   for (;;) {
     {

@@ -21,6 +21,7 @@
 
 #include "wtim/estimator/feed_forward.h"
 #include "wtim/node/fast_path.h"
+#include "wtim/node/real_time.h"
 
 namespace wtim::node {
 
@@ -35,7 +36,10 @@ struct TableRequest {
 
 class FeedForwardTabulator {
  public:
-  FeedForwardTabulator(FeedForwardInputs* inputs, estimator::FeedForwardGrid grid);
+  /// `rt`: its estimation_nice applies to this thread too, which must yield
+  /// to the fast path as the estimation thread does (at the default
+  /// priority the fast path's p99 on the 2-core host rose from 0.1 to 0.2-0.8 ms).
+  FeedForwardTabulator(FeedForwardInputs* inputs, estimator::FeedForwardGrid grid, RealTimeSettings rt = {});
   ~FeedForwardTabulator();
   FeedForwardTabulator(const FeedForwardTabulator&) = delete;
   FeedForwardTabulator& operator=(const FeedForwardTabulator&) = delete;
@@ -52,6 +56,7 @@ class FeedForwardTabulator {
 
   FeedForwardInputs* inputs_;
   estimator::FeedForwardGrid grid_;
+  RealTimeSettings rt_;
   std::mutex mutex_;
   std::condition_variable wake_, idle_;
   TableRequest pending_;
