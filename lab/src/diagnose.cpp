@@ -443,9 +443,10 @@ DiagnoseResult diagnose(const ModelConfig& model, const estimator::NoiseConfig& 
   const ModelConfig& after = r.recommended >= 0 ? r.candidates.front().model : r.baseline.model;
   r.after_eval = evaluate_samples(after, samples);
   const ModelScore& after_score_of = r.recommended >= 0 ? r.candidates.front() : r.baseline;
-  r.baseline_prediction_sigma = prediction_sigma(r.baseline.model, base_free, r.baseline.covariance_si, samples);
-  r.after_prediction_sigma =
-      prediction_sigma(after, FreeParameters::of(after_score_of.free), after_score_of.covariance_si, samples);
+  r.baseline_prediction_sigma =
+      prediction_sigma(r.baseline.model, base_free, r.baseline.covariance_si, samples, r.baseline_eval);
+  r.after_prediction_sigma = prediction_sigma(after, FreeParameters::of(after_score_of.free),
+                                              after_score_of.covariance_si, samples, r.after_eval);
   r.after_analysis = analyse_residuals(samples, r.after_eval, model.params.radius_m());
   const double after_score = r.recommended >= 0 ? r.candidates.front().cv_score : r.baseline.cv_score;
   if (after_score > kNearNoise) {

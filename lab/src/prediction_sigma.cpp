@@ -12,7 +12,8 @@ constexpr double kUnknown = -1.0;
 
 std::vector<ChannelArray> prediction_sigma(const ModelConfig& model, const estimator::FreeParameters& free,
                                            const Eigen::MatrixXd& covariance_si,
-                                           const std::vector<estimator::FitSample>& samples) {
+                                           const std::vector<estimator::FitSample>& samples,
+                                           const std::vector<SampleEvaluation>& at) {
   ChannelArray unknown;
   unknown.fill(kUnknown);
   std::vector<ChannelArray> out(samples.size(), unknown);
@@ -21,8 +22,7 @@ std::vector<ChannelArray> prediction_sigma(const ModelConfig& model, const estim
   // gradient[i](row, c): d prediction / d theta_i
   std::vector<std::vector<ChannelArray>> gradient(static_cast<std::size_t>(k));
   std::vector<bool> usable(samples.size(), true);
-  const std::vector<SampleEvaluation> at = evaluate_samples(model, samples);
-  for (std::size_t r = 0; r < samples.size(); ++r) usable[r] = at[r].ok();
+  for (std::size_t r = 0; r < samples.size(); ++r) usable[r] = r < at.size() && at[r].ok();
   for (int i = 0; i < k; ++i) {
     const double sd = std::sqrt(covariance_si(i, i));
     if (!(sd > 0.0)) return out;

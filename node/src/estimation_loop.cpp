@@ -122,7 +122,7 @@ Params<double> EstimationLoop::current_params() const {
   return e.valid ? estimator_.model().with(e.value_si.data()) : config_->model.params;
 }
 
-SamplePrediction EstimationLoop::predict(const WheelSample& s, bool used) {
+SamplePrediction EstimationLoop::predict(const WheelSample& s) {
   SamplePrediction p;
   const std::size_t w = s.measurement.wheel_index;
   EquilibriumSettings settings;
@@ -140,7 +140,7 @@ SamplePrediction EstimationLoop::predict(const WheelSample& s, bool used) {
   p.channels = predict_channels(params, config_->model.options, r.output, s.measurement.wheel_speed_rad_s);
   p.entry_angle_rad = r.output.theta_f_rad;
   p.exit_angle_rad = r.output.theta_r_rad;
-  if (used && estimator_.estimate().valid) p.torque_sigma_Nm = estimator_.residual_sigma(s.fit, Channel::kTorque, r.output.sinkage_m);
+  if (estimator_.estimate().valid) p.torque_sigma_Nm = estimator_.residual_sigma(s.fit, Channel::kTorque, r.output.sinkage_m);
   return p;
 }
 
@@ -172,7 +172,7 @@ void EstimationLoop::process(const drivers::WheelMeasurement& m) {
   if (s.flags & kFlagMisaligned) ++counters_.misaligned_samples;
   if (s.flags & kFlagStale) ++counters_.stale_samples;
   if (!s.usable()) {  // reported one by one, so that a subscriber sees why
-    publish_wheel_state(s, false);
+    publish_wheel_state(s);
     return;
   }
   WheelSample block;
@@ -186,19 +186,17 @@ void EstimationLoop::process(const drivers::WheelMeasurement& m) {
   } else {
     ++counters_.gate_rejects;
   }
-  publish_wheel_state(block, true);
+  publish_wheel_state(block);
 }
 
-void EstimationLoop::publish_wheel_state(const WheelSample& s, bool used) {
+void EstimationLoop::publish_wheel_state(const WheelSample& s) {
   const std::size_t w = s.measurement.wheel_index;
   // A sample the node cannot use goes out without a prediction: its slip or
-  // its wheel is not to be trusted, and a solve per raw sample (400/s on four
-  // wheels, against 40 block means) was what, under TCG, kept the loop
-  // behind after a stall once the misaligned samples came one by one (HIL
-  // scenario 5, p99 1.3 s).
+  // its wheel is not to be trusted, and it costs no solve (predict()).
+  const bool used = s.usable();
   SamplePrediction p;
-  if (s.usable()) {
-    p = predict(s, used);
+  if (used) {
+    p = predict(s);
   } else {
     p.attempted = false;
   }

@@ -18,9 +18,11 @@ namespace wtim::lab {
 
 /// Per row and channel, the prediction's sigma [channel unit]; -1 where it is
 /// unknown (the row, or one of its perturbed solves, cannot be evaluated, or
-/// the covariance is not usable).
+/// the covariance is not usable).  `at` is evaluate_samples(model, samples),
+/// which the caller has already.
 std::vector<ChannelArray> prediction_sigma(const ModelConfig& model, const estimator::FreeParameters& free,
                                            const Eigen::MatrixXd& covariance_si,
-                                           const std::vector<estimator::FitSample>& samples);
+                                           const std::vector<estimator::FitSample>& samples,
+                                           const std::vector<SampleEvaluation>& at);
 
 }  // namespace wtim::lab

@@ -104,12 +104,12 @@ class EstimationLoop {
   void publish_health(double now_s, const CanStats& can);
   void update_frame_rates(double now_s, const CanStats& can);
   bool any_wheel_stale() const;
-  /// The model's prediction for `s` at the current estimate; the torque's σ
-  /// only for a sample the fit uses (`used`): a Jet pass through the model
-  /// per raw sample the node could not use was the work that, under TCG,
-  /// held the loop for 2 s after a stall (HIL scenario 5, p99 1.6 s).
-  SamplePrediction predict(const WheelSample& s, bool used);
-  void publish_wheel_state(const WheelSample& s, bool used);
+  /// The model's prediction for a usable sample `s` at the current estimate,
+  /// with the torque's σ as the fit weighs it.  publish_wheel_state calls it
+  /// for usable samples only: a Jet pass and a solve per raw sample the node
+  /// could not use held the loop for 2 s under TCG (HIL scenario 5).
+  SamplePrediction predict(const WheelSample& s);
+  void publish_wheel_state(const WheelSample& s);
   /// Builds the measurements whose ground speed has come (SampleAligner).
   void release_aligned(double now_s);
   void process(const drivers::WheelMeasurement& m);
