@@ -22,3 +22,6 @@ wtim_add_estimator_benchmark(bench_fit_memory fit_memory_bench.cpp)
 wtim_add_estimator_benchmark(bench_calibration calibration_bench.cpp)
 # Class-confidence and feed-forward calibration (issue 16, item 6): run by hand (README).
 wtim_add_estimator_benchmark(bench_class_calibration class_calibration_bench.cpp)
+# The joint fit (issue 15, item 3): the agreement test's false-alarm rate and
+# power, and the joint sigma's coverage, over seeds; run by hand (docs/model_lab.md).
+wtim_add_estimator_benchmark(bench_joint_fit joint_fit_bench.cpp)

@@ -14,13 +14,17 @@ wtim_add_library(estimator
     src/input_noise.cpp
     src/errors_in_variables.cpp
     src/row_group_cost.cpp
+    src/joint_theta_cost.cpp
     src/window_solver.cpp
     src/posterior.cpp
     src/sandwich.cpp
     src/residual_stats.cpp
+    src/fit_preparation.cpp
     src/batch_fit.cpp
+    src/joint_fit.cpp
     src/multi_start.cpp
     src/fit_report.cpp
+    src/joint_fit_report.cpp
     src/estimator_config.cpp
     src/sample_window.cpp
     src/sample_gate.cpp

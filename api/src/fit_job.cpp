@@ -6,6 +6,8 @@
 #include "wtim/estimator/classifier.h"
 #include "wtim/estimator/estimator_config.h"
 #include "wtim/estimator/fit_report.h"
+#include "wtim/estimator/joint_fit.h"
+#include "wtim/estimator/joint_fit_report.h"
 #include "wtim/io/status_message.h"
 #include "wtim/validate.h"
 
@@ -36,6 +38,16 @@ FreeParameters parse_free(const FitRequest& request) {
   }
 }
 
+/// The samples the model could not evaluate, as rejections naming their line.
+void add_model_rejections(const std::vector<RejectedSample>& rejected, const FitReportInputs& report,
+                          const std::string& source, FitJob* job) {
+  for (const RejectedSample& s : rejected) {
+    const int line = report.sample_lines[static_cast<std::size_t>(s.index)];
+    job->rejections.push_back(
+        {line, source + ":" + std::to_string(line) + ": the model cannot evaluate it: " + s.reason});
+  }
+}
+
 /// The fit of the samples, classified when a soil library is at hand.
 void fit_and_report(FitInput input, const BatchFitSettings& settings, const SoilLibrary* library,
                     FitReportInputs* report, const std::string& source, FitJob* job) {
@@ -50,49 +62,103 @@ void fit_and_report(FitInput input, const BatchFitSettings& settings, const Soil
   }
   job->report = fit_report_json(result, *report);
   report->classification = nullptr;
-  for (const RejectedSample& s : result.rejected_samples) {
-    const int line = report->sample_lines[static_cast<std::size_t>(s.index)];
-    job->rejections.push_back(
-        {line, source + ":" + std::to_string(line) + ": the model cannot evaluate it: " + s.reason});
-  }
+  add_model_rejections(result.rejected_samples, *report, source, job);
   job->failed = result.failed;
   fitted.params = result.params;
   job->fitted = std::move(fitted);
 }
-}  // namespace
-
-FitJob run_fit_job(const ConfigReader& reader, const FitRequest& request) {
+/// A fit's input as read from its config and table, before any solve.
+struct ReadFit {
   FitInput input;
-  input.model = read_model_config(reader);
-  input.noise = read_noise_config(reader);
-  BatchFitSettings settings = read_fit_settings(reader);
-  settings.progress = request.progress;
+  BatchFitSettings settings;
   FitReportInputs report;
-  report.config_path = reader.source();
-  report.data_path = request.data.name;
-  const std::shared_ptr<const SoilLibrary> library = load_prior_library(reader, &report.notes);
-  input.free = parse_free(request);
-  apply_start(request, &input.model);
-  input.prior = read_prior(reader, input.free, input.model.params, library.get());
+  std::shared_ptr<const SoilLibrary> library;
+  std::vector<RejectedRow> rejected;
+};
+
+ReadFit read_fit(const ConfigReader& reader, const FitRequest& request) {
+  ReadFit f;
+  f.input.model = read_model_config(reader);
+  f.input.noise = read_noise_config(reader);
+  f.settings = read_fit_settings(reader);
+  f.settings.progress = request.progress;
+  f.report.config_path = reader.source();
+  f.report.data_path = request.data.name;
+  f.library = load_prior_library(reader, &f.report.notes);
+  f.input.free = parse_free(request);
+  apply_start(request, &f.input.model);
+  f.input.prior = read_prior(reader, f.input.free, f.input.model.params, f.library.get());
   read_online_settings(reader);  // [online] belongs to the same file; check it too
   const MeasurementLimits limits = read_measurement_limits(reader);
   reader.reject_unknown();
 
-  MeasurementTable table = read_measurements_within_limits(request.data, input.model, limits);
-  report.rows_read = static_cast<int>(table.rows.size());
-  report.sample_lines.reserve(table.rows.size());
-  input.samples = fit_samples(&table, input.noise, input.model, &report.sample_lines);
-  report.rejected = table.rejected;
-  report.notes.insert(report.notes.end(), table.notes.begin(), table.notes.end());
-  std::vector<Measurement>().swap(table.rows);  // the samples hold what the fit needs
+  MeasurementTable table = read_measurements_within_limits(request.data, f.input.model, limits);
+  f.report.rows_read = static_cast<int>(table.rows.size());
+  f.report.sample_lines.reserve(table.rows.size());
+  f.input.samples = fit_samples(&table, f.input.noise, f.input.model, &f.report.sample_lines);
+  f.report.rejected = table.rejected;
+  f.report.notes.insert(f.report.notes.end(), table.notes.begin(), table.notes.end());
+  f.rejected = std::move(table.rejected);
+  return f;
+}
 
+nlohmann::json input_error(const std::string& what, const std::vector<ReadFit>& fits) {
+  nlohmann::json samples = nlohmann::json::array();
+  for (const ReadFit& f : fits) samples.push_back({{"rows_read", f.report.rows_read}, {"rejected_rows", f.rejected.size()}});
+  return {{"error", what}, {"samples", fits.size() == 1 ? samples[0] : samples}};
+}
+}  // namespace
+
+FitJob run_fit_job(const ConfigReader& reader, const FitRequest& request) {
+  std::vector<ReadFit> read;
+  read.push_back(read_fit(reader, request));
+  ReadFit& f = read.front();
   FitJob job;
-  job.rejections = table.rejected;
+  job.rejections = f.rejected;
   try {
-    fit_and_report(std::move(input), settings, library.get(), &report, request.data.name, &job);
+    fit_and_report(std::move(f.input), f.settings, f.library.get(), &f.report, request.data.name, &job);
   } catch (const FitError& e) {
-    job.report = {{"error", e.what()},
-                  {"samples", {{"rows_read", report.rows_read}, {"rejected_rows", table.rejected.size()}}}};
+    job.report = input_error(e.what(), read);
+    job.failed = true;
+  }
+  return job;
+}
+
+FitJob run_joint_fit_job(const std::vector<ConfigReader>& readers, const JointFitRequest& request) {
+  const std::string arg = request.argument_prefix;
+  if (readers.size() != request.data.size()) {
+    throw RequestError(std::to_string(readers.size()) + " " + arg + "config and " + std::to_string(request.data.size()) +
+                       " " + arg + "data: a joint fit pairs each data file with its config");
+  }
+  if (readers.size() < 2) throw RequestError(arg + "shared: a joint fit needs at least two " + arg + "data/" + arg + "config pairs");
+  std::vector<ReadFit> read;
+  JointFitInput input;
+  for (std::size_t d = 0; d < readers.size(); ++d) {
+    FitRequest one{request.data[d], request.free, request.start, request.progress, request.argument_prefix};
+    read.push_back(read_fit(readers[d], one));
+  }
+  try {
+    input.shared = select_free(read.front().input.free, request.shared, arg + "shared");
+  } catch (const std::invalid_argument& e) {
+    throw RequestError(e.what());
+  }
+  FitJob job;
+  for (ReadFit& f : read) {
+    job.rejections.insert(job.rejections.end(), f.rejected.begin(), f.rejected.end());
+    input.datasets.push_back(f.input);
+    std::vector<FitSample>().swap(f.input.samples);
+  }
+  std::vector<FitReportInputs> reports;
+  for (const ReadFit& f : read) reports.push_back(f.report);
+  try {
+    const JointFitResult result = fit_joint(std::move(input), read.front().settings);
+    job.report = joint_fit_report_json(result, reports);
+    for (std::size_t d = 0; d < read.size(); ++d) {
+      add_model_rejections(result.datasets[d].rejected_samples, reports[d], request.data[d].name, &job);
+    }
+    job.failed = result.failed;
+  } catch (const FitError& e) {
+    job.report = input_error(e.what(), read);
     job.failed = true;
   }
   return job;

@@ -1,10 +1,10 @@
 #include "wtim/estimator/batch_fit.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <memory>
 
+#include "fit_preparation.h"
 #include "wtim/estimator/errors_in_variables.h"
 #include "wtim/estimator/input_noise.h"
 #include "wtim/estimator/multi_start.h"
@@ -16,70 +16,9 @@
 namespace wtim::estimator {
 
 namespace {
-/// The samples with a measured channel, and their indices in `samples`.
-std::vector<FitSample> with_channels(const std::vector<FitSample>& samples, std::vector<int>* index) {
-  std::vector<FitSample> out;
-  const auto kept = static_cast<std::size_t>(
-      std::count_if(samples.begin(), samples.end(), [](const FitSample& s) { return s.present != 0; }));
-  out.reserve(kept);  // no doubling slack: at 10^5 rows it was a fifth of the fit's memory
-  index->reserve(kept);
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    if (samples[i].present == 0) continue;
-    out.push_back(samples[i]);
-    index->push_back(static_cast<int>(i));
-  }
-  return out;
-}
-
-/// Leaves out the samples the model cannot evaluate at theta (an invalid
-/// state, such as a 90 deg slip angle under longitudinal slip), with their
-/// reasons: Ceres stops with FAILURE at iteration 0 when any residual
-/// cannot be evaluated at the start.
-void reject_unevaluable(const FitModel& m, const double* theta, std::vector<FitSample>* samples,
-                        std::vector<double>* sinkage, std::vector<int>* index, std::vector<RejectedSample>* rejected) {
-  const Params<double> p = m.with(theta);
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < samples->size(); ++i) {
-    const FitSample& s = (*samples)[i];
-    WheelOutput<double> out;
-    const Status st = evaluate_at_sinkage(p, m.options, (*sinkage)[i], s.slip, s.slip_angle_rad, &out);
-    if (!st.ok()) {
-      rejected->push_back({(*index)[i], status_message(st)});
-      continue;
-    }
-    (*samples)[kept] = s;
-    (*sinkage)[kept] = (*sinkage)[i];
-    (*index)[kept] = (*index)[i];
-    ++kept;
-  }
-  samples->resize(kept);
-  sinkage->resize(kept);
-  index->resize(kept);
-}
-
-/// Whether the solve is a result (see FitResult::failed): the reason, or "".
-std::string solve_failure(const SolveOutcome& o) {
-  if (o.termination == "FAILURE") return "the solver failed: " + o.message;
-  if (o.termination == "NO_CONVERGENCE") return "";  // judged by its gradient (fit_batch)
-  if (!o.converged) return "the solver stopped without converging (" + o.termination + "): " + o.message;
-  return "";
-}
-
-/// Replaces each robust-estimated sigma by 1.4826 MAD of its residuals.
-bool update_robust_sigmas(const std::array<NoiseSource, kNumChannels>& source, const ResidualTable& res,
-                          std::vector<FitSample>* samples) {
-  bool any = false;
-  for (int c = 0; c < kNumChannels; ++c) {
-    const auto i = static_cast<std::size_t>(c);
-    if (source[i] != NoiseSource::kRobustEstimate) continue;
-    const double sigma = robust_sigma(res.raw[i]);
-    if (sigma > 0.0) {
-      assign_sigma(c, sigma, samples);
-      any = true;
-    }
-  }
-  return any;
-}
+using detail::iteration_progress;
+using detail::say;
+using detail::solve_failure;
 
 void fill_ranges(const std::vector<FitSample>& samples, FitResult* r) {
   r->slip_min = r->load_min_N = 1e300;
@@ -113,51 +52,17 @@ std::string missing_data_reason(const std::vector<FitSample>& samples, int free_
   return "";
 }
 
-/// The settings' progress, throttled to one line per progress_period_s, as
-/// an observer of a solve's iterations; empty without progress.
-IterationObserver iteration_progress(const BatchFitSettings& settings, int pass) {
-  if (!settings.progress) return {};
-  auto last = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
-  return [&settings, last, pass](int iteration, double cost) {
-    const auto now = std::chrono::steady_clock::now();
-    if (std::chrono::duration<double>(now - *last).count() < settings.progress_period_s) return;
-    *last = now;
-    settings.progress("solve " + std::to_string(pass + 1) + ", iteration " + std::to_string(iteration) + ", cost " +
-                      std::to_string(cost));
-  };
-}
-
-void say(const BatchFitSettings& settings, const std::string& what) {
-  if (settings.progress) settings.progress(what);
-}
-
 FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
-  if (static_cast<long long>(input.samples.size()) > settings.max_rows) {
-    throw FitError(std::to_string(input.samples.size()) + " rows exceed [fit] max_rows = " +
-                   std::to_string(settings.max_rows) + ": raise it, or thin the data");
-  }
-  const std::string missing = missing_data_reason(input.samples, input.free.size());
-  if (!missing.empty()) throw FitError(missing);
-  std::vector<int> index;
-  std::vector<FitSample> samples = with_channels(input.samples, &index);
-  const int samples_given = static_cast<int>(input.samples.size());
-  std::vector<FitSample>().swap(input.samples);  // `samples` is what the fit uses
-  const auto source = resolve_noise(input.noise, provisional_sigmas(samples), &samples);
-
   const FitModel model{input.model.params, input.model.options, input.free, settings.residual};
   std::array<double, kMaxFreeParams> theta{};
   for (int i = 0; i < input.free.size(); ++i) theta[static_cast<std::size_t>(i)] = input.model.params[input.free.id(i)];
-  std::vector<double> sinkage(samples.size(), 0.0);
-  say(settings, std::to_string(samples.size()) + " samples: equilibrium sinkages at the start");
-  initialise_sinkages(model, theta.data(), samples.data(), static_cast<int>(samples.size()), sinkage.data());
+  detail::PreparedSamples prep =
+      detail::prepare_samples(std::move(input.samples), input.noise, model, theta.data(), settings);
+  std::vector<FitSample>& samples = prep.samples;
+  std::vector<double>& sinkage = prep.sinkage_m;
+  const auto& source = prep.source;
   FitResult r;
-  reject_unevaluable(model, theta.data(), &samples, &sinkage, &index, &r.rejected_samples);
-  const std::string left = missing_data_reason(samples, input.free.size());
-  if (!left.empty()) {
-    throw FitError(left + " after " + std::to_string(r.rejected_samples.size()) +
-                   " samples the model cannot evaluate were left out" +
-                   (r.rejected_samples.empty() ? "" : " (the first: " + r.rejected_samples.front().reason + ")"));
-  }
+  r.rejected_samples = std::move(prep.rejected);
   const int n = static_cast<int>(samples.size());
   if (settings.multi_start) {
     say(settings, "multi-start on a subsample");
@@ -171,7 +76,7 @@ FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
   }
   r.free = input.free;
   r.prior = input.prior;
-  r.samples_without_channels = samples_given - n - static_cast<int>(r.rejected_samples.size());
+  r.samples_without_channels = prep.without_channels;
   // Input noise (input_noise.h): whitening only for the samples that state
   // it, and no storage at all when none does.
   const int with_input_noise = static_cast<int>(
@@ -194,7 +99,7 @@ FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
     successful_steps += r.solve.successful_steps;
     ++r.solves;
     const ResidualTable res = residual_table(model, theta.data(), samples.data(), n, sinkage.data(), nullptr, white);
-    const bool resigma = pass < settings.robust_noise_passes && update_robust_sigmas(source, res, &samples);
+    const bool resigma = pass < settings.robust_noise_passes && detail::update_robust_sigmas(source, res, &samples);
     const bool rewhitened = white != nullptr && pass < settings.input_noise_passes;
     if (resigma || rewhitened) rewhiten();  // Sigma holds the channel sigmas too
     if (!resigma && !rewhitened) break;

@@ -23,16 +23,6 @@ json params_json(const FitResult& r) {
   return out;
 }
 
-json matrix_json(const Eigen::MatrixXd& m) {
-  json rows = json::array();
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    json row = json::array();
-    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
 json information_json(const FitResult& r) {
   json dirs = json::array();
   for (Eigen::Index k = 0; k < r.posterior.eigenvalues.size(); ++k) {
@@ -48,19 +38,7 @@ json information_json(const FitResult& r) {
           {"directions", dirs}};
 }
 
-json channels_json(const FitResult& r) {
-  json rms = json::object();
-  for (int c = 0; c < kNumChannels; ++c) {
-    const ChannelReport& ch = r.channels[static_cast<std::size_t>(c)];
-    if (ch.count == 0) continue;
-    rms[kChannelColumns[static_cast<std::size_t>(c)]] = {{"rms", ch.rms},
-                                                         {"rms_normalised", ch.rms_normalised},
-                                                         {"count", ch.count},
-                                                         {"sigma", ch.sigma},
-                                                         {"noise_source", noise_source_name(ch.source)}};
-  }
-  return rms;
-}
+json channels_json(const FitResult& r) { return channel_rms_json(r.channels); }
 
 json solver_json(const FitResult& r) {
   return {{"iterations", r.total_iterations}, {"solves", r.solves},
@@ -70,15 +48,9 @@ json solver_json(const FitResult& r) {
 }
 
 json samples_json(const FitResult& r, const FitReportInputs& in) {
-  json rejected = json::array();
-  for (const RejectedRow& row : in.rejected) rejected.push_back({{"line", row.line}, {"reason", row.reason}});
-  for (const RejectedSample& s : r.rejected_samples) {
-    const auto i = static_cast<std::size_t>(s.index);
-    const json line = i < in.sample_lines.size() ? json(in.sample_lines[i]) : json(nullptr);
-    rejected.push_back({{"line", line}, {"reason", "the model cannot evaluate it: " + s.reason}});
-  }
+  const json rejected = rejected_rows_json(in, r.rejected_samples);
   return {{"rows_read", in.rows_read},
-          {"rejected_rows", in.rejected.size() + r.rejected_samples.size()},
+          {"rejected_rows", rejected.size()},
           {"rejected", rejected},
           {"used", r.samples_used},
           {"without_channels", r.samples_without_channels},
@@ -102,6 +74,41 @@ json classification_json(const Classification& c) {
   return {{"id", c.id}, {"confidence", c.confidence}, {"ranked", ranked}};
 }
 }  // namespace
+
+nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
+  json rows = json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    json row = json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+nlohmann::json channel_rms_json(const std::array<ChannelReport, kNumChannels>& channels) {
+  json rms = json::object();
+  for (int c = 0; c < kNumChannels; ++c) {
+    const ChannelReport& ch = channels[static_cast<std::size_t>(c)];
+    if (ch.count == 0) continue;
+    rms[kChannelColumns[static_cast<std::size_t>(c)]] = {{"rms", ch.rms},
+                                                         {"rms_normalised", ch.rms_normalised},
+                                                         {"count", ch.count},
+                                                         {"sigma", ch.sigma},
+                                                         {"noise_source", noise_source_name(ch.source)}};
+  }
+  return rms;
+}
+
+nlohmann::json rejected_rows_json(const FitReportInputs& in, const std::vector<RejectedSample>& model_rejected) {
+  json rejected = json::array();
+  for (const RejectedRow& row : in.rejected) rejected.push_back({{"line", row.line}, {"reason", row.reason}});
+  for (const RejectedSample& s : model_rejected) {
+    const auto i = static_cast<std::size_t>(s.index);
+    const json line = i < in.sample_lines.size() ? json(in.sample_lines[i]) : json(nullptr);
+    rejected.push_back({{"line", line}, {"reason", "the model cannot evaluate it: " + s.reason}});
+  }
+  return rejected;
+}
 
 double config_units(const FreeParameters& free, int i, double si) { return si / param_info(free.id(i)).config_to_si; }
 

@@ -73,6 +73,53 @@ FreeParameters FreeParameters::parse(const std::string& list, const std::string&
   return of(ids, what);
 }
 
+namespace {
+/// Whether item (a name, or a prefix ending in ".*") names parameter `id`.
+bool names(const std::string& item, Param id) {
+  const std::string path = param_info(id).path;
+  if (item.size() >= 2 && item.compare(item.size() - 2, 2, ".*") == 0) {
+    const std::string prefix = item.substr(0, item.size() - 1);  // keeps the dot
+    return path.compare(0, prefix.size(), prefix) == 0;
+  }
+  Param named;
+  return resolve_param_name(item, &named) && named == id;
+}
+
+std::string free_list(const FreeParameters& free) {
+  std::string out;
+  for (int i = 0; i < free.size(); ++i) out += (i > 0 ? ", " : "") + std::string(free.path(i));
+  return out;
+}
+}  // namespace
+
+FreeParameters select_free(const FreeParameters& free, const std::string& patterns, const std::string& what) {
+  std::vector<bool> chosen(static_cast<std::size_t>(free.size()), false);
+  std::istringstream in(patterns);
+  std::string item;
+  bool any_item = false;
+  while (std::getline(in, item, ',')) {
+    const std::string name = trimmed(item);
+    if (name.empty()) throw std::invalid_argument(what + ": empty item in '" + patterns + "'");
+    any_item = true;
+    bool matched = false;
+    for (int i = 0; i < free.size(); ++i) {
+      if (!names(name, free.id(i))) continue;
+      chosen[static_cast<std::size_t>(i)] = true;
+      matched = true;
+    }
+    if (!matched) {
+      throw std::invalid_argument(what + ": '" + name + "' names none of the free parameters (" + free_list(free) +
+                                  "; a name, a dotted path or a prefix such as soil.*)");
+    }
+  }
+  if (!any_item) throw std::invalid_argument(what + ": no parameter named (e.g. soil.*)");
+  std::vector<Param> ids;
+  for (int i = 0; i < free.size(); ++i) {
+    if (chosen[static_cast<std::size_t>(i)]) ids.push_back(free.id(i));
+  }
+  return FreeParameters::of(ids, what);
+}
+
 int FreeParameters::index_of(Param p) const {
   const auto it = std::find(ids_.begin(), ids_.end(), p);
   return it == ids_.end() ? -1 : static_cast<int>(it - ids_.begin());

@@ -40,10 +40,18 @@ bool Posterior::all_identifiable() const {
 
 Posterior analyse_posterior(const Eigen::MatrixXd& data_information, const Prior& prior, double identifiable_ratio) {
   const auto k = data_information.rows();
+  Eigen::VectorXd prior_std(k);
+  for (Eigen::Index i = 0; i < k; ++i) prior_std[i] = prior.std_si[static_cast<std::size_t>(i)];
+  return analyse_posterior(data_information, prior_sqrt_covariance(prior, static_cast<int>(k)), prior_std,
+                           identifiable_ratio);
+}
+
+Posterior analyse_posterior(const Eigen::MatrixXd& data_information, const Eigen::MatrixXd& l,
+                            const Eigen::VectorXd& prior_std_si, double identifiable_ratio) {
+  const auto k = data_information.rows();
   // Prior-normalised coordinates: theta = L u with L L^T the prior's
   // covariance (diag of its sigmas when it is diagonal), where the prior is
   // the identity and Hn = L^T I L + 1.
-  const Eigen::MatrixXd l = prior_sqrt_covariance(prior, static_cast<int>(k));
   const Eigen::MatrixXd hn = l.transpose() * data_information * l + Eigen::MatrixXd::Identity(k, k);
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (hn + hn.transpose()));
   Posterior post;
@@ -67,7 +75,7 @@ Posterior analyse_posterior(const Eigen::MatrixXd& data_information, const Prior
   post.covariance_si = l * cov_n * l.transpose();
   post.std_si = post.covariance_si.diagonal().cwiseSqrt();
   post.std_ratio.resize(k);
-  for (Eigen::Index i = 0; i < k; ++i) post.std_ratio[i] = post.std_si[i] / prior.std_si[static_cast<std::size_t>(i)];
+  for (Eigen::Index i = 0; i < k; ++i) post.std_ratio[i] = post.std_si[i] / prior_std_si[i];
   post.correlation = post.covariance_si;
   for (Eigen::Index i = 0; i < k; ++i) {
     for (Eigen::Index j = 0; j < k; ++j) post.correlation(i, j) /= post.std_si[i] * post.std_si[j];
@@ -116,7 +124,13 @@ GaussNewtonStep gauss_newton_step(const Eigen::VectorXd& data_gradient, const Po
   const auto k = data_gradient.size();
   Eigen::VectorXd offset(k);
   for (Eigen::Index i = 0; i < k; ++i) offset[i] = theta[i] - prior.mean_si[static_cast<std::size_t>(i)];
-  const Eigen::VectorXd g = data_gradient + prior_information(prior, static_cast<int>(k)) * offset;
+  return gauss_newton_step(data_gradient, post, prior_information(prior, static_cast<int>(k)), offset);
+}
+
+GaussNewtonStep gauss_newton_step(const Eigen::VectorXd& data_gradient, const Posterior& post,
+                                  const Eigen::MatrixXd& prior_information, const Eigen::VectorXd& prior_offset_si) {
+  const auto k = data_gradient.size();
+  const Eigen::VectorXd g = data_gradient + prior_information * prior_offset_si;
   GaussNewtonStep step;
   step.delta_si = -post.covariance_si * g;
   step.cost_decrease = -0.5 * g.dot(step.delta_si);

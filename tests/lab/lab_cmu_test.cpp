@@ -9,7 +9,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
 
+#include "wtim/estimator/joint_fit.h"
+#include "wtim/estimator/joint_fit_report.h"
 #include "wtim/lab/diagnose.h"
 #include "wtim/lab/report_json.h"
 
@@ -84,6 +89,70 @@ TEST(CmuData, DiagnoseRunsEndToEnd) {
   EXPECT_TRUE(j["after"]["rms"]["lateral_N"].is_number());
   std::cout << "verdict: " << r.verdict << "\nbaseline rms " << j["baseline"]["rms"].dump() << "\nafter rms "
             << j["after"]["rms"].dump() << "\nstatuses " << j["baseline"]["statuses"].dump() << "\n";
+}
+
+}  // namespace
+}  // namespace wtim::lab
+
+namespace wtim::lab {
+namespace {
+
+// Issue 15, item 3, on real data: the CMU rows split by repeat (trial 1
+// against trials 2-3, the same design points on the same sand) and fitted
+// jointly with the soil shared.  The model misfits these data (chi2/dof
+// about 10), so the agreement test must scale by the alone fits' chi2/dof:
+// unscaled, its delta chi2 of about 35 on 3 dof would call the repeats of one
+// sandbox disagreeing (p ~ 1e-7).
+/// The `trial` column by file line (the reader ignores it: it is a repeat
+/// index, not a measurement).
+std::map<int, int> trial_by_line() {
+  std::ifstream in(kData);
+  std::string header, row;
+  std::getline(in, header);
+  std::vector<std::string> names;
+  std::stringstream h(header);
+  for (std::string n; std::getline(h, n, ',');) names.push_back(n);
+  const auto column = std::find(names.begin(), names.end(), "trial") - names.begin();
+  std::map<int, int> out;
+  for (int line = 2; std::getline(in, row); ++line) {
+    std::stringstream r(row);
+    std::string cell;
+    for (long i = 0; i <= column && std::getline(r, cell, ','); ++i) {
+    }
+    out[line] = std::stoi(cell);
+  }
+  return out;
+}
+
+TEST(CmuData, RepeatsOfTheSameRunsAgreeOnTheSoil) {
+  SKIP_WITHOUT_DATA();
+  const std::map<int, int> trial = trial_by_line();
+  const ModelConfig model = load_model_config(kConfig);
+  estimator::JointFitInput in;
+  for (int half = 0; half < 2; ++half) {
+    estimator::FitInput d;
+    d.model = model;
+    d.free = estimator::FreeParameters::parse("c,phi,K");
+    d.prior = estimator::weak_prior(d.free, model.params);
+    for (const Measurement& m : read_measurement_csv(kData).rows) {
+      const bool first_trial = trial.at(m.line) == 1;
+      if (first_trial == (half == 0)) d.samples.push_back(estimator::to_fit_sample(m));
+    }
+    in.datasets.push_back(d);
+  }
+  ASSERT_GT(in.datasets[1].samples.size(), 30u);
+  in.shared = in.datasets[0].free;
+  const estimator::JointFitResult r = estimator::fit_joint(in);
+  ASSERT_FALSE(r.failed) << r.failure;
+  ASSERT_TRUE(r.agreement.tested) << r.agreement.untested_reason;
+  EXPECT_GT(r.agreement.scale, 3.0);
+  EXPECT_TRUE(r.agreement.agree()) << estimator::agreement_verdict(r.agreement);
+  EXPECT_EQ(r.covariance_kind, estimator::CovarianceKind::kResidualScaled);
+  for (const estimator::JointParam& p : r.params) {
+    EXPECT_TRUE(std::isfinite(p.value_si) && p.std_si > 0.0) << param_info(p.id).path;
+  }
+  std::cout << estimator::agreement_verdict(r.agreement) << ", delta chi2 " << r.agreement.delta_chi2 << " / scale "
+            << r.agreement.scale << "\n";
 }
 
 }  // namespace

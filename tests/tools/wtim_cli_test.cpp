@@ -296,6 +296,75 @@ TEST(WtimDiagnose, AReferenceFitsSoilAndCovarianceAreThePrior) {
   EXPECT_NE(e.err.find("soil.nonsense"), std::string::npos) << e.err;
 }
 
+/// Wheel B's (lugged, r 100 mm) sweep on the same FJS-1 soil as synthetic_csv's wheel A.
+std::string wheel_b_csv(const std::string& name) {
+  const std::string path = std::string(WTIM_BINARY_DIR) + "/wtim_cli_test." + name + ".b.csv";
+  const CliRun r = wtim("sweep --config " + std::string(WTIM_SOURCE_DIR) + "/data/paper/table4_fjs1_wheel_b.toml" +
+                        " --load 50,80 --slip 0.05:0.8:0.05 --as-measurements --drawbar-sigma 0.5 --torque-sigma 0.02 "
+                        "--seed 6");
+  std::ofstream(path) << r.out;
+  return path;
+}
+
+const std::string kWheelB = std::string(WTIM_SOURCE_DIR) + "/data/paper/table4_fjs1_wheel_b.toml";
+
+// Issue 15, item 3: one soil for two wheels.  The top level reads as a fit
+// of the shared parameters, so that it serves as a --reference.
+TEST(WtimFit, SeveralDatasetsShareTheSoilAndEachKeepsItsOwnFit) {
+  const std::string a = synthetic_csv("joint_a"), b = wheel_b_csv("joint");
+  const std::string out = std::string(WTIM_BINARY_DIR) + "/wtim_cli_test.joint.json";
+  const CliRun r = wtim("fit --config " + kWheelA + " --data " + a + " --config " + kWheelB + " --data " + b +
+                        " --free c,phi,K,wheel.grouser_height --shared 'soil.*' --output " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("agree on the shared parameters"), std::string::npos) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(::wtim::test::read_text_file(out));
+  EXPECT_FALSE(j["failed"].get<bool>());
+  EXPECT_EQ(j["free"], nlohmann::json({"soil.cohesion", "soil.friction_angle_deg", "soil.shear_modulus"}));
+  EXPECT_EQ(j["correlation"].size(), 3u);
+  EXPECT_EQ(j["joint_vector"]["names"].size(), 5u);  // three shared, a grouser height per wheel
+  ASSERT_EQ(j["datasets"].size(), 2u);
+  // Wheel B's lugs are 8 mm; wheel A has none (its estimate sits near 0).
+  const nlohmann::json& hb = j["datasets"][1]["params"]["wheel.grouser_height"];
+  EXPECT_NEAR(hb["value"].get<double>(), 0.008, 4 * hb["std"].get<double>()) << hb.dump();
+  EXPECT_LT(j["datasets"][0]["params"]["wheel.grouser_height"]["value"].get<double>(), 0.002);
+  for (const auto& d : j["datasets"]) {
+    EXPECT_TRUE(d["alone"].contains("params")) << d.dump().substr(0, 200);
+    EXPECT_TRUE(d["provenance"]["data"][0]["sha256"].is_string());
+  }
+  EXPECT_TRUE(j["agreement"]["agree"].get<bool>()) << j["agreement"].dump();
+  EXPECT_EQ(j["agreement"]["dof"].get<int>(), 3);
+  std::string where;
+  EXPECT_TRUE(all_finite(j, &where)) << where;
+  // The joint soil as another wheel's prior.
+  const CliRun d = wtim("diagnose --config " + kWheelA + " --data " + a + " --folds 2 --quiet --candidates sidewalls " +
+                        "--reference " + out);
+  EXPECT_EQ(d.exit_code, 0) << d.err;
+}
+
+TEST(WtimFit, AJointFitsFlagsAreCheckedBeforeAnyWork) {
+  const std::string a = synthetic_csv("joint_flags_a"), b = wheel_b_csv("joint_flags");
+  const CliRun unpaired = wtim("fit --config " + kWheelA + " --data " + a + " --data " + b + " --shared 'soil.*'");
+  EXPECT_NE(unpaired.exit_code, 0);
+  EXPECT_NE(unpaired.err.find("1 --config and 2 --data"), std::string::npos) << unpaired.err;
+  const CliRun unshared = wtim("fit --config " + kWheelA + " --data " + a + " --config " + kWheelB + " --data " + b);
+  EXPECT_NE(unshared.exit_code, 0);
+  EXPECT_NE(unshared.err.find("--shared"), std::string::npos) << unshared.err;
+  const CliRun lonely = wtim("fit --config " + kWheelA + " --data " + a + " --shared 'soil.*'");
+  EXPECT_NE(lonely.exit_code, 0);
+  EXPECT_NE(lonely.err.find("at least two"), std::string::npos) << lonely.err;
+  const CliRun unknown = wtim("fit --config " + kWheelA + " --data " + a + " --config " + kWheelB + " --data " + b +
+                              " --shared 'wheel.*'");
+  EXPECT_NE(unknown.exit_code, 0);
+  EXPECT_NE(unknown.err.find("'wheel.*' names none of the free parameters"), std::string::npos) << unknown.err;
+  // A dataset that cannot be fitted is named, and the run fails.
+  const std::string empty = std::string(WTIM_BINARY_DIR) + "/wtim_cli_test.joint_empty.csv";
+  std::ofstream(empty) << "slip,load_N,drawbar_N\n0.1,60,5\n";
+  const CliRun few = wtim("fit --quiet --config " + kWheelA + " --data " + a + " --config " + kWheelB + " --data " +
+                          empty + " --shared 'soil.*'");
+  EXPECT_NE(few.exit_code, 0);
+  EXPECT_NE(few.err.find("dataset 2"), std::string::npos) << few.err;
+}
+
 TEST(WtimFit, StartValuesAndFreeListsAreValidated) {
   const std::string data = synthetic_csv("start");
   const CliRun start = wtim("fit --config " + kWheelA + " --data " + data + " --start soil.sinkage_exponent=0");

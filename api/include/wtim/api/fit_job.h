@@ -44,9 +44,27 @@ struct FitJob {
   std::optional<ModelConfig> fitted;
 };
 
+/// A joint fit (issue 15, item 3): several datasets, each with its config,
+/// that share some of the free parameters (joint_fit.h).
+struct JointFitRequest {
+  std::vector<MeasurementSource> data;  ///< one per config, in order
+  std::string free = estimator::kDefaultFreeList;  ///< freed in every dataset
+  /// The shared ones among `free`: names, dotted paths or prefixes such as
+  /// "soil.*"; the rest are each dataset's own.
+  std::string shared;
+  std::vector<std::pair<std::string, double>> start;  ///< in every dataset
+  std::function<void(const std::string&)> progress;
+  std::string argument_prefix;
+};
+
 /// Reads [noise], [priors], [fit], [online], [accuracy] and [limits] from
 /// `reader` (rejecting unknown keys), then fits.  Throws ConfigError for a
 /// bad config and RequestError for a bad request; bad rows are rejections.
 FitJob run_fit_job(const ConfigReader& reader, const FitRequest& request);
+
+/// Reads each config as run_fit_job does and fits jointly; the [fit]
+/// settings are the first config's.  `readers` and `request.data` pair up.
+/// The report is joint_fit_report_json's; `fitted` is left empty.
+FitJob run_joint_fit_job(const std::vector<ConfigReader>& readers, const JointFitRequest& request);
 
 }  // namespace wtim::api

@@ -28,6 +28,14 @@ struct FitReportInputs {
 
 nlohmann::json fit_report_json(const FitResult& r, const FitReportInputs& in);
 
+/// A matrix as rows of numbers.
+nlohmann::json matrix_json(const Eigen::MatrixXd& m);
+/// {channel column: {rms, rms_normalised, count, sigma, noise_source}} of the measured channels.
+nlohmann::json channel_rms_json(const std::array<ChannelReport, kNumChannels>& channels);
+/// The rows the reader rejected and the samples the model could not
+/// evaluate, as [{line, reason}].
+nlohmann::json rejected_rows_json(const FitReportInputs& in, const std::vector<RejectedSample>& model_rejected);
+
 /// Value of free parameter i in config units.
 double config_units(const FreeParameters& free, int i, double si);
 

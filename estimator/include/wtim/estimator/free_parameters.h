@@ -47,6 +47,12 @@ class FreeParameters {
   std::vector<Param> ids_;
 };
 
+/// The parameters of `free` that `patterns` names, in free's order: a
+/// comma list of short forms, dotted paths, or prefixes ending in ".*"
+/// ("soil.*": every free soil parameter).  Throws std::invalid_argument,
+/// after `what`, for an item that names no free parameter.
+FreeParameters select_free(const FreeParameters& free, const std::string& patterns, const std::string& what);
+
 /// Resolves a short form (c, phi, K) or a dotted path.  False if unknown.
 bool resolve_param_name(const std::string& name, Param* out);
 

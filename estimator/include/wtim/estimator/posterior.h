@@ -63,6 +63,12 @@ struct Posterior {
   bool well_posed = true;
 };
 
+/// The analysis for any number of parameters, from L with L L^T = the
+/// prior's covariance and the prior's sigmas: a joint fit's vector
+/// (joint_fit.h) can hold more than kMaxFreeParams.  Identifiable by the
+/// prior rule only.
+Posterior analyse_posterior(const Eigen::MatrixXd& data_information, const Eigen::MatrixXd& prior_sqrt_covariance,
+                            const Eigen::VectorXd& prior_std_si, double identifiable_ratio);
 /// With the prior rule only (no accuracy targets): for tests and analyses
 /// that do not name their parameters.
 Posterior analyse_posterior(const Eigen::MatrixXd& data_information, const Prior& prior,
@@ -96,5 +102,8 @@ struct GaussNewtonStep {
 };
 GaussNewtonStep gauss_newton_step(const Eigen::VectorXd& data_gradient, const Posterior& post, const Prior& prior,
                                   const double* theta);
+/// The same from the prior's information and theta - prior mean, of any size.
+GaussNewtonStep gauss_newton_step(const Eigen::VectorXd& data_gradient, const Posterior& post,
+                                  const Eigen::MatrixXd& prior_information, const Eigen::VectorXd& prior_offset_si);
 
 }  // namespace wtim::estimator
