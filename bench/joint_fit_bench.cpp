@@ -7,13 +7,15 @@
 // - for the same soil, how often the truth lies within 1 and 2 joint sigma
 //   (goal, as the calibration table's: 57-79 % and 90-99 % at 200 seeds).
 // Not a test: minutes of CPU.
-//   build/bin/bench_joint_fit [--seeds A:B]
+//   build/bin/bench_joint_fit [--seeds A:B] [--offsets 0,0.05,0.1,0.2,1,3]
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "synthetic_data.h"
 #include "wtim/estimator/joint_fit.h"
@@ -83,15 +85,21 @@ double pct(int k, int n) { return n > 0 ? 100.0 * k / n : 0.0; }
 
 int main(int argc, char** argv) {
   unsigned first = 1, last = 201;
+  std::vector<double> offsets = {0.0, 0.05, 0.1, 0.2, 1.0, 3.0};
   for (int i = 1; i + 1 < argc; ++i) {
     if (std::strcmp(argv[i], "--seeds") == 0 && std::sscanf(argv[i + 1], "%u:%u", &first, &last) != 2) {
       std::fprintf(stderr, "--seeds: expects A:B, got '%s'\n", argv[i + 1]);
       return 2;
     }
+    if (std::strcmp(argv[i], "--offsets") == 0) {
+      offsets.clear();
+      std::stringstream list(argv[i + 1]);
+      for (std::string item; std::getline(list, item, ',');) offsets.push_back(std::strtod(item.c_str(), nullptr));
+    }
   }
   std::printf("| wheel B's phi offset | runs | failed | 'disagree' %% | c, phi, K within 1 sigma %% | within 2 sigma %% |\n");
   std::printf("|---|---|---|---|---|---|\n");
-  for (double offset : {0.0, 0.05, 0.1, 0.2, 1.0, 3.0}) {
+  for (double offset : offsets) {
     Tally t;
     for (unsigned seed = first; seed < last; ++seed) run(offset, seed, &t);
     const int ok = t.runs - t.failed;

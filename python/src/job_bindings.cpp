@@ -75,6 +75,30 @@ py::tuple fit(const std::string& toml_text, const std::string& config_name, cons
   return py::make_tuple(job.report.dump(), job.failed, rejected_list(job.rejections));
 }
 
+/// The joint fit of several (config, CSV) pairs: (report JSON, failed, rejections).
+py::tuple fit_joint(const std::vector<std::string>& toml_texts, const std::vector<std::string>& config_names,
+                    const std::vector<std::string>& csv_texts, const std::vector<std::string>& data_names,
+                    const std::string& free, const std::string& shared,
+                    const std::vector<std::pair<std::string, double>>& start) {
+  api::JointFitRequest request;
+  for (std::size_t d = 0; d < csv_texts.size() && d < data_names.size(); ++d) {
+    request.data.push_back(source_of(csv_texts[d], data_names[d]));
+  }
+  request.free = free;
+  request.shared = shared;
+  request.start = start;
+  std::vector<ConfigReader> readers;
+  for (std::size_t d = 0; d < toml_texts.size() && d < config_names.size(); ++d) {
+    readers.push_back(ConfigReader::from_string(toml_texts[d], config_names[d]));
+  }
+  api::FitJob job;
+  {
+    py::gil_scoped_release release;
+    job = api::run_joint_fit_job(readers, request);
+  }
+  return py::make_tuple(job.report.dump(), job.failed, rejected_list(job.rejections));
+}
+
 /// (analysis JSON or "" without usable rows, per-row columns, rejected rows).
 py::tuple compare(const std::string& toml_text, const std::string& config_name, const std::string& csv_text,
                   const std::string& data_name) {
@@ -123,6 +147,8 @@ DiagnosisCore diagnose(const std::string& toml_text, const std::string& config_n
 void register_jobs(py::module_& m) {
   m.def("fit", &fit, py::arg("toml_text"), py::arg("config_name"), py::arg("csv_text"), py::arg("data_name"),
         py::arg("free"), py::arg("start"));
+  m.def("fit_joint", &fit_joint, py::arg("toml_texts"), py::arg("config_names"), py::arg("csv_texts"),
+        py::arg("data_names"), py::arg("free"), py::arg("shared"), py::arg("start"));
   m.def("compare", &compare, py::arg("toml_text"), py::arg("config_name"), py::arg("csv_text"),
         py::arg("data_name"));
   py::class_<DiagnosisCore>(m, "DiagnosisCore")

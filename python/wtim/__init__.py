@@ -16,8 +16,9 @@ _paths.locate_installed_data()
 
 from ._wtim import ConfigError  # noqa: E402  (after the data directory is known)
 from .model import Model  # noqa: E402
-from .jobs import Comparison, Diagnosis, FitFailed, FitResult, compare, diagnose, fit, predict  # noqa: E402
+from .jobs import (  # noqa: E402
+    Comparison, Diagnosis, FitFailed, FitResult, JointFitResult, compare, diagnose, fit, fit_joint, predict)
 from . import io, msg  # noqa: E402
 
-__all__ = ["Model", "fit", "compare", "diagnose", "predict", "FitResult", "Comparison", "Diagnosis", "FitFailed",
-           "ConfigError", "io", "msg"]
+__all__ = ["Model", "fit", "fit_joint", "compare", "diagnose", "predict", "FitResult", "JointFitResult", "Comparison",
+           "Diagnosis", "FitFailed", "ConfigError", "io", "msg"]

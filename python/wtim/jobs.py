@@ -80,15 +80,7 @@ class FitResult:
         self.json = report
         self.model_in = model
         self.rejected = _rejected_frame(rejections, index)
-        params = report["params"]
-        self.params = pd.DataFrame(
-            {
-                "value": [p["value"] for p in params.values()],
-                "std": [p["std"] for p in params.values()],
-                "identifiable": [bool(p["identifiable"]) for p in params.values()],
-            },
-            index=pd.Index(list(params.keys()), name="param"),
-        )
+        self.params = _param_frame(report["params"])
         std = self.params["std"].to_numpy()
         corr = np.asarray(report["correlation"], dtype=float)
         cov = corr * np.outer(std, std)
@@ -155,6 +147,75 @@ def fit(df, model, free=_DEFAULT_FREE, start=None):
     return FitResult(report, model, rows, df.index)
 
 
+class JointFitResult:
+    """A joint fit over several datasets that is a result.  `.json` is
+    `wtim fit --shared`'s report.  `.params`: the shared parameters (value,
+    std, identifiable); `.own`: each dataset's own, indexed by (dataset,
+    param), datasets counted from 0; `.agreement`: the test of whether the
+    datasets agree on the shared parameters (`.agree`, its verdict in words)."""
+
+    def __init__(self, report, rejected):
+        self.json = report
+        self.rejected = rejected
+        self.params = _param_frame(report["params"])
+        own = [(d, path, p) for d, ds in enumerate(report["datasets"]) for path, p in ds["params"].items()]
+        index = pd.MultiIndex.from_tuples([(d, path) for d, path, _ in own], names=["dataset", "param"])
+        self.own = _param_frame({i: p for i, (_, _, p) in enumerate(own)}).set_index(index)
+        self.agreement = report["agreement"]
+
+    @property
+    def agree(self):
+        return bool(self.agreement.get("agree", True))
+
+    @property
+    def converged(self):
+        return bool(self.json["solver"]["converged"])
+
+    def __getitem__(self, key):
+        return self.json[key]
+
+    def __repr__(self):
+        return f"wtim.JointFitResult({self.agreement['verdict']}\n{self.params}\n)"
+
+
+def _param_frame(params):
+    """{name: {value, std, identifiable}} as a DataFrame indexed by name."""
+    return pd.DataFrame(
+        {
+            "value": [p["value"] for p in params.values()],
+            "std": [p["std"] for p in params.values()],
+            "identifiable": [bool(p["identifiable"]) for p in params.values()],
+        },
+        index=pd.Index(list(params.keys()), name="param"),
+    )
+
+
+def fit_joint(datasets, shared, free=_DEFAULT_FREE, start=None):
+    """One fit over several datasets, each a (DataFrame, model) pair, that
+    share the parameters `shared` names ("soil.*", or a list of names): one
+    soil for every wheel, the other free parameters each dataset's own, as
+    `wtim fit --config A --data a.csv --config B --data b.csv --shared`.
+    Raises FitFailed when the joint fit is not a result; `rejected` has a
+    `dataset` column."""
+    datasets = list(datasets)
+    models = [_model_of(m) for _, m in datasets]
+    csvs = [_csv_of(df) for df, _ in datasets]
+    names = [f"{_DATA_NAME} {d}" for d in range(len(datasets))]
+    start_pairs = [(str(k), float(v)) for k, v in (start or {}).items()]
+    text, failed, rejections = _wtim.fit_joint([m.toml for m in models], [m.source for m in models], csvs, names,
+                                               _free_list(free), _free_list(shared), start_pairs)
+    report = json.loads(text)
+    rows = list(rejections)
+    frames = []
+    for d, (df, _) in enumerate(datasets):  # each reason names its source ("DataFrame 1:12: ...")
+        mine = [(line, reason) for line, reason in rows if str(reason).startswith(names[d] + ":")]
+        frames.append(_rejected_frame(mine, df.index).assign(dataset=d))
+    rejected = pd.concat(frames, ignore_index=True) if frames else _rejected_frame([])
+    if failed:
+        raise FitFailed(report, rejected)
+    return JointFitResult(report, rejected)
+
+
 def predict(df, model):
     """The model's prediction of every channel for the inputs in `df` (slip
     or the speeds, slip_angle_deg, load_N); measured columns, where present,
@@ -217,7 +278,7 @@ def _reference_file(reference):
     temporary file for the call, or the path given ("" for none)."""
     if reference is None:
         yield ""
-    elif isinstance(reference, FitResult):
+    elif isinstance(reference, (FitResult, JointFitResult)):
         with tempfile.TemporaryDirectory() as tmp:
             path = os.path.join(tmp, "reference_fit.json")
             with open(path, "w") as f:

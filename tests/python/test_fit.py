@@ -131,3 +131,51 @@ def test_diagnose_takes_a_reference_fit_as_the_soil_prior(run1, wheel_a, tmp_pat
         assert sd < ref.params.loc[name, "std"], name  # the same data twice: narrower
     with pytest.raises(ValueError, match="--reference"):
         wtim.diagnose(run1, wheel_a, candidates=["wong_shear"], folds=3, reference=tmp_path / "missing.json")
+
+
+# Issue 15, item 3: one soil for two wheels (the paper's wheel A, and a
+# narrower, larger wheel on the same soil), as `wtim fit --shared`.
+@pytest.fixture(scope="module")
+def wheel_b(truth_model):
+    return truth_model.with_(wheel={"radius": 0.12, "width": 0.08})
+
+
+def test_fit_joint_shares_the_soil_and_agrees_with_the_command_line(truth_model, wheel_a, wheel_b, run1, bin_dir,
+                                                                   tmp_path):
+    run_b = synthetic_run(wheel_b, seed=2)
+    start = {"c": 1000.0, "phi": 30.0, "K": 0.01}
+    joint = wtim.fit_joint([(run1, wheel_a), (run_b, wheel_b)], shared="soil.*", start=start)
+    assert joint.converged and joint.agree, joint.agreement
+    assert list(joint.params.index) == list(TRUTH)
+    assert joint.own.empty  # every free parameter is shared
+    alone = wtim.fit(run1, wheel_a, start=start)
+    for path, truth in TRUTH.items():
+        assert abs(joint.params.value[path] - truth) < Z_MAX * joint.params["std"][path], path
+        assert joint.params["std"][path] < alone.params["std"][path], path  # two wheels know more
+    # The same numbers as the command line.
+    a_csv, b_csv, b_toml = tmp_path / "a.csv", tmp_path / "b.csv", tmp_path / "b.toml"
+    run1.to_csv(a_csv, index=False, float_format="%.17g")
+    run_b.to_csv(b_csv, index=False, float_format="%.17g")
+    wheel_b.to_toml(b_toml)
+    code, out, err = run([bin_dir / "wtim", "fit", "--config", WHEEL_A, "--data", a_csv, "--config", b_toml,
+                          "--data", b_csv, "--shared", "soil.*", "--quiet", "--start", "c=1000,phi=30,K=0.01"])
+    assert code == 0, err
+    cli = json.loads(out)
+    for path, p in cli["params"].items():
+        assert joint.params.value[path] == pytest.approx(p["value"], rel=1e-9)
+
+
+def test_fit_joint_with_an_own_parameter_and_bad_input(wheel_a, wheel_b, run1):
+    run_b = synthetic_run(wheel_b, seed=3)
+    joint = wtim.fit_joint([(run1, wheel_a), (run_b, wheel_b)], shared=["c", "phi"])
+    assert list(joint.own.index) == [(0, "soil.shear_modulus"), (1, "soil.shear_modulus")]
+    with pytest.raises(ValueError, match="names none of the free parameters"):
+        wtim.fit_joint([(run1, wheel_a), (run_b, wheel_b)], shared="wheel.*")
+    with pytest.raises(wtim.FitFailed, match="dataset 2"):
+        wtim.fit_joint([(run1, wheel_a), (run_b.iloc[:2], wheel_b)], shared="soil.*")
+
+
+def test_a_joint_fit_is_a_reference_for_diagnose(wheel_a, wheel_b, run1):
+    joint = wtim.fit_joint([(run1, wheel_a), (synthetic_run(wheel_b, seed=4), wheel_b)], shared="soil.*")
+    d = wtim.diagnose(run1, wheel_a, folds=2, candidates=["sidewalls"], reference=joint)
+    assert any("reference fit" in n for n in d.json["notes"]), d.json["notes"]
