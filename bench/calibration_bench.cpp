@@ -88,6 +88,9 @@ void score(const test::AccuracyCase& c, const Params<double>& truth, const doubl
 
 /// How the batch fits treat input noise and correlation (--eiv, --no-sandwich).
 BatchFitSettings g_batch;
+/// Whether the batch fits are told the slip error's correlation time
+/// ([noise] slip_correlation_time_s; --no-stated-correlation: not).
+bool g_state_correlation = true;
 
 Tally batch_run(const Cell& cell, unsigned seed) {
   const test::AccuracyCase c = test::accuracy_cases()[static_cast<std::size_t>(cell.soil)];
@@ -103,6 +106,8 @@ Tally batch_run(const Cell& cell, unsigned seed) {
   in.free = FreeParameters::parse(c.free);
   in.prior = weak_prior(in.free, in.model.params);
   in.samples = test::synthetic_run(truth, spec).samples;
+  // The samples are 1 s apart, so rho per sample is exp(-1 / tau).
+  if (cell.rho > 0.0 && g_state_correlation) in.noise.input.slip_correlation_time_s = -1.0 / std::log(cell.rho);
   Tally t;
   t.runs = 1;
   const FitResult r = fit_batch(in, g_batch);
@@ -204,11 +209,14 @@ int main(int argc, char** argv) {
       g_batch.input_noise = InputNoiseMethod::kErrorsInVariables;
     } else if (a == "--no-sandwich") {
       g_batch.sandwich = false;
+    } else if (a == "--no-stated-correlation") {
+      g_state_correlation = false;
     } else if (a == "--mode" && i + 1 < argc) {
       mode = argv[++i];
       if (mode != "batch" && mode != "online") return 64;
     } else {
-      std::fprintf(stderr, "usage: %s [--list] [--mode batch|online] [--seeds N] [--cells A:B] [--eiv] [--no-sandwich]\n",
+      std::fprintf(stderr, "usage: %s [--list] [--mode batch|online] [--seeds N] [--cells A:B] [--eiv] [--no-sandwich] "
+                   "[--no-stated-correlation]\n",
                    argv[0]);
       return 64;
     }

@@ -67,6 +67,22 @@ void fit_and_report(FitInput input, const BatchFitSettings& settings, const Soil
   fitted.params = result.params;
   job->fitted = std::move(fitted);
 }
+/// A slip error correlated in time needs each row's time: a row without
+/// time_s is rejected with its line (slip_correlation.h).
+void reject_rows_without_time(const std::string& source, MeasurementTable* table) {
+  std::vector<Measurement> kept;
+  kept.reserve(table->rows.size());
+  for (Measurement& m : table->rows) {
+    if (m.time_s) {
+      kept.push_back(std::move(m));
+      continue;
+    }
+    table->rejected.push_back({m.line, source + ":" + std::to_string(m.line) +
+                                           ": time_s is empty, and [noise] slip_correlation_time_s needs each row's time"});
+  }
+  table->rows = std::move(kept);
+}
+
 /// A fit's input as read from its config and table, before any solve.
 struct ReadFit {
   FitInput input;
@@ -93,6 +109,7 @@ ReadFit read_fit(const ConfigReader& reader, const FitRequest& request) {
   reader.reject_unknown();
 
   MeasurementTable table = read_measurements_within_limits(request.data, f.input.model, limits);
+  if (f.input.noise.input.slip_correlation_time_s > 0.0) reject_rows_without_time(request.data.name, &table);
   f.report.rows_read = static_cast<int>(table.rows.size());
   f.report.sample_lines.reserve(table.rows.size());
   f.input.samples = fit_samples(&table, f.input.noise, f.input.model, &f.report.sample_lines);

@@ -10,6 +10,7 @@
 #include "wtim/estimator/multi_start.h"
 #include "wtim/estimator/residual_stats.h"
 #include "wtim/estimator/sandwich.h"
+#include "wtim/estimator/slip_correlation.h"
 #include "wtim/evaluator.h"
 #include "wtim/io/status_message.h"
 
@@ -138,11 +139,26 @@ FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
   r.chi2_per_dof = res.chi2_per_dof(input.free.size());
   r.dof = res.measurements - input.free.size();
   r.channels = channel_reports(res, samples, source);
+  const double tau = input.noise.input.slip_correlation_time_s;
+  const bool correlated = tau > 0.0 && white != nullptr && !eiv;
   const MarginalQuadratic q =
       eiv ? eiv_marginal_quadratic(model, samples.data(), n, theta.data(), latent)
           : marginal_quadratic(model, samples.data(), n, theta.data(), sinkage.data(), nullptr, white,
-                               settings.sandwich);
-  const Posterior stated = analyse_posterior(q.information, input.prior, input.free, theta.data(), settings.accuracy);
+                               settings.sandwich && !correlated, correlated);
+  Posterior stated = analyse_posterior(q.information, input.prior, input.free, theta.data(), settings.accuracy);
+  // A slip error shared by neighbouring samples (slip_correlation.h): the
+  // covariance of independent samples, widened by the stated correlation.
+  // It replaces the HAC sandwich: stacked on it, the HAC (used wherever its
+  // noisy estimate exceeds) over-covered, 1 sigma 78-95 % at rho 0.9 where
+  // the stated correlation alone gives 63-74 % (bench_calibration, 100 seeds).
+  Eigen::MatrixXd slip_meat;
+  if (correlated) {
+    slip_meat = correlated_slip_meat(samples.data(), n, q.slip_scores.data(), input.free.size(), tau);
+    const Eigen::MatrixXd c = with_correlated_slip(stated.covariance_si, slip_meat, 1.0);
+    r.slip_correlation_ratio = (c.diagonal().array() / stated.covariance_si.diagonal().array()).maxCoeff();
+    stated = with_covariance(stated, c, input.prior, input.free, theta.data(), settings.accuracy);
+  }
+  r.slip_correlation_time_s = correlated ? tau : 0.0;
   r.posterior = stated;
   // A covariance says what it rests on.  Residuals wider than the stated
   // noise allow (outside chi2's central 99.8 %) mean the noise, or the model,
@@ -156,6 +172,10 @@ FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
     r.covariance_scale = r.chi2_per_dof;
     r.posterior =
         analyse_posterior(q.information / r.covariance_scale, input.prior, input.free, theta.data(), settings.accuracy);
+    if (correlated) {
+      r.posterior = with_covariance(r.posterior, with_correlated_slip(r.posterior.covariance_si, slip_meat, r.covariance_scale),
+                                    input.prior, input.free, theta.data(), settings.accuracy);
+    }
   }
   // Errors shared by neighbouring rows (a slip error that drifts along the
   // sweep) make the information overstate the data: the sandwich says so.

@@ -125,6 +125,7 @@ nlohmann::json fit_report_json(const FitResult& r, const FitReportInputs& in) {
   out["covariance_kind"] = covariance_kind_name(r.covariance_kind);
   out["covariance_scale"] = r.covariance_scale;
   out["sandwich"] = {{"bandwidth_rows", r.sandwich_bandwidth}, {"variance_ratio", r.sandwich_ratio}};
+  out["slip_correlation"] = {{"time_s", r.slip_correlation_time_s}, {"variance_ratio", r.slip_correlation_ratio}};
   out["correlation"] = matrix_json(r.posterior.correlation);
   out["information"] = information_json(r);
   out["identifiable"] = r.posterior.all_identifiable();

@@ -8,6 +8,7 @@ FitSample to_fit_sample(const Measurement& m) {
   s.slip = m.slip;
   s.slip_angle_rad = m.slip_angle_rad;
   s.load_N = m.load_N;
+  s.wheel = m.wheel;
   if (m.omega_rad_s) {
     s.omega_rad_s = *m.omega_rad_s;
     s.has_omega = true;

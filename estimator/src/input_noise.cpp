@@ -62,7 +62,13 @@ bool make_whitening(const FitSample& s, const InputJacobian& g, ResidualWhitenin
   if (llt.info() != Eigen::Success) return false;
   w->chol = llt.matrixL();
   w->inv_chol = llt.matrixL().solve(Matrix4::Identity());
-  w->active = w->inv_chol.allFinite();
+  Eigen::Matrix<double, kNumChannels, 1> response = Eigen::Matrix<double, kNumChannels, 1>::Zero();
+  const double slip_sigma = s.input_sigma[static_cast<std::size_t>(Input::kSlip)];
+  for (int i = 0; i < kNumChannels; ++i) {
+    if (s.has(i)) response[i] = g(i, static_cast<int>(Input::kSlip)) * slip_sigma;
+  }
+  w->slip_response = w->inv_chol * response;
+  w->active = w->inv_chol.allFinite() && w->slip_response.allFinite();
   return w->active;
 }
 

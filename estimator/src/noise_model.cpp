@@ -43,6 +43,7 @@ NoiseConfig read_noise_config(const ConfigReader& reader) {
   c.input.ground_speed_std_m_s = input(kGroundSpeedStdColumn);
   c.input.load_std_N = input(kLoadStdColumn);
   c.input.slip_angle_std_rad = input(kSlipAngleStdColumn) * kDegToRad;
+  c.input.slip_correlation_time_s = input("slip_correlation_time_s");
   return c;
 }
 

@@ -168,10 +168,13 @@ SolveOutcome solve_window(const FitModel& m, const Prior& prior, const SolverBud
 
 MarginalQuadratic marginal_quadratic(const FitModel& m, const FitSample* samples, int n, const double* theta,
                                      const double* sinkage_m, JacobianMemo* const* memo,
-                                     const ResidualWhitening* whitening, bool with_scores) {
+                                     const ResidualWhitening* whitening, bool with_scores, bool with_slip_scores) {
   const int k = m.free.size();
-  MarginalQuadratic q{Eigen::MatrixXd::Zero(k, k), Eigen::VectorXd::Zero(k), 0, {}};
+  MarginalQuadratic q{Eigen::MatrixXd::Zero(k, k), Eigen::VectorXd::Zero(k), 0, {}, {}};
   if (with_scores) q.scores.setZero(n, k);
+  with_slip_scores = with_slip_scores && whitening != nullptr;
+  if (with_slip_scores) q.slip_scores.setZero(n, k);
+  Eigen::VectorXd slip_shift = Eigen::VectorXd::Zero(kSampleResiduals);
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> j_theta(kSampleResiduals, k);
   Eigen::VectorXd j_h(kSampleResiduals);
   Eigen::VectorXd residual(kSampleResiduals);
@@ -195,6 +198,10 @@ MarginalQuadratic marginal_quadratic(const FitModel& m, const FitSample* samples
     q.information += j_theta.transpose() * j_theta;
     q.gradient += j_theta.transpose() * residual;
     if (with_scores) q.scores.row(i) = (j_theta.transpose() * residual).transpose();
+    if (with_slip_scores && whitening[i].active) {
+      slip_shift.tail<kNumChannels>() = whitening[i].slip_response;  // row 0, the equilibrium, does not move
+      q.slip_scores.row(i) = (j_theta.transpose() * slip_shift).transpose();
+    }
   }
   return q;
 }

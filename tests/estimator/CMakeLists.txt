@@ -2,7 +2,7 @@
 # three-soil accuracy run is labelled slow.
 wtim_add_gtest(NAME estimator_test
   SOURCES batch_fit_test.cpp online_estimator_test.cpp classifier_test.cpp feed_forward_test.cpp feed_forward_table_test.cpp change_detector_test.cpp
-          baseline_test.cpp free_parameters_test.cpp jacobian_memo_test.cpp row_group_cost_test.cpp posterior_test.cpp input_noise_test.cpp sandwich_test.cpp joint_fit_test.cpp
+          baseline_test.cpp free_parameters_test.cpp jacobian_memo_test.cpp row_group_cost_test.cpp posterior_test.cpp input_noise_test.cpp sandwich_test.cpp joint_fit_test.cpp slip_correlation_test.cpp
   LIBS wtim::estimator)
 target_include_directories(estimator_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support ${CMAKE_CURRENT_SOURCE_DIR})
 

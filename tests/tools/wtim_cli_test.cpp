@@ -466,6 +466,29 @@ TEST(WtimFit, ACellBeyondThePhysicalLimitsIsRejectedWithItsLine) {
   EXPECT_NE(tiny.err.find("'drawbar_std_N' has 1e-300"), std::string::npos) << tiny.err;
 }
 
+// Issue 16: a slip error correlated in time needs each row's time; a row
+// without it is rejected with its line, and the JSON says what widened sigma.
+TEST(WtimFit, AStatedSlipCorrelationNeedsEachRowsTime) {
+  const std::string config = std::string(WTIM_BINARY_DIR) + "/wtim_cli_test.correlated.toml";
+  std::ofstream(config) << ::wtim::test::read_text_file(kWheelA)
+                        << "\n[noise]\nslip_std = 0.01\nslip_correlation_time_s = 5.0\n";
+  std::istringstream in(::wtim::test::read_text_file(synthetic_csv("correlated_src")));
+  std::string line, csv;
+  std::getline(in, line);
+  csv = line + ",time_s\n";
+  for (int row = 1; std::getline(in, line); ++row) csv += line + "," + (row == 3 ? "" : std::to_string(row)) + "\n";
+  const std::string data = std::string(WTIM_BINARY_DIR) + "/wtim_cli_test.correlated.csv";
+  std::ofstream(data) << csv;
+  const CliRun r = wtim("fit --quiet --config " + config + " --data " + data);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["samples"]["rejected"].size(), 1u);
+  EXPECT_EQ(j["samples"]["rejected"][0]["line"], 4);
+  EXPECT_NE(j["samples"]["rejected"][0]["reason"].get<std::string>().find("time_s is empty"), std::string::npos);
+  EXPECT_EQ(j["slip_correlation"]["time_s"].get<double>(), 5.0);
+  EXPECT_GT(j["slip_correlation"]["variance_ratio"].get<double>(), 1.0);
+}
+
 // Issue 14, items 9 and 12: number flags are finite decimal numbers.
 TEST(WtimFlags, NumbersAreFiniteAndDecimal) {
   const CliRun hex = wtim("eval --config " + kWheelA + " --load 0x40 --slip 0.3");

@@ -102,6 +102,11 @@ struct FitResult {
   /// or kSandwich when the HAC estimate replaced it.
   CovarianceKind covariance_kind = CovarianceKind::kStatedNoise;
   double covariance_scale = 1.0;
+  /// [noise] slip_correlation_time_s when it widened the covariance (0: the
+  /// samples' slip errors independent), and its largest variance over the
+  /// independent samples' (slip_correlation.h).
+  double slip_correlation_time_s = 0.0;
+  double slip_correlation_ratio = 1.0;
   int sandwich_bandwidth = 0;   ///< the HAC's L, in rows
   double sandwich_ratio = 1.0;  ///< its largest variance over the model-based (used above kSandwichZ sds)
   SolveOutcome solve;  ///< the last solve

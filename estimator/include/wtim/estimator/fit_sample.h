@@ -28,6 +28,9 @@ struct FitSample {
   /// (has_omega false) the single-wheel nominal of single_wheel_state is used.
   double omega_rad_s = 0.0;
   bool has_omega = false;
+  /// The wheel of a multi-wheel log: a slip error is shared only between
+  /// samples of one wheel (slip_correlation.h).
+  int wheel = 0;
   /// Noise std of slip, slip angle [rad] and load [N], by Input; 0 = exact.
   std::array<double, kNumInputs> input_sigma{};
 

@@ -52,6 +52,10 @@ struct ResidualWhitening {
   /// online estimator refreshes it when either has changed).
   std::array<double, kMaxFreeParams> theta{};
   std::array<double, kNumChannels> sigma{};
+  /// L^-1 G_s sigma_s over the present channels: how the whitened residuals
+  /// move with a one-sigma slip error.  What a slip error shared between
+  /// samples does to the fit (slip_correlation.h).
+  Eigen::Matrix<double, kNumChannels, 1> slip_response = Eigen::Matrix<double, kNumChannels, 1>::Zero();
 
   bool operator==(const ResidualWhitening& o) const {
     return active == o.active && (!active || inv_chol == o.inv_chol);

@@ -23,6 +23,9 @@ struct InputNoiseConfig {
   double ground_speed_std_m_s = 0.0;
   double load_std_N = 0.0;
   double slip_angle_std_rad = 0.0;  ///< the key is slip_angle_std_deg
+  /// The slip error's correlation time between samples of one wheel
+  /// (slip_correlation.h); 0: independent.  Needs time_s in every row.
+  double slip_correlation_time_s = 0.0;
   bool any() const {
     return slip_std > 0.0 || omega_std_rad_s > 0.0 || ground_speed_std_m_s > 0.0 || load_std_N > 0.0 ||
            slip_angle_std_rad > 0.0;

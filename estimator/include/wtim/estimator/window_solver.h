@@ -64,10 +64,15 @@ struct MarginalQuadratic {
   /// With `with_scores`: n x k, row-major, each sample's own A^T r (0 for a
   /// failed one), in sample order, for the sandwich covariance (sandwich.h).
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> scores;
+  /// With `with_slip_scores` and whitening: n x k, each sample's A^T
+  /// (0, slip_response), the score's response to a one-sigma slip error of
+  /// its own (0 without active whitening), for slip_correlation.h.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> slip_scores;
 };
 MarginalQuadratic marginal_quadratic(const FitModel& m, const FitSample* samples, int n, const double* theta,
                                      const double* sinkage_m, JacobianMemo* const* memo = nullptr,
-                                     const ResidualWhitening* whitening = nullptr, bool with_scores = false);
+                                     const ResidualWhitening* whitening = nullptr, bool with_scores = false,
+                                     bool with_slip_scores = false);
 
 /// The data's information about theta with the sinkages marginalised
 /// (Schur complement of each sample's 1-D sinkage block), J^T J in SI units.
