@@ -136,8 +136,14 @@ Tally online_run(const Cell& cell, unsigned seed) {
   d.set_truth(truth);
   const ModelConfig start = test::generic_start(truth, c.shear_param);
   const FreeParameters free = FreeParameters::parse(c.free);
+  NoiseConfig stated;
+  // Each wheel's slip error steps once per sample of that wheel, every
+  // 2 kDt_s (the two wheels alternate): rho per step is exp(-2 kDt_s / tau).
+  if (cell.rho > 0.0 && g_state_correlation) {
+    stated.input.slip_correlation_time_s = -2.0 * test::SweepDrive::kDt_s / std::log(cell.rho);
+  }
   OnlineEstimator est;
-  if (!est.init(start, free, weak_prior(free, start.params), NoiseConfig{}, test::iteration_bounded_settings())) {
+  if (!est.init(start, free, weak_prior(free, start.params), stated, test::iteration_bounded_settings())) {
     std::fprintf(stderr, "init: %s\n", est.error().c_str());
     std::exit(2);
   }

@@ -9,6 +9,7 @@
 #include "wtim/estimator/posterior.h"
 #include "wtim/estimator/residual_stats.h"
 #include "wtim/estimator/sandwich.h"
+#include "wtim/estimator/slip_correlation.h"
 #include "wtim/estimator/window_solver.h"
 
 namespace wtim::estimator {
@@ -370,15 +371,25 @@ bool OnlineEstimator::near_optimum(const MarginalQuadratic& q, const Posterior& 
 }
 
 void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable) {
+  // A stated slip correlation (slip_correlation.h) widens the covariance in
+  // place of the HAC sandwich, as in the batch fit.
+  const double tau = noise_.input.slip_correlation_time_s;
+  const bool correlated =
+      tau > 0.0 && std::any_of(whitening_.begin(), whitening_.begin() + n, [](const ResidualWhitening& w) { return w.active; });
   const MarginalQuadratic q =
       marginal_quadratic(model_, samples_.data(), n, theta_.data(), sinkage_.data(), memo_of_.data(), whitening_.data(),
-                         settings_.sandwich);
+                         settings_.sandwich && !correlated, correlated);
   const Posterior post = analyse_posterior(q.information, prior_, model_.free, theta_.data(), settings_.accuracy);
   // What is reported: the sandwich where it exceeds the model-based
   // covariance.  The convergence tests below keep the model-based one: it is
   // the Gauss-Newton model of this window's cost.
   Posterior reported = post;
   estimate_.covariance_kind = CovarianceKind::kStatedNoise;
+  if (correlated) {
+    const Eigen::MatrixXd meat = correlated_slip_meat(samples_.data(), n, q.slip_scores.data(), model_.free.size(), tau);
+    reported = with_covariance(post, with_correlated_slip(post.covariance_si, meat, 1.0), prior_, model_.free,
+                               theta_.data(), settings_.accuracy);
+  }
   if (q.scores.rows() == n) {
     const Sandwich hac = sandwich_covariance(post.covariance_si, prior_, q.scores.data(), n, model_.free.size());
     if (hac.used) {

@@ -271,11 +271,6 @@ void read_estimator(const ConfigReader& r, NodeConfig* c) {
   if (estimator::read_prior_class(r)) library = estimator::SoilLibrary::load(c->soil_library_path);
   c->prior = estimator::read_prior(r, c->free, c->model.params, library ? &*library : nullptr);
   c->noise = estimator::read_noise_config(r);
-  if (c->noise.input.slip_correlation_time_s > 0.0) {  // never accepted and then ignored
-    fail(r, "noise.slip_correlation_time_s",
-         "is used by the batch fits (wtim fit, the lab) only; the online estimator's sandwich ([online] sandwich) "
-         "covers errors shared between samples");
-  }
   c->online = estimator::read_online_settings(r);
 }
 

@@ -76,6 +76,7 @@ void SampleAverager::accumulate(const WheelSample& s) {
   }
   estimator::FitSample& f = sum_.fit;
   f.time_s = s.fit.time_s;
+  f.wheel = s.fit.wheel;
   f.slip += s.fit.slip;
   f.slip_angle_rad += s.fit.slip_angle_rad;
   f.load_N += s.fit.load_N;

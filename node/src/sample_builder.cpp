@@ -29,6 +29,7 @@ WheelSample build_sample(const drivers::WheelMeasurement& m, const RobotInputs& 
   const std::size_t wheel = m.wheel_index;
   estimator::FitSample& s = out.fit;
   s.time_s = m.time_s;
+  s.wheel = static_cast<int>(wheel);
   s.omega_rad_s = m.wheel_speed_rad_s;
   s.has_omega = true;
   if (wheel_stale) out.flags |= kFlagStale;

@@ -8,6 +8,9 @@
 #include <random>
 
 #include "accuracy_case.h"
+#include "online_stream.h"
+#include "sweep_drive.h"
+#include "wtim/estimator/online_estimator.h"
 #include "wtim/estimator/batch_fit.h"
 #include "wtim/estimator/slip_correlation.h"
 
@@ -95,6 +98,46 @@ TEST(SlipCorrelation, StatedItMakesSigmaCoverOverSeeds) {
     EXPECT_LT(stated[static_cast<std::size_t>(i)], kHigh) << i;
   }
   EXPECT_GT(unstated[2], kHigh) << "K: the stated correlation is what calibrates it";
+}
+
+/// The last estimate of 30 s of the calibration bench's online drive (two
+/// wheels alternating, slip sigma 0.02, rho 0.9 per wheel sample).
+OnlineEstimate online_last(double tau_s) {
+  const test::AccuracyCase c = test::accuracy_cases()[0];
+  const ModelConfig truth = test::paper_config(c.file);
+  test::DriveNoise noise;
+  noise.slip_std = 0.02;
+  noise.rho = 0.9;
+  noise.state_input_sigma = true;
+  test::SweepDrive d(c, noise, 11);
+  d.set_truth(truth);
+  const ModelConfig start = test::generic_start(truth, c.shear_param);
+  const FreeParameters free = FreeParameters::parse(c.free);
+  NoiseConfig stated;
+  stated.input.slip_correlation_time_s = tau_s;
+  OnlineEstimator est;
+  EXPECT_TRUE(est.init(start, free, weak_prior(free, start.params), stated, test::iteration_bounded_settings()));
+  while (d.time_s() < 30.0) {
+    FitSample s;
+    if (!d.next(&s)) continue;
+    est.push(s);
+    if (est.solve_due()) est.update();
+  }
+  return est.estimate();
+}
+
+// Online, the same covariance replaces the HAC: wider than the independent
+// samples' by about the batch fit's factor, and never narrower.
+TEST(SlipCorrelation, OnlineTheStatedCorrelationWidensTheWindowsSigma) {
+  const OnlineEstimate white = online_last(0.0), stated = online_last(-2.0 * test::SweepDrive::kDt_s / std::log(0.9));
+  ASSERT_TRUE(white.valid && stated.valid);
+  EXPECT_EQ(stated.covariance_kind, CovarianceKind::kStatedNoise);
+  for (int i = 0; i < 3; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    // The weights are unchanged; only when to re-whiten follows the sigma.
+    EXPECT_NEAR(stated.value_si[k], white.value_si[k], 0.1 * white.std_si[k]) << i;
+  }
+  EXPECT_GT(stated.std_si[2], 1.3 * white.std_si[2]) << "K";
 }
 
 }  // namespace

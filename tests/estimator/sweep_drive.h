@@ -71,6 +71,7 @@ class SweepDrive {
     if (!solve_equilibrium(truth_.params, truth_.options, load_true, slip_true, 0.0, {}, &eq).ok()) return false;
     estimator::FitSample s;
     s.time_s = t;
+    s.wheel = wheel;
     s.slip = std::clamp(slip_true + e, -1.0, 1.0);
     const double load_std = noise_.load_std_fraction * load_true;
     s.load_N = load_true + (load_std > 0.0 ? load_std * gauss_(rng_) : 0.0);

@@ -52,9 +52,6 @@ TEST(NodeConfig, BadValuesNameTheirKey) {
   expect_refused(sim_config_text_with("free = \"c,phi,K\"", "free = \"c,psi\""), "node.free", "psi");
   expect_refused(sim_config_text_with("health_hz = 2.0", "health_hz = 0.0"), "node.health_hz", "0");
   expect_refused(sim_config_text_with("target_slip = 0.2", "target_slip = 1.5"), "node.target_slip", "1.5");
-  // A batch-only key is refused, never accepted and then ignored.
-  expect_refused(sim_config_text_with("target_slip = 0.2", "target_slip = 0.2\n[noise]\nslip_correlation_time_s = 5.0"),
-                 "noise.slip_correlation_time_s", "batch fits");
   expect_refused(sim_config_text_with("expected_frame_rate_hz = 210.0", "expected_frame_rate_hz = -5"),
                  "can.expected_frame_rate_hz", "-5");
   expect_refused(sim_config_text_with("expected_frame_rate_hz = 210.0", "receive_buffer_bytes = 1.5"),

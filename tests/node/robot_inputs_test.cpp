@@ -106,6 +106,7 @@ TEST_F(RobotInputsTest, TheSampleCarriesSlipFromTheSpeedsAndTheMeasuredTorque) {
   m.wheel_torque_Nm = 1.5;
   const WheelSample s = build_sample(m, inputs, config, false);
   EXPECT_TRUE(s.usable());
+  EXPECT_EQ(s.fit.wheel, 1);  // a slip error is shared within one wheel only (slip_correlation.h)
   EXPECT_NEAR(s.fit.slip, 0.3, kTol);
   EXPECT_NEAR(s.fit.slip_angle_rad, -config.placement[1].x_m * 0.0, kTol);
   EXPECT_EQ(s.fit.value[static_cast<std::size_t>(Channel::kTorque)], 1.5);
