@@ -8,37 +8,21 @@
 
 #include <functional>
 
-#include "synthetic.h"
+#include "hidden_effect_cases.h"
 #include "wtim/lab/diagnose.h"
 #include "wtim/lab/report_json.h"
 
 namespace wtim::lab {
 namespace {
 
-ModelConfig paper(const char* file) { return load_model_config(std::string(WTIM_SOURCE_DIR) + "/data/paper/" + file); }
+using test::kSigmaA;
+using test::paper;
+using test::perturbed;
 
-struct Case {
-  const char* name;
-  const char* config;
-  const char* hidden;  ///< nullptr: control
-  std::function<void(ModelConfig*)> add;
-  std::array<double, kNumChannels> sigma;
-  test::Grid grid;
-};
-
-/// The baseline the user starts from: the truth without the effect, with
-/// soil values 20-30 % off, so that the fit has work to do.
-ModelConfig perturbed(ModelConfig m) {
-  m.params[Param::kCohesion] *= 1.3;
-  m.params[Param::kFrictionAngle] *= 0.85;
-  m.params[Param::kShearModulus] *= 1.25;
-  return m;
-}
-
-void run_case(const Case& k) {
+void run_case(const test::HiddenCase& k, bool control = false) {
   const ModelConfig baseline = paper(k.config);
   ModelConfig truth = baseline;
-  if (k.add) k.add(&truth);
+  if (!control) k.add(&truth, 1.0);
   const std::vector<estimator::FitSample> samples = test::synthesize(truth, k.grid, k.sigma, 42);
   ASSERT_GT(samples.size(), 30u);
   DiagnoseSettings st;
@@ -51,7 +35,7 @@ void run_case(const Case& k) {
               << (c.ok ? "" : " error " + c.error) << "\n";
   }
   std::cout << "  " << k.name << ": baseline cv " << r.baseline.cv_score << " bic " << r.baseline.bic << "\n";
-  if (!k.hidden) {
+  if (control) {
     EXPECT_TRUE(j["recommended"].is_null()) << j["recommended"];
     return;
   }
@@ -64,89 +48,25 @@ void run_case(const Case& k) {
   }
 }
 
-const std::array<double, kNumChannels> kSigmaA = {0.4, 0.4, 0.02, 4e-4};  // FJS-1, wheel A, ~65 N
-
-TEST(HiddenEffect, SlipSinkage) {
-  run_case({"slip_sinkage", "table4_fjs1_wheel_a.toml", "slip_sinkage",
-            [](ModelConfig* m) {
-              m->options.enable<SlipSinkage>();
-              m->params[effect_param<SlipSinkage>(0)] = 0.8;
-            },
-            kSigmaA, {}});
+/// The shared case of that name (hidden_effect_cases.h).
+test::HiddenCase named(const std::string& name) {
+  for (const test::HiddenCase& c : test::hidden_effect_cases()) {
+    if (c.name == name) return c;
+  }
+  throw std::runtime_error("no hidden-effect case " + name);
 }
 
-TEST(HiddenEffect, DrivetrainFriction) {
-  run_case({"drivetrain_friction", "table6_ugv_clay.toml", "drivetrain_friction",
-            [](ModelConfig* m) {
-              m->options.enable<DrivetrainFriction>();
-              m->params[effect_param<DrivetrainFriction>(0)] = 0.4;
-              m->params[effect_param<DrivetrainFriction>(1)] = 0.3;
-            },
-            {0.5, 0.5, 0.04, 5e-4}, {}});
-}
-
-TEST(HiddenEffect, FrontBulldozing) {
-  run_case({"front_bulldozing", "table4_fjs1_wheel_a.toml", "front_bulldozing",
-            [](ModelConfig* m) {
-              m->options.enable<FrontBulldozing>();
-              m->params[effect_param<FrontBulldozing>(0)] = 3.0;
-            },
-            kSigmaA, {}});
-}
-
-TEST(HiddenEffect, Sidewalls) {
-  test::Grid g;
-  g.angles_deg = {0.0, 15.0, 30.0};
-  run_case({"sidewalls", "table4_fjs1_wheel_a.toml", "sidewalls", [](ModelConfig* m) { m->options.sidewalls = true; },
-            kSigmaA, g});
-}
-
-TEST(HiddenEffect, Grousers) {
-  run_case({"grousers", "table4_fjs1_wheel_a.toml", "grousers",
-            [](ModelConfig* m) {
-              m->params[Param::kGrouserHeight] = 0.008;
-              m->params[Param::kGrouserAreaRatio] = 0.11;
-            },
-            kSigmaA, {}});
-}
-
+TEST(HiddenEffect, SlipSinkage) { run_case(named("slip_sinkage")); }
+TEST(HiddenEffect, DrivetrainFriction) { run_case(named("drivetrain_friction")); }
+TEST(HiddenEffect, FrontBulldozing) { run_case(named("front_bulldozing")); }
+TEST(HiddenEffect, Sidewalls) { run_case(named("sidewalls")); }
+TEST(HiddenEffect, Grousers) { run_case(named("grousers")); }
 // Issue 15, item 6: the config states the rim of a wheel that has lugs
 // (tip radius = rim + h_g); the lugged candidate must explain it to the noise.
-TEST(HiddenEffect, GrousersOnTheConfiguredRim) {
-  run_case({"grousers_on_rim", "table4_fjs1_wheel_a.toml", "grousers",
-            [](ModelConfig* m) {
-              m->params[Param::kGrouserHeight] = 0.008;
-              m->params[Param::kGrouserAreaRatio] = 0.11;
-              m->params[Param::kRadius] += 0.008;
-            },
-            kSigmaA, {}});
-}
-
-TEST(HiddenEffect, WongShear) {
-  run_case({"wong_shear", "table4_fjs1_wheel_a.toml", "wong_shear",
-            [](ModelConfig* m) {
-              m->options.shear = ShearLaw::kWong;
-              m->params[Param::kResidualShearRatio] = 0.5;
-              m->params[Param::kPeakShearDisplacement] = 0.01;
-            },
-            kSigmaA, {}});
-}
-
-TEST(HiddenEffect, AnisotropicShear) {
-  test::Grid g;
-  g.angles_deg = {0.0, 15.0, 30.0};
-  run_case({"anisotropic_shear", "table4_fjs1_wheel_a.toml", "anisotropic_shear",
-            [](ModelConfig* m) {
-              m->options.shear_direction = ShearDirection::kAnisotropic;
-              m->params[Param::kShearModulusTangential] = 0.02;
-              m->params[Param::kShearModulusLateral] = 0.004;
-            },
-            kSigmaA, g});
-}
-
-TEST(HiddenEffect, ControlWithoutHiddenEffectRecommendsNothing) {
-  run_case({"control", "table4_fjs1_wheel_a.toml", nullptr, nullptr, kSigmaA, {}});
-}
+TEST(HiddenEffect, GrousersOnTheConfiguredRim) { run_case(named("grousers_on_rim")); }
+TEST(HiddenEffect, WongShear) { run_case(named("wong_shear")); }
+TEST(HiddenEffect, AnisotropicShear) { run_case(named("anisotropic_shear")); }
+TEST(HiddenEffect, ControlWithoutHiddenEffectRecommendsNothing) { run_case(named("slip_sinkage"), true); }
 
 /// Two hidden effects: the first round finds one, the second (from the
 /// first's model, with its parameters free) finds the other.
