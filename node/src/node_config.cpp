@@ -87,8 +87,18 @@ std::vector<double> wheel_list(const ConfigReader& r, const std::string& key, st
   return *v;
 }
 
-/// The hardware keys of a drivetrain table.
-constexpr const char* kDrivetrainHardwareKeys[] = {"torque_constant_Nm_per_A", "gear_ratio", "efficiency"};
+/// The hardware keys of a drivetrain table, its sensors' noise included.
+constexpr const char* kDrivetrainHardwareKeys[] = {"torque_constant_Nm_per_A", "gear_ratio", "efficiency",
+                                                   "omega_std_rad_s", "current_std_A"};
+
+/// A drivetrain table's sensor noise (issue 16): optional, each > 0.
+WheelSensorNoise read_sensor_noise(const ConfigReader& r, const std::string& table) {
+  WheelSensorNoise n;
+  for (const auto& [key, field] : {std::pair{".omega_std_rad_s", &n.omega_std_rad_s}, std::pair{".current_std_A", &n.current_std_A}}) {
+    if (r.has(table + key)) *field = positive(r, table + key, 0.0);
+  }
+  return n;
+}
 
 drivers::DrivetrainConfig read_drivetrain(const ConfigReader& r, const std::string& table) {
   drivers::DrivetrainConfig d;
@@ -103,11 +113,14 @@ drivers::DrivetrainConfig read_drivetrain(const ConfigReader& r, const std::stri
 
 /// Each wheel's drivetrain: the [drivetrains.<name>] table its entry of
 /// wheels.drivetrain names, or, without that list, the one [drivetrain].
-std::vector<drivers::DrivetrainConfig> read_wheel_drivetrains(const ConfigReader& r, std::size_t n) {
+/// `tables` gets each wheel's table name, for the keys read after it.
+std::vector<drivers::DrivetrainConfig> read_wheel_drivetrains(const ConfigReader& r, std::size_t n,
+                                                              std::vector<std::string>* tables) {
   if (!r.has("wheels.drivetrain")) {
     for (const std::string& key : r.table_keys("drivetrains")) {
       fail(r, "drivetrains." + key, "is named by no wheel: list one name per wheel in wheels.drivetrain");
     }
+    tables->assign(n, "drivetrain");
     return std::vector<drivers::DrivetrainConfig>(n, read_drivetrain(r, "drivetrain"));
   }
   for (const char* key : kDrivetrainHardwareKeys) {
@@ -129,6 +142,7 @@ std::vector<drivers::DrivetrainConfig> read_wheel_drivetrains(const ConfigReader
                                        "], which is not in this config");
     }
     out.push_back(read_drivetrain(r, "drivetrains." + names[i]));
+    tables->push_back("drivetrains." + names[i]);
   }
   for (const std::string& key : r.table_keys("drivetrains")) {
     if (std::find(names.begin(), names.end(), key) == names.end()) {
@@ -167,12 +181,21 @@ void read_wheels(const ConfigReader& r, NodeConfig* c) {
   const std::vector<double> xs = wheel_list(r, "wheels.position_x_m", &n, false);
   const std::vector<double> ys = wheel_list(r, "wheels.position_y_m", &n, false);
   const std::vector<double> directions = wheel_list(r, "wheels.direction", &n, false);
-  const std::vector<drivers::DrivetrainConfig> drivetrains = read_wheel_drivetrains(r, n);
+  std::vector<std::string> tables;
+  const std::vector<drivers::DrivetrainConfig> drivetrains = read_wheel_drivetrains(r, n, &tables);
   c->wheels.num_wheels = n;
   c->wheels.torque_source = r.choice_or("drivetrain.torque_source", {"current", "drive_estimate"}, "current") ==
                                     "current"
                                 ? drivers::TorqueSource::kFromCurrent
                                 : drivers::TorqueSource::kFromDriveEstimate;
+  for (std::size_t i = 0; i < n; ++i) {
+    c->sensor_noise[i] = read_sensor_noise(r, tables[i]);
+    if (c->sensor_noise[i].current_std_A > 0.0 && c->wheels.torque_source != drivers::TorqueSource::kFromCurrent) {
+      fail(r, tables[i] + ".current_std_A",
+           "needs drivetrain.torque_source = \"current\": the drive's own torque estimate is not K_t times a "
+           "measured current (state its noise as [noise] torque_std_Nm)");
+    }
+  }
   c->wheels.max_pair_skew_s = positive(r, "drivetrain.max_pair_skew_s", c->wheels.max_pair_skew_s);
   for (std::size_t i = 0; i < n; ++i) {
     check_node_id(r, c->can.protocol, i, ids[i]);
@@ -312,7 +335,11 @@ void describe(const NodeConfig& c, std::ostream& out) {
     out << "  wheel " << i << ": node id " << static_cast<int>(w.node_id) << ", direction "
         << (w.direction > 0 ? "+1" : "-1 (mirrored)") << ", K_t " << w.drivetrain.torque_constant_Nm_per_A
         << " N.m/A, gear ratio " << w.drivetrain.gear_ratio << ", efficiency " << w.drivetrain.efficiency
-        << ", static load " << c.static_load_N[i] << " N\n";
+        << ", static load " << c.static_load_N[i] << " N";
+    const WheelSensorNoise& n = c.sensor_noise[i];
+    if (n.omega_std_rad_s > 0.0) out << ", encoder sigma " << n.omega_std_rad_s << " rad/s";
+    if (n.current_std_A > 0.0) out << ", current sigma " << n.current_std_A << " A";
+    out << "\n";
   }
 }
 

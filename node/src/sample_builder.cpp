@@ -50,6 +50,14 @@ WheelSample build_sample(const drivers::WheelMeasurement& m, const RobotInputs& 
   s.load_N = inputs.wheel_load_N(wheel, m.time_s, &load_from_config, &out.load_sigma_N);
   if (load_from_config) out.flags |= kFlagLoadFromConfig;
   s.set(static_cast<int>(Channel::kTorque), m.wheel_torque_Nm);
+  const double current_std_A = config.sensor_noise[wheel].current_std_A;
+  if (current_std_A > 0.0) {  // the wheel's torque from K_t I, through the drivetrain as the drivers convert it
+    const drivers::DrivetrainConfig& d = config.wheels.wheels[wheel].drivetrain;
+    const bool back_driven = m.wheel_torque_Nm * m.wheel_speed_rad_s < 0.0;
+    const double gain = d.torque_constant_Nm_per_A * d.gear_ratio * (back_driven ? 1.0 / d.efficiency : d.efficiency);
+    s.sigma[static_cast<std::size_t>(Channel::kTorque)] = gain * current_std_A;
+    s.has_sigma[static_cast<std::size_t>(Channel::kTorque)] = true;
+  }
   add_channel(&s, Channel::kDrawbar, inputs.drawbar_N(wheel, m.time_s));
   add_channel(&s, Channel::kLateral, inputs.lateral_N(wheel, m.time_s));
   add_channel(&s, Channel::kSinkage, inputs.sinkage_m(wheel, m.time_s));
@@ -64,7 +72,9 @@ void set_input_noise(const NodeConfig& config, WheelSample* s) {
   const double block_speed_std = speed_std / std::sqrt(static_cast<double>(std::max(s->block_speed_messages, 1)));
   // The spin over ground: the encoder's error, and the gyro's when its pitch
   // rate was added (its sigma is 0 otherwise), both white per CAN sample.
-  const double block_spin_std = std::hypot(cfg.omega_std_rad_s, s->pitch_rate_sigma_rad_s) /
+  const double own_omega_std = config.sensor_noise[s->measurement.wheel_index].omega_std_rad_s;
+  const double omega_std = own_omega_std > 0.0 ? own_omega_std : cfg.omega_std_rad_s;
+  const double block_spin_std = std::hypot(omega_std, s->pitch_rate_sigma_rad_s) /
                                 std::sqrt(static_cast<double>(std::max(s->block_samples, 1)));
   double slip_std = estimator::slip_sigma_from_speeds(f.omega_rad_s, s->velocity.v_x_m_s,
                                                       config.model.params.radius_m(), block_spin_std, block_speed_std);

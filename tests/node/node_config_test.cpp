@@ -52,6 +52,18 @@ TEST(NodeConfig, BadValuesNameTheirKey) {
   expect_refused(sim_config_text_with("free = \"c,phi,K\"", "free = \"c,psi\""), "node.free", "psi");
   expect_refused(sim_config_text_with("health_hz = 2.0", "health_hz = 0.0"), "node.health_hz", "0");
   expect_refused(sim_config_text_with("target_slip = 0.2", "target_slip = 1.5"), "node.target_slip", "1.5");
+  // A drivetrain's sensor noise (issue 16): positive, and a current's only
+  // where the torque comes from the current.
+  expect_refused(sim_config_text_with("gear_ratio = 20.0", "gear_ratio = 20.0\nomega_std_rad_s = -0.1"),
+                 "drivetrain.omega_std_rad_s", "-0.1");
+  expect_refused(sim_config_text_with("torque_source = \"current\"", "torque_source = \"drive_estimate\"\ncurrent_std_A = 0.2"),
+                 "drivetrain.current_std_A", "torque_source");
+  const NodeConfig noisy = read_node_config(
+      ConfigReader::from_string(sim_config_text_with("gear_ratio = 20.0", "gear_ratio = 20.0\nomega_std_rad_s = 0.02\ncurrent_std_A = 0.3"),
+                                "noisy.toml"),
+      "");
+  EXPECT_EQ(noisy.sensor_noise[3].omega_std_rad_s, 0.02);
+  EXPECT_EQ(noisy.sensor_noise[3].current_std_A, 0.3);
   expect_refused(sim_config_text_with("expected_frame_rate_hz = 210.0", "expected_frame_rate_hz = -5"),
                  "can.expected_frame_rate_hz", "-5");
   expect_refused(sim_config_text_with("expected_frame_rate_hz = 210.0", "receive_buffer_bytes = 1.5"),

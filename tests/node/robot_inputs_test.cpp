@@ -269,6 +269,39 @@ TEST_F(RobotInputsTest, TheSampleCarriesItsInputNoiseFromTheMessagesAndTheConfig
   EXPECT_FALSE(s.flags & kFlagLoadFromConfig);
 }
 
+// Issue 16: a wheel's own encoder and current noise, from its drivetrain
+// table, override [noise]; the torque's sigma follows the current through
+// K_t, the gear and the efficiency, as the drivers convert the current.
+TEST_F(RobotInputsTest, AWheelsOwnSensorNoiseOverridesTheConfigs) {
+  config.noise.input.omega_std_rad_s = 0.05;
+  config.sensor_noise[1] = {0.2, 0.5};
+  inputs.on_ground_speed(vehicle_speed(3.0, 0.1));
+  const double r = config.model.params.radius_m();
+  const auto sample_of = [&](std::uint8_t wheel) {
+    drivers::WheelMeasurement m;
+    m.wheel_index = wheel;
+    m.time_s = 3.0;
+    m.wheel_speed_rad_s = 0.1 / (r * (1.0 - 0.3));
+    m.wheel_torque_Nm = 1.5;  // driving
+    WheelSample s = build_sample(m, inputs, config, false);
+    set_input_noise(config, &s);
+    return s;
+  };
+  const WheelSample own = sample_of(1), shared = sample_of(0);
+  using estimator::Input;
+  const double omega = 0.1 / (r * 0.7);
+  const double speed_std = config.noise.input.ground_speed_std_m_s;
+  EXPECT_NEAR(own.fit.input_sigma[static_cast<std::size_t>(Input::kSlip)],
+              estimator::slip_sigma_from_speeds(omega, 0.1, r, 0.2, speed_std), kTol);
+  EXPECT_NEAR(shared.fit.input_sigma[static_cast<std::size_t>(Input::kSlip)],
+              estimator::slip_sigma_from_speeds(omega, 0.1, r, 0.05, speed_std), kTol);
+  const drivers::DrivetrainConfig& d = config.wheels.wheels[1].drivetrain;
+  const auto torque = static_cast<std::size_t>(Channel::kTorque);
+  EXPECT_TRUE(own.fit.has_sigma[torque]);
+  EXPECT_NEAR(own.fit.sigma[torque], 0.5 * d.torque_constant_Nm_per_A * d.gear_ratio * d.efficiency, kTol);
+  EXPECT_FALSE(shared.fit.has_sigma[torque]);  // [noise] torque_std_Nm, or a robust estimate, in the estimator
+}
+
 TEST(SampleAverager, ABlocksInputNoiseAveragesAsItsSourcesDo) {
   // Ten CAN samples on two ground-speed messages: the encoder's noise is
   // white per sample (/ sqrt 10), the speed's per message (/ sqrt 2).

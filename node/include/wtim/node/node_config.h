@@ -109,6 +109,13 @@ struct RealTimeSettings {
   int estimation_nice = 5;
 };
 
+/// A wheel's own sensor noise, from its drivetrain table (issue 16): 0 =
+/// not stated, and then [noise] applies.  White per CAN sample.
+struct WheelSensorNoise {
+  double omega_std_rad_s = 0.0;  ///< the wheel speed's (encoder's), at the wheel
+  double current_std_A = 0.0;    ///< the motor current's; the torque's follows through K_t, gear and efficiency
+};
+
 struct NodeConfig {
   std::string source;    ///< the file it came from
   std::string base_dir;  ///< relative paths in it are relative to this
@@ -121,6 +128,7 @@ struct NodeConfig {
   drivers::WheelConfig wheels;
   std::array<double, drivers::kMaxWheels> static_load_N{};  ///< [N] per wheel, level ground
   std::array<WheelPlacement, drivers::kMaxWheels> placement{};
+  std::array<WheelSensorNoise, drivers::kMaxWheels> sensor_noise{};
   CanSettings can;
   std::string lcm_url;  ///< empty: LCM's default (udpm://239.255.76.67:7667?ttl=0)
   ChannelNames channels;  ///< [channels]: the LCM channel names, defaults of lcm_inputs/channels.h
