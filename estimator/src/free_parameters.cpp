@@ -11,10 +11,15 @@ struct ShortForm {
   const char* name;
   Param id;
 };
-constexpr std::array<ShortForm, 4> kShortForms = {{{"c", Param::kCohesion},
+// The soil's symbols as the paper writes them, besides the dotted paths; the
+// pressure-sinkage ones too (`--free k_c` was refused).
+constexpr std::array<ShortForm, 7> kShortForms = {{{"c", Param::kCohesion},
                                                    {"phi", Param::kFrictionAngle},
                                                    {"K", Param::kShearModulus},
-                                                   {"K_w", Param::kPeakShearDisplacement}}};
+                                                   {"K_w", Param::kPeakShearDisplacement},
+                                                   {"n", Param::kSinkageExponent},
+                                                   {"k_c", Param::kKc},
+                                                   {"k_phi", Param::kKphi}}};
 
 std::string trimmed(const std::string& s) {
   const auto b = s.find_first_not_of(" \t");
@@ -66,7 +71,7 @@ FreeParameters FreeParameters::parse(const std::string& list, const std::string&
     Param p;
     if (!resolve_param_name(name, &p)) {
       throw std::invalid_argument(what + ": unknown parameter '" + name +
-                                  "' (use c, phi, K or a dotted config path such as soil.cohesion)");
+                                  "' (use c, phi, K, K_w, n, k_c, k_phi or a dotted config path such as soil.cohesion)");
     }
     ids.push_back(p);
   }

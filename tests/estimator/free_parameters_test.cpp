@@ -15,6 +15,8 @@ TEST(FreeParameters, ShortFormsAndDottedPaths) {
   const FreeParameters g = FreeParameters::parse(" soil.cohesion , model.theta_m.0,K_w");
   EXPECT_EQ(g.id(1), Param::kThetaMA0);
   EXPECT_EQ(g.id(2), Param::kPeakShearDisplacement);
+  const FreeParameters h = FreeParameters::parse("k_c,k_phi,n");  // the plates' parameters
+  EXPECT_EQ(h.ids(), (std::vector<Param>{Param::kKc, Param::kKphi, Param::kSinkageExponent}));
 }
 
 TEST(FreeParameters, RejectsUnknownRepeatedAndTooMany) {

@@ -18,7 +18,7 @@ namespace wtim::estimator {
 /// compiled for 1..kMaxFreeParams, so the Jet size is known at compile time.
 constexpr int kMaxFreeParams = 6;
 
-/// The default of `--free`.  Short forms: c, phi, K (Janosi) and K_w (Wong).
+/// The default of `--free`.  Short forms: c, phi, K (Janosi), K_w (Wong), n, k_c and k_phi.
 inline constexpr const char* kDefaultFreeList = "c,phi,K";
 
 /// Closed interval of physically meaningful SI values of one parameter.
@@ -53,7 +53,8 @@ class FreeParameters {
 /// after `what`, for an item that names no free parameter.
 FreeParameters select_free(const FreeParameters& free, const std::string& patterns, const std::string& what);
 
-/// Resolves a short form (c, phi, K) or a dotted path.  False if unknown.
+/// Resolves a short form (c, phi, K, K_w, n, k_c, k_phi) or a dotted path.
+/// False if unknown.
 bool resolve_param_name(const std::string& name, Param* out);
 
 }  // namespace wtim::estimator
