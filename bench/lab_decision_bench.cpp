@@ -17,6 +17,8 @@
 //   >= 80 %.
 // - two_effects: slip sinkage and drivetrain friction together; found when
 //   two rounds recommend both.  Goal: >= 80 %.
+// A diagnosis that throws (a baseline that cannot be scored) is recorded as
+// "error": neither a recommendation nor a find.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -136,7 +138,7 @@ int summary(const std::string& path) {
     for (const auto& [key, rec] : runs) {
       if (key.first != s.name) continue;
       ++n;
-      hits += s.expected.empty() ? (rec.empty() ? 0 : 1) : (rec == s.expected ? 1 : 0);
+      hits += s.expected.empty() ? (rec.empty() || rec == "error" ? 0 : 1) : (rec == s.expected ? 1 : 0);
     }
     if (n == 0) continue;
     const double rate = static_cast<double>(hits) / n;
@@ -193,7 +195,13 @@ int main(int argc, char** argv) {
     for (unsigned seed = first; seed < last; ++seed) {
       if (done.count({s.name, seed})) continue;
       const auto t0 = std::chrono::steady_clock::now();
-      const std::string rec = s.run(seed);
+      std::string rec;
+      try {
+        rec = s.run(seed);
+      } catch (const std::exception& e) {  // a failed baseline is an outcome of the rule, counted as not found
+        rec = "error";
+        std::fprintf(stderr, "%s seed %u: %s\n", s.name.c_str(), seed, e.what());
+      }
       const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       file << s.name << "," << seed << "," << rec << "," << secs << "\n" << std::flush;
       std::printf("%s seed %u: %s (%.1f s)\n", s.name.c_str(), seed, rec.empty() ? "none" : rec.c_str(), secs);

@@ -9,6 +9,10 @@ target_include_directories(estimator_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..
 wtim_add_gtest(NAME estimator_accuracy_test SOURCES accuracy_test.cpp LIBS wtim::estimator LABELS slow)
 target_include_directories(estimator_accuracy_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support
                                                            ${CMAKE_CURRENT_SOURCE_DIR})
+# Seed sweeps of the estimator's probabilities (tens of fits each).
+wtim_add_gtest(NAME estimator_statistics_test SOURCES seed_statistics_test.cpp LIBS wtim::estimator LABELS slow)
+target_include_directories(estimator_statistics_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support
+                                                             ${CMAKE_CURRENT_SOURCE_DIR})
 
 # ASan owns malloc, so the allocation test is left out of sanitizer builds.
 if(NOT WTIM_SANITIZE)

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "synthetic_data.h"
+#include "estimator_cases.h"
 #include "wtim/estimator/joint_fit.h"
 #include "wtim/estimator/joint_fit_report.h"
 #include "wtim/estimator/joint_theta_cost.h"
@@ -16,38 +16,9 @@ namespace {
 
 using test::paper_config;
 
-/// A start away from FJS-1 (c 800 Pa, phi 37.2 deg, K 2 cm).
-ModelConfig perturbed(ModelConfig c) {
-  c.params[Param::kCohesion] = 1500.0;
-  c.params[Param::kFrictionAngle] = 30.0 * kDegToRad;
-  c.params[Param::kShearModulus] = 0.01;
-  return c;
-}
-
-test::SyntheticSpec spec(unsigned seed) {
-  test::SyntheticSpec s;
-  s.loads_N = {50.0, 65.0, 80.0};
-  s.slips = test::slip_range(0.05, 0.8, 0.05);
-  s.seed = seed;
-  return s;
-}
-
-FitInput dataset(const ModelConfig& truth, unsigned seed, const std::string& free = "c,phi,K") {
-  FitInput in;
-  in.model = perturbed(truth);
-  in.free = FreeParameters::parse(free);
-  in.prior = weak_prior(in.free, in.model.params);
-  in.samples = test::synthetic_run(truth, spec(seed)).samples;
-  return in;
-}
-
-JointFitInput two_wheels(unsigned seed, const std::string& free = "c,phi,K", const std::string& shared = "soil.*") {
-  JointFitInput in;
-  in.datasets.push_back(dataset(paper_config("table4_fjs1_wheel_a.toml"), seed, free));
-  in.datasets.push_back(dataset(paper_config("table4_fjs1_wheel_b.toml"), seed + 1000, free));
-  in.shared = select_free(in.datasets[0].free, shared, "shared");
-  return in;
-}
+using test::dataset;
+using test::spec;
+using test::two_wheels;
 
 const JointParam& entry(const JointFitResult& r, Param id, int dataset = -1) {
   for (const JointParam& p : r.params) {
@@ -156,24 +127,6 @@ TEST(JointFit, OwnParametersStayEachDatasets) {
   EXPECT_NEAR(r.datasets[0].params[Param::kCohesion], r.datasets[1].params[Param::kCohesion], 1e-12);
   EXPECT_TRUE(r.agreement.agree()) << agreement_verdict(r.agreement);
   EXPECT_EQ(r.agreement.dof, 2);
-}
-
-// The agreement test's false alarms on datasets that do agree, over seeds:
-// at alpha 1 %, 40 seeds have 3 or more false alarms with probability 0.8 %.
-TEST(JointFit, TheAgreementTestRarelyCallsAgreeingDatasetsDisagreeing) {
-  constexpr int kSeeds = 40, kMaxFalseAlarms = 2;
-  int false_alarms = 0;
-  double sum_p = 0.0;
-  for (int seed = 100; seed < 100 + kSeeds; ++seed) {
-    const JointFitResult r = fit_joint(two_wheels(static_cast<unsigned>(seed)));
-    ASSERT_FALSE(r.failed) << "seed " << seed << ": " << r.failure;
-    ASSERT_TRUE(r.agreement.tested);
-    false_alarms += r.agreement.agree() ? 0 : 1;
-    sum_p += r.agreement.p_value;
-  }
-  EXPECT_LE(false_alarms, kMaxFalseAlarms);
-  // Under agreement p is uniform: its mean is 1/2 (sd 0.046 over 40).
-  EXPECT_NEAR(sum_p / kSeeds, 0.5, 0.15);
 }
 
 TEST(JointFit, BadInputNamesTheDatasetOrTheParameter) {

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <random>
 
-#include "accuracy_case.h"
+#include "estimator_cases.h"
 #include "online_stream.h"
 #include "sweep_drive.h"
 #include "wtim/estimator/online_estimator.h"
@@ -43,20 +43,7 @@ TEST(SlipCorrelation, TheMeatIsTheSumOverPairsOfOneWheel) {
   EXPECT_EQ(correlated_slip_meat(samples.data(), kN, b.data(), kK, 0.0).norm(), 0.0);
 }
 
-FitInput correlated_cell(unsigned seed, double tau_s) {
-  const test::AccuracyCase c = test::accuracy_cases()[0];  // FJS-1
-  const ModelConfig truth = test::paper_config(c.file);
-  test::SyntheticSpec spec = test::accuracy_spec(c, seed);
-  spec.slip_noise_std = 0.02;
-  spec.slip_noise_rho = 0.9;  // per sample; the samples are 1 s apart
-  FitInput in;
-  in.model = test::generic_start(truth, c.shear_param);
-  in.free = FreeParameters::parse(c.free);
-  in.prior = weak_prior(in.free, in.model.params);
-  in.samples = test::synthetic_run(truth, spec).samples;
-  in.noise.input.slip_correlation_time_s = tau_s;
-  return in;
-}
+using test::correlated_cell;
 
 TEST(SlipCorrelation, AVanishingCorrelationTimeLeavesTheCovariance) {
   BatchFitSettings no_hac;
@@ -67,37 +54,6 @@ TEST(SlipCorrelation, AVanishingCorrelationTimeLeavesTheCovariance) {
   EXPECT_EQ(tiny.slip_correlation_time_s, 1e-3);
   EXPECT_NEAR(tiny.slip_correlation_ratio, 1.0, 1e-12);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(tiny.posterior.std_si[i] / white.posterior.std_si[i], 1.0, 1e-9);
-}
-
-/// RMS over seeds of (estimate - truth) / sigma, per parameter.
-std::array<double, 3> rms_z(double tau_s, int seeds) {
-  const ModelConfig truth = test::paper_config(test::accuracy_cases()[0].file);
-  std::array<double, 3> sum{};
-  for (int seed = 1; seed <= seeds; ++seed) {
-    const FitResult r = fit_batch(correlated_cell(static_cast<unsigned>(seed), tau_s));
-    EXPECT_FALSE(r.failed) << "seed " << seed << ": " << r.failure;
-    for (int i = 0; i < 3; ++i) {
-      const double z = (r.params[r.free.id(i)] - truth.params[r.free.id(i)]) / r.posterior.std_si[i];
-      sum[static_cast<std::size_t>(i)] += z * z / seeds;
-    }
-  }
-  for (double& s : sum) s = std::sqrt(s);
-  return sum;
-}
-
-// The README's calibration cell FJS-1, slip sigma 0.02, rho 0.9.  Told the
-// correlation time, RMS z is 1 (over 40 seeds its sd is 0.11); not told, the
-// HAC sandwich alone leaves K's at 1.5-2.1 (the measurement).
-TEST(SlipCorrelation, StatedItMakesSigmaCoverOverSeeds) {
-  constexpr int kSeeds = 40;
-  constexpr double kLow = 0.75, kHigh = 1.3;
-  const double tau_s = -1.0 / std::log(0.9);
-  const std::array<double, 3> stated = rms_z(tau_s, kSeeds), unstated = rms_z(0.0, kSeeds);
-  for (int i = 0; i < 3; ++i) {
-    EXPECT_GT(stated[static_cast<std::size_t>(i)], kLow) << i;
-    EXPECT_LT(stated[static_cast<std::size_t>(i)], kHigh) << i;
-  }
-  EXPECT_GT(unstated[2], kHigh) << "K: the stated correlation is what calibrates it";
 }
 
 /// The last estimate of 30 s of the calibration bench's online drive (two
