@@ -6,6 +6,7 @@
 //   build/bin/bench_lab_decisions --list
 //   build/bin/bench_lab_decisions --scenarios all|NAME,... --seeds A:B --out runs.csv
 //   build/bin/bench_lab_decisions --summary runs.csv
+// --explain prints each diagnosis's candidates on stderr.
 // Scenarios (the synthetic truth of tests/lab/hidden_effect_cases.h, two
 // trials of the grid each with a per-trial offset of N(0, 0.5 sigma) per
 // channel, diagnosed from the perturbed baseline with 3 folds):
@@ -48,7 +49,23 @@ struct Scenario {
   std::function<std::string(unsigned seed)> run;  ///< the recommended effect(s), "" for none
 };
 
+/// --explain: each diagnosis's candidates on stderr (score, its SE against
+/// the best, tied, plausible, and why not).
+bool g_explain = false;
+
+void explain(const DiagnoseResult& r) {
+  std::fprintf(stderr, "  baseline cv %.3f; %s\n", r.baseline.cv_score, r.verdict.c_str());
+  for (const ModelScore& c : r.candidates) {
+    std::fprintf(stderr, "  %-20s ok %d cv %.3f se %.3f tied %d plausible %d %s\n", c.effect.c_str(), c.ok ? 1 : 0,
+                 c.cv_score, c.cv_score_se, c.tied ? 1 : 0, c.plausible() ? 1 : 0, c.ok ? "" : c.error.c_str());
+    for (const Implausibility& i : c.implausible) {
+      std::fprintf(stderr, "      implausible %s = %g, not in %s\n", i.param.c_str(), i.value, i.range.c_str());
+    }
+  }
+}
+
 std::string recommended(const DiagnoseResult& r) {
+  if (g_explain) explain(r);
   return r.recommended >= 0 ? r.candidates[static_cast<std::size_t>(r.recommended)].effect : "";
 }
 
@@ -160,6 +177,7 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     const bool has_value = i + 1 < argc;
     if (a == "--list") list = true;
+    else if (a == "--explain") g_explain = true;
     else if (a == "--scenarios" && has_value) which = argv[++i];
     else if (a == "--out" && has_value) out = argv[++i];
     else if (a == "--summary" && has_value) summary_of = argv[++i];

@@ -53,6 +53,7 @@ struct Contender {
   std::string name;
   ModelConfig full;  ///< the full-data fit (params), once made
   Eigen::MatrixXd covariance_si;  ///< of the full-data fit's free parameters
+  std::vector<bool> identifiable;  ///< of each free parameter, by the full-data fit
   FreeParameters free;
   std::function<ModelConfig(const Params<double>& baseline)> start_from;
   bool ok = true;
@@ -90,6 +91,7 @@ Contender candidate(const LabEffect& e, const FreeParameters& base_free, const M
         best_chi2 = z * z * n;
         c.full = fitted;
         c.covariance_si = f.posterior.covariance_si;
+        c.identifiable = f.posterior.identifiable;
         c.start_index = static_cast<int>(a);
       }
     } catch (const std::exception& ex) {
@@ -196,6 +198,7 @@ ModelScore score(const Contender& m, const std::vector<Params<double>>& fold_bas
   s.free = m.free.ids();
   s.model = m.full;
   s.covariance_si = m.covariance_si;
+  s.identifiable = m.identifiable;
   s.start_index = m.start_index;
   s.held_out.resize(group_count);
   if (!m.ok) {
@@ -307,10 +310,11 @@ std::string worst_regimes(const ResidualAnalysis& a) {
 /// SEs, ties, plausibility and the recommendation (candidates sorted).
 void decide(const DiagnoseSettings& st, const std::vector<FitSample>& samples, DiagnoseResult* r) {
   for (ModelScore& c : r->candidates) {
-    if (c.ok) c.implausible = implausibilities(c.model, c.free, st.library, st.prior_class);
+    if (c.ok) c.implausible = implausibilities(c.model, c.free, st.library, st.prior_class, &c.identifiable);
     if (c.ok) c.cv_score_se_vs_baseline = paired_score_se(c.held_out, r->baseline.held_out);
   }
-  r->baseline.implausible = implausibilities(r->baseline.model, r->baseline.free, st.library, st.prior_class);
+  r->baseline.implausible =
+      implausibilities(r->baseline.model, r->baseline.free, st.library, st.prior_class, &r->baseline.identifiable);
   std::stable_sort(r->candidates.begin(), r->candidates.end(), [](const ModelScore& a, const ModelScore& b) {
     if (a.ok != b.ok) return a.ok;
     if (a.ok && a.plausible() != b.plausible()) return a.plausible();
@@ -414,6 +418,7 @@ DiagnoseResult diagnose(const ModelConfig& model, const estimator::NoiseConfig& 
   const estimator::FitResult base_fit = fit(model, base_free, {}, samples, settings);
   b.full.params = base_fit.params;
   b.covariance_si = base_fit.posterior.covariance_si;
+  b.identifiable = base_fit.posterior.identifiable;
   b.start_from = [&model](const Params<double>&) { return model; };  // the baseline's folds start from the config
   models.push_back(b);
   for (const LabEffect& e : effect_catalogue()) {

@@ -147,14 +147,19 @@ RepeatScatter repeat_scatter(const std::vector<estimator::FitSample>& samples, c
 }
 
 std::vector<Implausibility> implausibilities(const ModelConfig& fitted, const std::vector<Param>& free,
-                                              const estimator::SoilLibrary* library, const std::string& prior_class) {
+                                              const estimator::SoilLibrary* library, const std::string& prior_class,
+                                              const std::vector<bool>* identifiable) {
   std::vector<Implausibility> out;
   std::vector<Param> soil;
-  for (Param p : free) {
+  for (std::size_t i = 0; i < free.size(); ++i) {
+    const Param p = free[i];
     const ParamInfo& info = param_info(p);
     const double v = fitted.params[p];
     const double scale = std::max(std::abs(info.bounds.upper), std::abs(info.bounds.lower));
-    if (std::abs(v - info.bounds.lower) <= kBoundRelTol * scale || std::abs(v - info.bounds.upper) <= kBoundRelTol * scale) {
+    const bool at_bound =
+        std::abs(v - info.bounds.lower) <= kBoundRelTol * scale || std::abs(v - info.bounds.upper) <= kBoundRelTol * scale;
+    const bool pinned = identifiable == nullptr || i >= identifiable->size() || (*identifiable)[i];
+    if (at_bound && pinned) {
       out.push_back({info.path, v / info.config_to_si, "at its fit bound " + range_text(info.bounds, info.config_to_si)});
     } else if (!info.plausible.contains(v)) {
       out.push_back({info.path, v / info.config_to_si, "plausible " + range_text(info.plausible, info.config_to_si)});

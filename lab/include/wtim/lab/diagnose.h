@@ -50,6 +50,7 @@ struct ModelScore {
   ModelConfig model;   ///< the full-data fit's parameters
   std::vector<Param> free;
   Eigen::MatrixXd covariance_si;  ///< of `free`, from the full-data fit
+  std::vector<bool> identifiable;  ///< of each of `free`, by the full-data fit (posterior.h)
   ChannelArray cv_rms{};        ///< held-out RMS per channel [channel unit]
   double cv_score = 0.0;        ///< held-out RMS of r / sigma over all channels
   int cv_failed = 0;            ///< held-out samples the model could not evaluate

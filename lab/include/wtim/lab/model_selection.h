@@ -64,10 +64,16 @@ struct Implausibility {
 };
 
 /// The free parameters of a fit against the parameter table's plausible
-/// ranges and fit bounds (a value at its bound acts as a proxy), and the
-/// fitted soil jointly inside one class's box of `library` (each value +- 2
-/// sigma of the class), or of `prior_class` when the config names one.
+/// ranges and fit bounds, and the fitted soil jointly inside one class's box
+/// of `library` (each value +- 2 sigma of the class), or of `prior_class`
+/// when the config names one.  A value at its bound acts as a proxy when the
+/// data pin it there: when it is identifiable (`identifiable`, by free index;
+/// null: every one is).  One the data leave open says nothing at its bound:
+/// hidden lugs fitted with their area ratio at 0, which the data did not
+/// resolve, were called implausible and lost to a stand-in
+/// (bench_lab_decisions, with per-trial offsets: `rut` in 8 of 8 runs).
 std::vector<Implausibility> implausibilities(const ModelConfig& fitted, const std::vector<Param>& free,
-                                              const estimator::SoilLibrary* library, const std::string& prior_class);
+                                              const estimator::SoilLibrary* library, const std::string& prior_class,
+                                              const std::vector<bool>* identifiable = nullptr);
 
 }  // namespace wtim::lab
