@@ -162,8 +162,7 @@ FitJob run_joint_fit_job(const std::vector<ConfigReader>& readers, const JointFi
   FitJob job;
   for (ReadFit& f : read) {
     job.rejections.insert(job.rejections.end(), f.rejected.begin(), f.rejected.end());
-    input.datasets.push_back(f.input);
-    std::vector<FitSample>().swap(f.input.samples);
+    input.datasets.push_back(std::move(f.input));  // the report and settings stay in `read`
   }
   std::vector<FitReportInputs> reports;
   for (const ReadFit& f : read) reports.push_back(f.report);

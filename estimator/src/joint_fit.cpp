@@ -13,8 +13,6 @@
 #include "wtim/estimator/input_noise.h"
 #include "wtim/estimator/joint_theta_cost.h"
 #include "wtim/estimator/residual_stats.h"
-#include "wtim/estimator/row_group_cost.h"
-#include "wtim/estimator/sample_cost.h"
 
 namespace wtim::estimator {
 
@@ -42,7 +40,8 @@ struct Part {
     for (int i = 0; i < model.free.size(); ++i) t[static_cast<std::size_t>(i)] = x[static_cast<std::size_t>(joint_index(i))];
     return t;
   }
-  /// Whether joint entries a and b, both this dataset's, are in one prior block.
+  /// Whether this dataset's prior gives entry i's prior: its own
+  /// parameters always, the shared ones for the first dataset only.
   bool owns(int i, bool first_dataset) const { return !slots[static_cast<std::size_t>(i)].shared || first_dataset; }
 };
 
@@ -226,31 +225,16 @@ SolveOutcome solve_joint(std::vector<Part>* parts, const JointPrior& prior, cons
   ceres::Problem problem;
   auto* ordering = new ceres::ParameterBlockOrdering;
   const int ks = in.shared.size();
-  constexpr int kGroup = RowGroupCost::kRowsPerBlock;
   for (Part& p : *parts) {
-    const double r = p.model.params.radius_m();
-    const int n = p.prep.size();
-    for (int first = 0; first < n; first += kGroup) {
-      const int count = std::min(kGroup, n - first);
-      std::array<std::unique_ptr<ceres::CostFunction>, kGroup> rows;
-      for (int j = 0; j < count; ++j) {
-        const auto i = static_cast<std::size_t>(first + j);
-        rows[static_cast<std::size_t>(j)].reset(make_window_cost(p.model, p.prep.samples[i], nullptr,
-                                                                 p.white() != nullptr ? &p.whitening[i] : nullptr));
-        p.prep.sinkage_m[i] = std::clamp(p.prep.sinkage_m[i], kMinSinkageFraction * r, kMaxLatentSinkageFraction * r);
-      }
-      double* sinkages = &p.prep.sinkage_m[static_cast<std::size_t>(first)];
+    double* own = p.own_size > 0 ? x->data() + p.own_offset : nullptr;
+    const auto add = [&problem, &p, x, own, ks](std::unique_ptr<ceres::CostFunction> cost, double* sinkages) {
       std::vector<double*> blocks{x->data()};
-      if (p.own_size > 0) blocks.push_back(x->data() + p.own_offset);
+      if (own != nullptr) blocks.push_back(own);
       blocks.push_back(sinkages);
-      auto inner = std::make_unique<RowGroupCost>(std::move(rows), count, p.model.free.size());
-      problem.AddResidualBlock(new JointThetaCost(std::move(inner), p.slots, ks, p.own_size), nullptr, blocks);
-      for (int j = 0; j < count; ++j) {
-        problem.SetParameterLowerBound(sinkages, j, kMinSinkageFraction * r);
-        problem.SetParameterUpperBound(sinkages, j, kMaxLatentSinkageFraction * r);
-      }
-      ordering->AddElementToGroup(sinkages, 0);
-    }
+      problem.AddResidualBlock(new JointThetaCost(std::move(cost), p.slots, ks, p.own_size), nullptr, blocks);
+    };
+    detail::add_row_groups(p.model, p.prep.samples.data(), p.prep.size(), p.prep.sinkage_m.data(), nullptr, p.white(),
+                           add, &problem, ordering);
   }
   add_block_prior(prior, 0, ks, &problem, x->data());
   ordering->AddElementToGroup(x->data(), 1);
@@ -273,17 +257,7 @@ SolveOutcome solve_joint(std::vector<Part>* parts, const JointPrior& prior, cons
   }
   ceres::Solver::Options options = detail::solver_options(budget);
   options.linear_solver_ordering.reset(ordering);
-  struct Reporter : ceres::IterationCallback {
-    const IterationObserver* f = nullptr;
-    ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-      (*f)(s.iteration, s.cost);
-      return ceres::SOLVER_CONTINUE;
-    }
-  } reporter;
-  if (on_iteration != nullptr && *on_iteration) {
-    reporter.f = on_iteration;
-    options.callbacks.push_back(&reporter);
-  }
+  const std::unique_ptr<ceres::IterationCallback> reporter = detail::report_iterations(on_iteration, &options);
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
   return detail::outcome_of(summary);
@@ -331,16 +305,20 @@ double prior_cost(const Eigen::VectorXd& offset, const Eigen::MatrixXd& covarian
 /// footing: the same samples, sigmas (a robust sigma is re-estimated in each
 /// fit), whitening and start sinkages.  Its data cost (the solve's minus its
 /// prior's) is what the dataset's own parameters achieve.
-double alone_data_cost(const Part& p, const FitInput& in, const FitResult& alone, const SolverBudget& budget) {
+/// False when that solve is not usable: its cost then says nothing.
+bool alone_data_cost(const Part& p, const FitInput& in, const FitResult& alone, const SolverBudget& budget,
+                     double* cost) {
   const int k = p.model.free.size();
   std::array<double, kMaxFreeParams> theta{};
   for (int i = 0; i < k; ++i) theta[static_cast<std::size_t>(i)] = alone.params[p.model.free.id(i)];
   std::vector<double> sinkage = p.prep.sinkage_m;
   const SolveOutcome o = solve_window(p.model, in.prior, budget, p.prep.samples.data(), p.prep.size(), theta.data(),
                                       sinkage.data(), nullptr, nullptr, p.white());
+  if (!o.usable || !detail::solve_failure(o).empty()) return false;
   Eigen::VectorXd offset(k);
   for (int i = 0; i < k; ++i) offset[i] = theta[static_cast<std::size_t>(i)] - in.prior.mean_si[static_cast<std::size_t>(i)];
-  return o.final_cost - prior_cost(offset, prior_covariance(in.prior, k));
+  *cost = o.final_cost - prior_cost(offset, prior_covariance(in.prior, k));
+  return true;
 }
 
 /// The likelihood-ratio test from the solves' own objectives (the robust
@@ -363,7 +341,14 @@ JointAgreement agreement_test(const std::vector<Part>& parts, const JointFitInpu
   a.joint_chi2 = 2.0 * (joint.final_cost - prior_cost(offset, prior.covariance_si));
   int dof_alone = 0;
   for (std::size_t d = 0; d < parts.size(); ++d) {
-    a.alone_chi2 += 2.0 * alone_data_cost(parts[d], in.datasets[d], alone[d], budget);
+    double cost = 0.0;
+    if (!alone_data_cost(parts[d], in.datasets[d], alone[d], budget, &cost)) {
+      a.untested_reason = dataset_name(d) + "'s fit alone, re-solved with the joint fit's sigmas, failed";
+      a.joint_chi2 = 0.0;
+      a.alone_chi2 = 0.0;
+      return a;
+    }
+    a.alone_chi2 += 2.0 * cost;
     dof_alone += alone[d].dof;
   }
   a.tested = true;

@@ -21,17 +21,20 @@ Eigen::MatrixXd correlated_slip_meat(const FitSample* samples, int n, const doub
                                                 : samples[a].time_s < samples[c].time_s;
   });
   const double horizon_s = kSlipCorrelationHorizon * correlation_time_s;
+  // Over ordered pairs x < y: sum rho b_x b_y^T, then M = that + its
+  // transpose.  The outer product goes straight into the sum (no temporary
+  // per pair: the online update has about 10^4 pairs in a window).
+  Eigen::MatrixXd half = Eigen::MatrixXd::Zero(k, k);
   for (std::size_t x = 0; x < order.size(); ++x) {
     const FitSample& si = samples[order[x]];
     for (std::size_t y = x + 1; y < order.size(); ++y) {
       const FitSample& sj = samples[order[y]];
       const double dt = sj.time_s - si.time_s;
       if (sj.wheel != si.wheel || dt > horizon_s) break;
-      const double rho = std::exp(-dt / correlation_time_s);
-      const Eigen::VectorXd bi = b.row(order[x]).transpose(), bj = b.row(order[y]).transpose();
-      meat += rho * (bi * bj.transpose() + bj * bi.transpose());
+      half.noalias() += std::exp(-dt / correlation_time_s) * b.row(order[x]).transpose() * b.row(order[y]);
     }
   }
+  meat = half + half.transpose();
   return meat;
 }
 

@@ -111,6 +111,42 @@ class IterationReporter : public ceres::IterationCallback {
 };
 }  // namespace
 
+namespace detail {
+
+void add_row_groups(const FitModel& m, const FitSample* samples, int n, double* sinkage_m, JacobianMemo* const* memo,
+                    const ResidualWhitening* whitening, const AddRowGroup& add, ceres::Problem* problem,
+                    ceres::ParameterBlockOrdering* ordering) {
+  const double r = m.params.radius_m();
+  constexpr int kGroup = RowGroupCost::kRowsPerBlock;
+  for (int first = 0; first < n; first += kGroup) {
+    const int count = std::min(kGroup, n - first);
+    std::array<std::unique_ptr<ceres::CostFunction>, kGroup> rows;
+    for (int j = 0; j < count; ++j) {
+      const int i = first + j;
+      rows[static_cast<std::size_t>(j)].reset(make_window_cost(m, samples[i], memo != nullptr ? memo[i] : nullptr,
+                                                               whitening != nullptr ? &whitening[i] : nullptr));
+      sinkage_m[i] = std::clamp(sinkage_m[i], kMinSinkageFraction * r, kMaxLatentSinkageFraction * r);
+    }
+    double* sinkages = &sinkage_m[first];  // the group's, contiguous
+    add(std::make_unique<RowGroupCost>(std::move(rows), count, m.free.size()), sinkages);
+    for (int j = 0; j < count; ++j) {
+      problem->SetParameterLowerBound(sinkages, j, kMinSinkageFraction * r);
+      problem->SetParameterUpperBound(sinkages, j, kMaxLatentSinkageFraction * r);
+    }
+    ordering->AddElementToGroup(sinkages, 0);
+  }
+}
+
+std::unique_ptr<ceres::IterationCallback> report_iterations(const IterationObserver* on_iteration,
+                                                            ceres::Solver::Options* options) {
+  if (on_iteration == nullptr || !*on_iteration) return nullptr;
+  auto reporter = std::make_unique<IterationReporter>(*on_iteration);
+  options->callbacks.push_back(reporter.get());
+  return reporter;
+}
+
+}  // namespace detail
+
 int initialise_sinkages(const FitModel& m, const double* theta, const FitSample* samples, int n, double* sinkage_m) {
   const Params<double> p = m.with(theta);
   const double r = p.radius_m();
@@ -130,37 +166,18 @@ int initialise_sinkages(const FitModel& m, const double* theta, const FitSample*
 SolveOutcome solve_window(const FitModel& m, const Prior& prior, const SolverBudget& budget, const FitSample* samples,
                           int n, double* theta, double* sinkage_m, JacobianMemo* const* memo,
                           const IterationObserver* on_iteration, const ResidualWhitening* whitening) {
-  const double r = m.params.radius_m();
   ceres::Problem problem;
   auto* ordering = new ceres::ParameterBlockOrdering;
-  constexpr int kGroup = RowGroupCost::kRowsPerBlock;
-  for (int first = 0; first < n; first += kGroup) {
-    const int count = std::min(kGroup, n - first);
-    std::array<std::unique_ptr<ceres::CostFunction>, kGroup> rows;
-    for (int j = 0; j < count; ++j) {
-      const int i = first + j;
-      rows[static_cast<std::size_t>(j)].reset(make_window_cost(m, samples[i], memo != nullptr ? memo[i] : nullptr,
-                                                               whitening != nullptr ? &whitening[i] : nullptr));
-      sinkage_m[i] = std::clamp(sinkage_m[i], kMinSinkageFraction * r, kMaxLatentSinkageFraction * r);
-    }
-    double* sinkages = &sinkage_m[first];  // the group's, contiguous
-    problem.AddResidualBlock(new RowGroupCost(std::move(rows), count, m.free.size()), nullptr, theta, sinkages);
-    for (int j = 0; j < count; ++j) {
-      problem.SetParameterLowerBound(sinkages, j, kMinSinkageFraction * r);
-      problem.SetParameterUpperBound(sinkages, j, kMaxLatentSinkageFraction * r);
-    }
-    ordering->AddElementToGroup(sinkages, 0);
-  }
+  const auto add = [&problem, theta](std::unique_ptr<ceres::CostFunction> cost, double* sinkages) {
+    problem.AddResidualBlock(cost.release(), nullptr, theta, sinkages);
+  };
+  detail::add_row_groups(m, samples, n, sinkage_m, memo, whitening, add, &problem, ordering);
   detail::add_prior_and_bounds(m, prior, &problem, theta);
   ordering->AddElementToGroup(theta, 1);
 
   ceres::Solver::Options options = detail::solver_options(budget);
   options.linear_solver_ordering.reset(ordering);
-  std::unique_ptr<IterationReporter> reporter;
-  if (on_iteration != nullptr && *on_iteration) {
-    reporter = std::make_unique<IterationReporter>(*on_iteration);
-    options.callbacks.push_back(reporter.get());
-  }
+  const std::unique_ptr<ceres::IterationCallback> reporter = detail::report_iterations(on_iteration, &options);
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
   return detail::outcome_of(summary);
