@@ -5,6 +5,7 @@
 
 #include <Eigen/QR>
 #include <ceres/ceres.h>
+#include <ceres/dynamic_autodiff_cost_function.h>
 #include <ceres/manifold.h>
 
 #include "solver_setup.h"
@@ -17,15 +18,23 @@ namespace {
 
 constexpr int kLatent = 4;  // h, s, beta, W
 
-template <int N>
+// One instantiation of the model in Jets for every number of free
+// parameters: this is the reference, not a hot path, and six fixed-size
+// AutoDiffCostFunction instantiations made this the slowest file of the
+// build (89 s under ASan).  Ceres' DynamicAutoDiffCostFunction evaluates the
+// derivatives kEivStride at a time: c, phi, K and the four latents in one pass.
+constexpr int kEivStride = 3 + kLatent;
+
 class EivSampleCost {
  public:
-  EivSampleCost(const FitModel& m, const std::array<Param, N>& ids, const FitSample& s) : m_(m), ids_(ids), s_(s) {}
+  EivSampleCost(const FitModel& m, const FitSample& s) : m_(m), s_(s) {}
 
   template <typename T>
-  bool operator()(const T* theta, const T* z, T* residual) const {
+  bool operator()(T const* const* blocks, T* residual) const {
+    const T* theta = blocks[0];
+    const T* z = blocks[1];
     Params<T> p = m_.params.cast<T>();
-    for (int i = 0; i < N; ++i) p[ids_[static_cast<std::size_t>(i)]] = theta[i];
+    for (int i = 0; i < m_.free.size(); ++i) p[m_.free.id(i)] = theta[i];
     WheelOutput<T> out;
     if (!evaluate_at_sinkage(p, m_.options, z[0], z[1], z[2], &out).ok()) return false;
     residual[0] = (out.wrench.force_N.z() - z[3]) / T(m_.residual.equilibrium_rel_sigma * s_.load_N);
@@ -47,27 +56,15 @@ class EivSampleCost {
 
  private:
   const FitModel& m_;
-  std::array<Param, N> ids_;
   const FitSample& s_;
 };
 
-template <int N>
-ceres::CostFunction* make_fixed(const FitModel& m, const FitSample& s) {
-  std::array<Param, N> ids{};
-  for (int i = 0; i < N; ++i) ids[static_cast<std::size_t>(i)] = m.free.id(i);
-  return new ceres::AutoDiffCostFunction<EivSampleCost<N>, kEivResiduals, N, kLatent>(new EivSampleCost<N>(m, ids, s));
-}
-
 ceres::CostFunction* make_eiv_cost(const FitModel& m, const FitSample& s) {
-  static_assert(kMaxFreeParams == 6, "extend the dispatch below with kMaxFreeParams");
-  switch (m.free.size()) {
-    case 1: return make_fixed<1>(m, s);
-    case 2: return make_fixed<2>(m, s);
-    case 3: return make_fixed<3>(m, s);
-    case 4: return make_fixed<4>(m, s);
-    case 5: return make_fixed<5>(m, s);
-    default: return make_fixed<6>(m, s);
-  }
+  auto* cost = new ceres::DynamicAutoDiffCostFunction<EivSampleCost, kEivStride>(new EivSampleCost(m, s));
+  cost->AddParameterBlock(m.free.size());
+  cost->AddParameterBlock(kLatent);
+  cost->SetNumResiduals(kEivResiduals);
+  return cost;
 }
 
 /// The latent components held at their measured value: the exact inputs.
