@@ -61,12 +61,16 @@ std::vector<Cell> all_cells() {
 struct Tally {
   int runs = 0, failed = 0;
   std::array<int, 3> within1{}, within2{};
-  std::array<double, 3> sum_z2{};
+  std::array<double, 3> sum_z2{}, sum_z{};
+  /// Batch only: the fits' chi2/dof, and how many were not stated_noise.
+  double sum_chi2_per_dof = 0.0;
+  int not_stated = 0;
   void add_z(int i, double z) {
     const auto k = static_cast<std::size_t>(i);
     within1[k] += std::abs(z) <= 1.0 ? 1 : 0;
     within2[k] += std::abs(z) <= 2.0 ? 1 : 0;
     sum_z2[k] += z * z;
+    sum_z[k] += z;
   }
   void add(const Tally& o) {
     runs += o.runs;
@@ -75,7 +79,10 @@ struct Tally {
       within1[k] += o.within1[k];
       within2[k] += o.within2[k];
       sum_z2[k] += o.sum_z2[k];
+      sum_z[k] += o.sum_z[k];
     }
+    sum_chi2_per_dof += o.sum_chi2_per_dof;
+    not_stated += o.not_stated;
   }
 };
 
@@ -121,6 +128,8 @@ Tally batch_run(const Cell& cell, unsigned seed) {
     std[static_cast<std::size_t>(i)] = r.posterior.std_si[i];
   }
   score(c, truth.params, value.data(), std.data(), &t);
+  t.sum_chi2_per_dof = r.chi2_per_dof;
+  t.not_stated = r.covariance_kind != CovarianceKind::kStatedNoise ? 1 : 0;
   return t;
 }
 
@@ -157,11 +166,29 @@ Tally online_run(const Cell& cell, unsigned seed) {
   t.runs = 1;
   const OnlineEstimate& e = est.estimate();
   if (!e.valid || !e.converged) {
+    if (std::getenv("WTIM_BENCH_DEBUG") != nullptr) {
+      std::fprintf(stderr, "seed %u: valid %d converged %d chi2/dof %.2f n %d solves %llu fallbacks %llu it %d\n", seed,
+                   e.valid, e.converged, e.chi2_per_dof, e.window_samples, static_cast<unsigned long long>(e.solves),
+                   static_cast<unsigned long long>(e.tracking_fallbacks), e.iterations);
+    }
     t.failed = 1;  // not a result a controller would act on
     return t;
   }
   score(c, truth.params, e.value_si.data(), e.std_si.data(), &t);
   return t;
+}
+
+/// On stderr, what the table leaves out: the mean z (a bias every seed
+/// shares) and, batch, the mean chi2/dof and the fits not resting on the
+/// stated noise.
+void print_detail(const std::string& name, const Tally& t) {
+  const int n = t.runs - t.failed;
+  if (n == 0) return;
+  std::fprintf(stderr, "%s: mean z %.2f, %.2f, %.2f", name.c_str(), t.sum_z[0] / n, t.sum_z[1] / n, t.sum_z[2] / n);
+  if (name.rfind("batch", 0) == 0) {
+    std::fprintf(stderr, "; mean chi2/dof %.3f; not stated_noise %d of %d", t.sum_chi2_per_dof / n, t.not_stated, n);
+  }
+  std::fprintf(stderr, "\n");
 }
 
 bool inside(int within, int n, double p) {
@@ -239,6 +266,7 @@ int main(int argc, char** argv) {
       t.add(mode == "batch" ? batch_run(cell, seed) : online_run(cell, seed));
     }
     print_row(cell_name(mode, cell), t);
+    print_detail(cell_name(mode, cell), t);
     total.add(t);
   }
   // Pooled: 68 +- 2 % and 95 +- 1 % is the goal.

@@ -51,6 +51,8 @@ bool make_whitening(const FitSample& s, const InputJacobian& g, ResidualWhitenin
       if (!s.has(j)) continue;
       double v = i == j ? s.sigma[static_cast<std::size_t>(i)] * s.sigma[static_cast<std::size_t>(i)] : 0.0;
       for (int u = 0; u < kNumInputs; ++u) {
+        // The load's noise is in the equilibrium residual (sample_cost.h).
+        if (u == static_cast<int>(Input::kLoad)) continue;
         const double su = s.input_sigma[static_cast<std::size_t>(u)];
         v += g(i, u) * g(j, u) * su * su;
       }
@@ -63,12 +65,17 @@ bool make_whitening(const FitSample& s, const InputJacobian& g, ResidualWhitenin
   w->chol = llt.matrixL();
   w->inv_chol = llt.matrixL().solve(Matrix4::Identity());
   Eigen::Matrix<double, kNumChannels, 1> response = Eigen::Matrix<double, kNumChannels, 1>::Zero();
+  Eigen::Matrix<double, kNumChannels, 1> load = Eigen::Matrix<double, kNumChannels, 1>::Zero();
   const double slip_sigma = s.input_sigma[static_cast<std::size_t>(Input::kSlip)];
+  const double load_sigma = s.input_sigma[static_cast<std::size_t>(Input::kLoad)];
   for (int i = 0; i < kNumChannels; ++i) {
-    if (s.has(i)) response[i] = g(i, static_cast<int>(Input::kSlip)) * slip_sigma;
+    if (!s.has(i)) continue;
+    response[i] = g(i, static_cast<int>(Input::kSlip)) * slip_sigma;
+    load[i] = g(i, static_cast<int>(Input::kLoad)) * load_sigma;
   }
   w->slip_response = w->inv_chol * response;
-  w->active = w->inv_chol.allFinite() && w->slip_response.allFinite();
+  w->load_response = w->inv_chol * load;
+  w->active = w->inv_chol.allFinite() && w->slip_response.allFinite() && w->load_response.allFinite();
   return w->active;
 }
 
@@ -79,6 +86,15 @@ bool whiten_sample(const Params<double>& p, const ModelOptions& opt, const FitSa
   InputJacobian g;
   if (!input_jacobian(p, opt, s, sinkage_m, &g)) return false;
   return make_whitening(s, g, w);
+}
+
+std::array<double, kNumChannels> profile_load(const ResidualWhitening& w, const std::array<double, kNumChannels>& white) {
+  if (!w.active) return white;
+  const Eigen::Map<const Eigen::Matrix<double, kNumChannels, 1>> r(white.data());
+  const double a = w.load_response.dot(r) / (1.0 + w.load_response.squaredNorm());
+  std::array<double, kNumChannels> out{};
+  Eigen::Map<Eigen::Matrix<double, kNumChannels, 1>>(out.data()) = r - a * w.load_response;
+  return out;
 }
 
 double slip_sigma_from_speeds(double omega_rad_s, double ground_speed_m_s, double radius_m, double omega_std_rad_s,

@@ -172,7 +172,10 @@ void OnlineEstimator::check_innovations() {
         const auto k = static_cast<std::size_t>(c);
         raw[k] = s.has(c) ? pred[k] - s.value[k] : 0.0;
       }
-      const std::array<double, kNumChannels> white = whiten(slot.whitening, raw);
+      // The load's error profiled out, as in the window's residuals, whose
+      // latent sinkage absorbs it (sample_cost.h): otherwise a stated load
+      // noise made every innovation wider than the reference and alarmed.
+      const std::array<double, kNumChannels> white = profile_load(slot.whitening, whiten(slot.whitening, raw));
       for (int c = 0; c < kNumChannels; ++c) {
         if (!s.has(c)) continue;
         const auto k = static_cast<std::size_t>(c);

@@ -12,8 +12,15 @@ namespace {
 /// One sample's residuals, prediction - measurement by channel, into the
 /// table, with their normalised form (raw / sigma, or whitened).
 void add_sample(int index, const FitSample& s, const std::array<double, kNumChannels>& raw,
-                const std::array<double, kNumChannels>& normalised, double equilibrium_error_N, ResidualTable* t) {
+                const std::array<double, kNumChannels>& normalised, double equilibrium_error_N,
+                const ResidualSettings& settings, ResidualTable* t) {
   t->max_equilibrium_error_N = std::max(t->max_equilibrium_error_N, equilibrium_error_N);
+  // With a stated load sigma, F_z(h) - W is the load's error, a residual of
+  // its own in chi2 (its degree of freedom is the latent sinkage's).
+  if (s.input_sigma[static_cast<std::size_t>(Input::kLoad)] > 0.0) {
+    const double r0 = equilibrium_error_N / equilibrium_sigma_N(s, settings);
+    t->chi2 += r0 * r0;
+  }
   for (int c = 0; c < kNumChannels; ++c) {
     if (!s.has(c)) continue;
     const auto k = static_cast<std::size_t>(c);
@@ -33,7 +40,7 @@ std::array<double, kNumChannels> normalise(const FitSample& s, const ResidualWhi
   return out;
 }
 
-/// The memo holds the cost's residuals: r_0 = (F_z - W) / (rel_sigma W), and
+/// The memo holds the cost's residuals: r_0 = (F_z - W) / sigma_0, and
 /// huber(normalised_c), which inverts exactly; raw = sigma_c normalised_c, or
 /// L normalised when whitened.
 void add_memoised(int index, const FitModel& m, const FitSample& s, const JacobianMemo& memo,
@@ -52,7 +59,7 @@ void add_memoised(int index, const FitModel& m, const FitSample& s, const Jacobi
     }
     for (int j = 0; j <= c; ++j) raw[k] += w->chol(c, j) * normalised[static_cast<std::size_t>(j)];
   }
-  add_sample(index, s, raw, normalised, std::abs(memo.residual[0]) * m.residual.equilibrium_rel_sigma * s.load_N, t);
+  add_sample(index, s, raw, normalised, std::abs(memo.residual[0]) * equilibrium_sigma_N(s, m.residual), m.residual, t);
 }
 }  // namespace
 
@@ -79,7 +86,7 @@ ResidualTable residual_table(const FitModel& m, const double* theta, const FitSa
       const auto k = static_cast<std::size_t>(c);
       raw[k] = s.has(c) ? pred[k] - s.value[k] : 0.0;
     }
-    add_sample(i, s, raw, normalise(s, w, raw), std::abs(out.wrench.force_N.z() - s.load_N), &t);
+    add_sample(i, s, raw, normalise(s, w, raw), std::abs(out.wrench.force_N.z() - s.load_N), m.residual, &t);
   }
   return t;
 }

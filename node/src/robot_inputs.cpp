@@ -153,12 +153,15 @@ bool RobotInputs::wheel_velocity(std::size_t wheel, double time_s, WheelVelocity
   return true;
 }
 
-double RobotInputs::wheel_load_N(std::size_t wheel, double time_s, bool* from_config, double* sigma_N) const {
+double RobotInputs::wheel_load_N(std::size_t wheel, double time_s, bool* from_config, double* sigma_N,
+                                 double* message_time_s) const {
   if (sigma_N != nullptr) *sigma_N = 0.0;
+  if (message_time_s != nullptr) *message_time_s = -1e300;
   if (fresh(loads_time_s_, time_s, config_->timeouts.input_stale_s) && static_cast<int>(wheel) < loads_.num_wheels &&
       loads_.valid[wheel]) {
     *from_config = false;
     if (sigma_N != nullptr && loads_.sigma_N[wheel] > 0.0) *sigma_N = loads_.sigma_N[wheel];
+    if (message_time_s != nullptr) *message_time_s = loads_time_s_;
     return loads_.normal_load_N[wheel];
   }
   *from_config = true;

@@ -36,6 +36,7 @@ void SampleAverager::start(const WheelSample& s) {
   sigma_sq_sum_.fill(0.0);
   sigma_n_.fill(0);
   last_speed_message_s_ = -1e300;
+  last_load_message_s_ = -1e300;
 }
 
 bool SampleAverager::add(const WheelSample& s, WheelSample* out) {
@@ -73,6 +74,10 @@ void SampleAverager::accumulate(const WheelSample& s) {
   if (s.velocity.message_time_s != last_speed_message_s_) {
     sum_.block_speed_messages = n_ == 1 ? 1 : sum_.block_speed_messages + 1;
     last_speed_message_s_ = s.velocity.message_time_s;
+  }
+  if (s.load_message_time_s != last_load_message_s_) {
+    sum_.block_load_messages = n_ == 1 ? 1 : sum_.block_load_messages + 1;
+    last_load_message_s_ = s.load_message_time_s;
   }
   estimator::FitSample& f = sum_.fit;
   f.time_s = s.fit.time_s;

@@ -47,7 +47,7 @@ WheelSample build_sample(const drivers::WheelMeasurement& m, const RobotInputs& 
   s.slip = slip_from_speeds(spin_over_ground_rad_s, out.velocity.v_x_m_s, radius_m);
   s.slip_angle_rad = slip_angle_from_velocity(out.velocity.v_x_m_s, out.velocity.v_y_m_s);
   bool load_from_config = false;
-  s.load_N = inputs.wheel_load_N(wheel, m.time_s, &load_from_config, &out.load_sigma_N);
+  s.load_N = inputs.wheel_load_N(wheel, m.time_s, &load_from_config, &out.load_sigma_N, &out.load_message_time_s);
   if (load_from_config) out.flags |= kFlagLoadFromConfig;
   s.set(static_cast<int>(Channel::kTorque), m.wheel_torque_Nm);
   const double current_std_A = config.sensor_noise[wheel].current_std_A;
@@ -84,7 +84,12 @@ void set_input_noise(const NodeConfig& config, WheelSample* s) {
   if (!(angle_std > 0.0) || !std::isfinite(angle_std)) angle_std = cfg.slip_angle_std_rad;
   f.input_sigma[static_cast<std::size_t>(Input::kSlip)] = slip_std;
   f.input_sigma[static_cast<std::size_t>(Input::kSlipAngle)] = angle_std;
-  f.input_sigma[static_cast<std::size_t>(Input::kLoad)] = s->load_sigma_N > 0.0 ? s->load_sigma_N : cfg.load_std_N;
+  // A block mean of n distinct load messages has sigma / sqrt(n), as the
+  // ground speed; the config's sigma (a static split's error) does not
+  // average out.
+  const double block_load_std =
+      s->load_sigma_N / std::sqrt(static_cast<double>(std::max(s->block_load_messages, 1)));
+  f.input_sigma[static_cast<std::size_t>(Input::kLoad)] = s->load_sigma_N > 0.0 ? block_load_std : cfg.load_std_N;
 }
 
 }  // namespace wtim::node

@@ -14,6 +14,7 @@
 #include "wtim/estimator/input_noise.h"
 #include "wtim/estimator/noise_model.h"
 #include "wtim/estimator/sample_cost.h"
+#include "wtim/estimator/window_solver.h"
 #include "wtim/io/measurement_csv.h"
 #include "wtim/kinematics.h"
 
@@ -87,7 +88,10 @@ TEST(InputNoise, WhiteningFactorsTheEffectiveCovariance) {
   for (int i : {0, 2}) {
     for (int j : {0, 2}) {
       double v = i == j ? s.sigma[static_cast<std::size_t>(i)] * s.sigma[static_cast<std::size_t>(i)] : 0.0;
-      for (int u = 0; u < kNumInputs; ++u) v += g(i, u) * g(j, u) * std::pow(s.input_sigma[static_cast<std::size_t>(u)], 2);
+      // Slip and slip angle; the load's sigma is the equilibrium residual's.
+      for (int u : {static_cast<int>(Input::kSlip), static_cast<int>(Input::kSlipAngle)}) {
+        v += g(i, u) * g(j, u) * std::pow(s.input_sigma[static_cast<std::size_t>(u)], 2);
+      }
       expected(i, j) = v;
     }
   }
@@ -96,6 +100,58 @@ TEST(InputNoise, WhiteningFactorsTheEffectiveCovariance) {
   EXPECT_LT((w.inv_chol * w.chol - Eigen::Matrix4d::Identity()).norm(), 1e-12);
   // A slip error moves drawbar pull and torque together: Sigma is not diagonal.
   EXPECT_GT(std::abs(expected(0, 2)), 0.1 * std::sqrt(expected(0, 0) * expected(2, 2)));
+}
+
+// A load sigma softens the equilibrium residual instead of entering the
+// effective variance.  Eliminating the latent sinkage (marginal_quadratic's
+// Schur complement) must then give the information of the total derivative
+// under the effective variance of the load, J^T (R + g g^T sigma_0^2)^-1 J:
+// the same first-order information, with the load now exact in the solve.
+TEST(InputNoise, ASoftEquilibriumProfilesToTheLoadsEffectiveVariance) {
+  const ModelConfig m = paper_config("table4_fjs1_wheel_a.toml");
+  const FitModel fm{m.params, m.options, FreeParameters::parse("c,phi,K"), {}};
+  FitSample s = drawbar_torque_sample(64.68, 0.35, 0.0);
+  s.present = 0;
+  s.set(static_cast<int>(Channel::kDrawbar), 0.0);
+  s.set(static_cast<int>(Channel::kTorque), 0.0);
+  s.sigma = {0.5, 0.0, 0.05, 0.0};
+  s.input_sigma[static_cast<std::size_t>(Input::kLoad)] = 2.0;
+  EquilibriumResult eq;
+  ASSERT_TRUE(solve_equilibrium(m.params, m.options, s.load_N, s.slip, s.slip_angle_rad, {}, &eq).ok());
+  const std::array<double, kNumChannels> pred = predicted_channels(m.params, m.options, eq.output, s);
+  s.value = pred;  // residuals 0: Huber is linear there
+  const double theta[3] = {m.params[Param::kCohesion], m.params[Param::kFrictionAngle],
+                           m.params[Param::kShearModulus]};
+  double h = eq.output.sinkage_m;
+  ResidualWhitening w;
+  ASSERT_TRUE(whiten_sample(m.params, m.options, s, h, &w));
+  const MarginalQuadratic q = marginal_quadratic(fm, &s, 1, theta, &h, nullptr, &w);
+  ASSERT_EQ(q.failed, 0);
+
+  std::unique_ptr<ceres::CostFunction> cost(make_sample_cost(m.params, m.options, fm.free, s, {}, &w));
+  Eigen::Matrix<double, kSampleResiduals, 3, Eigen::RowMajor> j_theta;
+  Eigen::Matrix<double, kSampleResiduals, 1> j_h, r;
+  const double* blocks[2] = {theta, &h};
+  double* jacobians[2] = {j_theta.data(), j_h.data()};
+  ASSERT_TRUE(cost->Evaluate(blocks, r.data(), jacobians));
+  const double sigma0 = equilibrium_sigma_N(s, {});
+  EXPECT_GT(sigma0, 2.0);
+  // Unscaled derivatives of F_z (row 0) and of drawbar pull and torque.
+  const Eigen::RowVector3d dfz_dtheta = j_theta.row(0) * sigma0;
+  const double dfz_dh = j_h(0) * sigma0;
+  Eigen::Matrix<double, 2, 3> total;
+  Eigen::Vector2d g;
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  const int rows[2] = {1 + static_cast<int>(Channel::kDrawbar), 1 + static_cast<int>(Channel::kTorque)};
+  for (int a = 0; a < 2; ++a) {
+    const double sc = s.sigma[static_cast<std::size_t>(rows[a] - 1)];
+    total.row(a) = j_theta.row(rows[a]) * sc - (j_h(rows[a]) * sc / dfz_dh) * dfz_dtheta;
+    g(a) = j_h(rows[a]) * sc / dfz_dh;
+    cov(a, a) = sc * sc;
+  }
+  cov += g * g.transpose() * sigma0 * sigma0;
+  const Eigen::Matrix3d expected = total.transpose() * cov.inverse() * total;
+  EXPECT_LT((q.information - expected).norm(), 1e-8 * expected.norm());
 }
 
 TEST(InputNoise, WithoutInputNoiseTheCostIsTheUnwhitenedOne) {
@@ -165,120 +221,35 @@ TEST(InputNoise, CsvColumnsAndNoiseKeysResolvePerRow) {
   }
 }
 
-// --- Coverage under slip noise -------------------------------------------
-
-test::SyntheticSpec fjs1_slip_noise_spec(double slip_std, bool state, unsigned seed) {
-  test::SyntheticSpec s;
-  s.loads_N = {50.0, 65.0, 80.0};
-  s.slips = test::slip_range(0.05, 0.8, 0.05);
-  s.slip_noise_std = slip_std;
-  s.state_input_sigma = state;
-  s.seed = seed;
-  return s;
-}
-
-struct Coverage {
-  double rms_z = 0.0;         ///< over seeds and over c, phi and K of (estimate - truth) / sigma
-  double mean_chi2_per_dof = 0.0;
-  int not_stated = 0;         ///< fits whose covariance does not rest on the stated noise
-};
-
-Coverage coverage(double slip_std, bool state, int seeds) {
+// The exact errors-in-variables fit solves and says so; its agreement with
+// the effective variance over seeds is in input_noise_coverage_test.cpp
+// (slow, out of the sanitizer run).
+TEST(InputNoise, ErrorsInVariablesSolvesOneNoisyRun) {
   const ModelConfig truth = paper_config("table4_fjs1_wheel_a.toml");
   const FreeParameters free = FreeParameters::parse("c,phi,K");
-  Coverage out;
-  double sum = 0.0;
-  int n = 0;
-  for (int seed = 1; seed <= seeds; ++seed) {
-    FitInput in;
-    in.model = truth;
-    in.free = free;
-    in.prior = weak_prior(free, truth.params);
-    in.samples = test::synthetic_run(truth, fjs1_slip_noise_spec(slip_std, state, static_cast<unsigned>(seed))).samples;
-    const FitResult r = fit_batch(in);
-    EXPECT_FALSE(r.failed) << r.failure;
-    if (state) {
-      EXPECT_EQ(r.samples_with_input_noise, r.samples_used);
-    }
-    out.mean_chi2_per_dof += r.chi2_per_dof / seeds;
-    out.not_stated += r.covariance_kind != CovarianceKind::kStatedNoise ? 1 : 0;
-    for (int i = 0; i < free.size(); ++i) {
-      const double z = (r.params[free.id(i)] - truth.params[free.id(i)]) / r.posterior.std_si[i];
-      sum += z * z;
-      ++n;
-    }
-  }
-  out.rms_z = std::sqrt(sum / n);
-  return out;
-}
-
-// 30 seeds x 3 parameters: with independent z the RMS lies in [0.77, 1.21]
-// with 99.9 % probability (chi-square, 90 dof).  The parameters of one seed
-// are correlated (c and phi at -0.9), which widens it; the bounds below are
-// that interval widened by half its half-width.
-constexpr int kCoverageSeeds = 30;
-constexpr double kRmsZLow = 0.66, kRmsZHigh = 1.32;
-// The mean chi2/dof of 30 fits of 96 values: standard error sqrt(2/93/30) =
-// 0.027, so +-0.09 is its 99.9 % interval.
-constexpr double kMeanChi2Tolerance = 0.09;
-
-// Measured over 100 seeds (slip noise 0.02): stated, RMS z 0.99 and mean
-// chi2/dof 1.01; left out, chi2/dof 1.75, 69 of 100 fits inflated by it.
-TEST(InputNoise, StatedSlipNoiseGivesSigmasThatCoverTheTruth) {
-  const Coverage c = coverage(0.02, true, kCoverageSeeds);
-  EXPECT_GT(c.rms_z, kRmsZLow);
-  EXPECT_LT(c.rms_z, kRmsZHigh);
-  EXPECT_NEAR(c.mean_chi2_per_dof, 1.0, kMeanChi2Tolerance);
-}
-
-TEST(InputNoise, UnstatedSlipNoiseShowsInChiSquareAndTheCovarianceSaysSo) {
-  // The same data with the slip noise left out: the residuals are wider
-  // than the stated output noise allows, and the report says that its
-  // covariance was scaled by chi2/dof (or replaced by the sandwich) rather
-  // than resting on the noise.
-  const Coverage c = coverage(0.02, false, kCoverageSeeds);
-  EXPECT_GT(c.mean_chi2_per_dof, 1.0 + 3.0 * kMeanChi2Tolerance);
-  EXPECT_GT(c.not_stated, kCoverageSeeds / 2);
-}
-
-// The effective-variance whitening is the first-order, profile form of the
-// exact errors-in-variables fit (latent slip and load per sample).  Measured
-// over 30 seeds (slip noise 0.02, load noise 2 N): the two estimates differ
-// by 0.25-0.37 sigma RMS (at most 0.56), their sigmas by at most 6 %, and
-// both cover the truth alike (RMS z 0.77-0.93 and 0.78-0.89).  Two
-// estimators of one dataset differ; the bound is on their RMS difference.
-constexpr int kEivSeeds = 8;
-constexpr double kEivRmsDifferenceSigmas = 0.5;
-constexpr double kEivSigmaRatio = 0.1;
-
-TEST(InputNoise, EffectiveVarianceAgreesWithTheErrorsInVariablesReference) {
-  const ModelConfig truth = paper_config("table4_fjs1_wheel_a.toml");
-  const FreeParameters free = FreeParameters::parse("c,phi,K");
-  std::array<double, 3> sum_sq{};
-  for (int seed = 1; seed <= kEivSeeds; ++seed) {
-    test::SyntheticSpec spec = fjs1_slip_noise_spec(0.02, true, static_cast<unsigned>(seed));
-    spec.load_noise_std_N = 2.0;
-    FitInput in;
-    in.model = truth;
-    in.free = free;
-    in.prior = weak_prior(free, truth.params);
-    in.samples = test::synthetic_run(truth, spec).samples;
-    BatchFitSettings eiv_settings;
-    eiv_settings.input_noise = InputNoiseMethod::kErrorsInVariables;
-    const FitResult ev = fit_batch(in);
-    const FitResult eiv = fit_batch(in, eiv_settings);
-    ASSERT_FALSE(ev.failed) << ev.failure;
-    ASSERT_FALSE(eiv.failed) << eiv.failure;
-    EXPECT_EQ(eiv.input_noise_method, InputNoiseMethod::kErrorsInVariables);
-    for (int i = 0; i < free.size(); ++i) {
-      const double s = eiv.posterior.std_si[i];
-      const double d = (ev.params[free.id(i)] - eiv.params[free.id(i)]) / s;
-      sum_sq[static_cast<std::size_t>(i)] += d * d;
-      EXPECT_NEAR(ev.posterior.std_si[i] / s, 1.0, kEivSigmaRatio) << free.path(i) << " seed " << seed;
-    }
-  }
+  test::SyntheticSpec spec;
+  spec.loads_N = {50.0, 65.0, 80.0};
+  spec.slips = test::slip_range(0.05, 0.8, 0.15);
+  spec.slip_noise_std = 0.02;
+  spec.state_input_sigma = true;
+  spec.load_noise_std_N = 2.0;
+  spec.seed = 1;
+  FitInput in;
+  in.model = truth;
+  in.free = free;
+  in.prior = weak_prior(free, truth.params);
+  in.samples = test::synthetic_run(truth, spec).samples;
+  BatchFitSettings eiv_settings;
+  eiv_settings.input_noise = InputNoiseMethod::kErrorsInVariables;
+  const FitResult ev = fit_batch(in);
+  const FitResult eiv = fit_batch(in, eiv_settings);
+  ASSERT_FALSE(ev.failed) << ev.failure;
+  ASSERT_FALSE(eiv.failed) << eiv.failure;
+  EXPECT_EQ(eiv.input_noise_method, InputNoiseMethod::kErrorsInVariables);
+  // Two estimators of one dataset: within a sigma of each other (the seed
+  // sweep bounds their RMS difference at 0.5 sigma).
   for (int i = 0; i < free.size(); ++i) {
-    EXPECT_LT(std::sqrt(sum_sq[static_cast<std::size_t>(i)] / kEivSeeds), kEivRmsDifferenceSigmas) << free.path(i);
+    EXPECT_NEAR(ev.params[free.id(i)], eiv.params[free.id(i)], eiv.posterior.std_si[i]) << free.path(i);
   }
 }
 

@@ -318,15 +318,40 @@ TEST(SampleAverager, ABlocksInputNoiseAveragesAsItsSourcesDo) {
     s.fit.load_N = 60.0;
     s.fit.omega_rad_s = 1.5;
     s.velocity = {0.1, 0.0, 0.002, i < 5 ? 0.0 : 0.05};
+    s.load_sigma_N = 1.0;
+    s.load_message_time_s = 0.02 * (i / 2);  // a load message every other sample: 5 in the block
     s.fit.set(static_cast<int>(Channel::kTorque), 1.0);
     emitted += avg.add(s, &out) ? 1 : 0;
   }
   ASSERT_EQ(emitted, 1);
   EXPECT_EQ(out.block_samples, kSamples);
   EXPECT_EQ(out.block_speed_messages, 2);
+  EXPECT_EQ(out.block_load_messages, 5);
   set_input_noise(config, &out);
   EXPECT_NEAR(out.fit.input_sigma[static_cast<std::size_t>(estimator::Input::kSlip)],
               estimator::slip_sigma_from_speeds(1.5, 0.1, r, 0.05 / std::sqrt(10.0), 0.002 / std::sqrt(2.0)), kTol);
+  // The load's per message (/ sqrt 5): a block mean once stated the sigma of
+  // one message, and with the load exact in the fit (sample_cost.h) that
+  // freed the rover's sinkages by sqrt(10) more than its load cell allows.
+  EXPECT_NEAR(out.fit.input_sigma[static_cast<std::size_t>(estimator::Input::kLoad)], 1.0 / std::sqrt(5.0), kTol);
+}
+
+TEST(SampleAverager, AStaticSplitsLoadSigmaDoesNotAverageOut) {
+  NodeConfig config = test::sim_config();
+  config.noise.input.load_std_N = 5.0;
+  SampleAverager avg(0.1);
+  WheelSample s, out;
+  for (int i = 0; i <= 10; ++i) {
+    s = WheelSample{};
+    s.fit.time_s = s.measurement.time_s = 0.01 * i;
+    s.fit.load_N = 60.0;
+    s.fit.omega_rad_s = 1.5;
+    s.velocity = {0.1, 0.0, 0.002, 0.0};
+    s.fit.set(static_cast<int>(Channel::kTorque), 1.0);
+    avg.add(s, &out);
+  }
+  set_input_noise(config, &out);
+  EXPECT_EQ(out.fit.input_sigma[static_cast<std::size_t>(estimator::Input::kLoad)], 5.0);
 }
 
 }  // namespace

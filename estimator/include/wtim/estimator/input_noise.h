@@ -11,9 +11,12 @@
 //
 // and the residual covariance of the sample becomes
 //
-//   Sigma = diag(sigma_c^2) + G diag(sigma_u^2) G^T
+//   Sigma = diag(sigma_c^2) + G diag(sigma_u^2) G^T   (u = s, beta)
 //
-// (the effective-variance method, Orear 1982; first order in sigma_u).  A
+// (the effective-variance method, Orear 1982; first order in sigma_u).  The
+// load is not among them: its sigma softens the equilibrium residual
+// instead, which is exact (sample_cost.h); G's load column is kept for the
+// callers that ask how a channel moves with the load.  A
 // slip error moves drawbar pull and torque together, so Sigma is not diagonal:
 // the residuals are whitened by its Cholesky factor, r_w = L^-1 r.  G is
 // evaluated at the current estimate and held fixed through a solve, as the
@@ -56,6 +59,11 @@ struct ResidualWhitening {
   /// move with a one-sigma slip error.  What a slip error shared between
   /// samples does to the fit (slip_correlation.h).
   Eigen::Matrix<double, kNumChannels, 1> slip_response = Eigen::Matrix<double, kNumChannels, 1>::Zero();
+  /// L^-1 G_W sigma_W: how they move with a one-sigma load error, which the
+  /// fit's latent sinkage absorbs (sample_cost.h).  What an innovation at the
+  /// measured load's equilibrium must have profiled out to be comparable
+  /// with the window's residuals (profile_load).
+  Eigen::Matrix<double, kNumChannels, 1> load_response = Eigen::Matrix<double, kNumChannels, 1>::Zero();
 
   bool operator==(const ResidualWhitening& o) const {
     return active == o.active && (!active || inv_chol == o.inv_chol);
@@ -83,6 +91,11 @@ std::array<T, kNumChannels> whiten(const ResidualWhitening& w, const std::array<
   }
   return out;
 }
+
+/// A whitened residual at the measured load's equilibrium with the load
+/// error profiled out, as the fit's latent sinkage does: w - u a with
+/// a = u.w / (1 + u.u), u = load_response.  Unchanged without load noise.
+std::array<double, kNumChannels> profile_load(const ResidualWhitening& w, const std::array<double, kNumChannels>& white);
 
 /// The slip's noise std from the speeds it was derived from (eq 20 via
 /// wtim::slip_from_speeds, differentiated): first order in both sigmas.

@@ -3,10 +3,18 @@
 // equilibrium is exact at the optimum and autodiff sees all of it (no nested
 // root-finding inside the cost).
 //
-//   r_0 = (F_z(theta, h) - W) / (equilibrium_rel_sigma * W)
+//   r_0 = (F_z(theta, h) - W) / sigma_0,  sigma_0 = hypot(equilibrium_rel_sigma * W, sigma_W)
 //   r_c = huber((prediction_c(theta, h) - measured_c) / sigma_c)   c = drawbar, lateral, torque, sinkage
 //
-// With input noise (input_noise.h) the channel residuals are whitened by
+// A stated load sigma sigma_W (a load cell's) softens r_0: the latent sinkage
+// is then that of the true load, F_z(h), and F_z(h) - W is the load error,
+// weighed by its sigma.  That is the exact errors-in-variables fit in the
+// load, at no extra latent.  (The effective variance, which held the load's
+// derivative fixed through a solve, attenuated the load's effect like any
+// regression on a noisy regressor: on sand at 3 % load noise c came out
+// +0.7 sigma and phi -0.7 sigma on average over 200 seeds.)
+//
+// With slip or slip-angle noise (input_noise.h) the channel residuals are whitened by
 // the sample's own covariance first, r_w = L^-1 (prediction - measured), and
 // Huber applies to the whitened components.
 //
@@ -37,6 +45,12 @@ struct ResidualSettings {
 };
 
 constexpr int kSampleResiduals = 1 + kNumChannels;
+
+/// sigma_0 of the equilibrium residual [N]: the solver's tolerance, and the
+/// load's own noise when the sample states one.
+inline double equilibrium_sigma_N(const FitSample& s, const ResidualSettings& r) {
+  return std::hypot(r.equilibrium_rel_sigma * s.load_N, s.input_sigma[static_cast<std::size_t>(Input::kLoad)]);
+}
 
 /// sign(r) sqrt(rho(r^2)) with Huber's rho: r for |r| <= d, else
 /// sign(r) sqrt(2 d |r| - d^2).  Continuous with a continuous derivative.
@@ -99,7 +113,7 @@ class SampleCost {
     WheelOutput<T> out;
     const Status st = evaluate_at_sinkage(p, options_, sinkage_m[0], T(sample_.slip), T(sample_.slip_angle_rad), &out);
     if (!st.ok()) return false;  // Ceres rejects the step and shrinks the trust region
-    residual[0] = (out.wrench.force_N.z() - T(sample_.load_N)) / T(settings_.equilibrium_rel_sigma * sample_.load_N);
+    residual[0] = (out.wrench.force_N.z() - T(sample_.load_N)) / T(equilibrium_sigma_N(sample_, settings_));
     const std::array<T, kNumChannels> pred = predicted_channels(p, options_, out, sample_);
     if (whitening_ != nullptr) {
       std::array<T, kNumChannels> raw{};

@@ -79,7 +79,8 @@ class RobotInputs {
   /// Load on `wheel` [N]: WTIM_WHEEL_LOAD when fresh, else the static load
   /// corrected by the attitude.  `from_config` says which; `sigma_N`, when
   /// given, gets the message's sigma (0: unknown or from the config).
-  double wheel_load_N(std::size_t wheel, double time_s, bool* from_config, double* sigma_N = nullptr) const;
+  double wheel_load_N(std::size_t wheel, double time_s, bool* from_config, double* sigma_N = nullptr,
+                      double* message_time_s = nullptr) const;
   /// Drawbar pull / lateral force / sinkage of `wheel` measured within the
   /// alignment tolerance of `time_s`, if any.
   const TimedValue* drawbar_N(std::size_t wheel, double time_s) const;

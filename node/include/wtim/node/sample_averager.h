@@ -38,6 +38,7 @@ class SampleAverager {
   std::array<double, kNumChannels> sigma_sq_sum_{};
   std::array<int, kNumChannels> sigma_n_{};
   double last_speed_message_s_ = -1e300;
+  double last_load_message_s_ = -1e300;
 };
 
 }  // namespace wtim::node

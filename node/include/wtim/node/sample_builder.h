@@ -30,6 +30,8 @@ struct WheelSample {
   double load_sigma_N = 0.0;     ///< WTIM_WHEEL_LOAD's sigma, 0 when unknown or from the config
   int block_samples = 1;         ///< CAN samples in this (block mean) sample
   int block_speed_messages = 1;  ///< distinct ground-speed messages they came from
+  double load_message_time_s = -1e300;  ///< the WTIM_WHEEL_LOAD message its load came from
+  int block_load_messages = 1;          ///< distinct load messages they came from
   double pitch_rate_sigma_rad_s = 0.0;  ///< WTIM_BODY_RATE's sigma when its pitch rate was added for slip; else 0
   /// True when `fit` may go to the estimator (aligned, not stale).
   bool usable() const { return (flags & (kFlagStale | kFlagMisaligned)) == 0; }
@@ -48,8 +50,10 @@ WheelSample build_sample(const drivers::WheelMeasurement& m, const RobotInputs& 
 ///   distinct messages in the block, and the encoder's ([noise]
 ///   omega_std_rad_s), white per CAN sample; else [noise] slip_std;
 /// - the slip angle from the same velocity sigma;
-/// - the load from WTIM_WHEEL_LOAD's sigma, else [noise] load_std_N (a held
-///   or static load is one error for the whole block).
+/// - the load from WTIM_WHEEL_LOAD's sigma over the square root of the
+///   distinct messages in the block (a held message is one error for the
+///   samples that hold it), else [noise] load_std_N (a static split's error is
+///   one for the whole block).
 void set_input_noise(const NodeConfig& config, WheelSample* s);
 
 }  // namespace wtim::node
