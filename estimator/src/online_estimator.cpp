@@ -136,7 +136,11 @@ double OnlineEstimator::residual_sigma(const FitSample& sample, Channel channel,
   resolve_input_sigma(&s);
   ResidualWhitening w;
   if (!whiten_sample(model_.with(theta_.data()), model_.options, s, sinkage_m, &w)) return s.sigma[c];
-  return std::sqrt((w.chol * w.chol.transpose())(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(c)));
+  // At the measured load's equilibrium the load error is still in the
+  // residual: its effective variance joins the whitening's.
+  const auto i = static_cast<Eigen::Index>(c);
+  const double load = (w.chol * w.load_response)(i);
+  return std::sqrt((w.chol * w.chol.transpose())(i, i) + load * load);
 }
 
 void OnlineEstimator::check_innovations() {
