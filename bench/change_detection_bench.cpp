@@ -11,7 +11,7 @@
 //   - over both, estimates flagged converged outside the bounds of every soil
 //     of the run (goal: none).
 //   build/bin/bench_change_detection --list                 the cells
-//   build/bin/bench_change_detection --cells 0:36 --hours 2 --steps 20
+//   build/bin/bench_change_detection --cells 0:36 --hours 2 --steps 20 [--state-input-noise]
 // prints one markdown row per cell as it finishes, then the totals of its
 // cells; cells split across processes (--cells A:B) add up.
 //
@@ -61,23 +61,38 @@ std::vector<Cell> all_cells() {
   return cells;
 }
 
-/// The drive of one cell (sweep_drive.h): the input noise is not stated,
-/// as when these figures were measured.
+/// --state-input-noise: the samples state their slip sigma, and the
+/// estimator the slip error's correlation time (issue 16, item 1).  Off, the
+/// input noise is not stated, as when the first figures were measured.
+bool g_state_input_noise = false;
+
+/// The drive of one cell (sweep_drive.h).
 test::SweepDrive make_drive(const test::AccuracyCase& c, const Cell& cell, unsigned seed) {
   test::DriveNoise noise;
   noise.slip_std = cell.slip_noise;
   noise.rho = cell.rho;
   noise.sigma_factor = cell.sigma_factor;
   noise.glitch_rate = cell.glitch_rate;
+  noise.state_input_sigma = g_state_input_noise;
   return test::SweepDrive(c, noise, seed);
+}
+
+/// The estimator's noise config: the correlation time of the cell's slip
+/// error when stated (each wheel's error steps every 2 kDt_s).
+NoiseConfig stated_noise(const Cell& cell) {
+  NoiseConfig n;
+  if (g_state_input_noise && cell.rho > 0.0) {
+    n.input.slip_correlation_time_s = -2.0 * test::SweepDrive::kDt_s / std::log(cell.rho);
+  }
+  return n;
 }
 
 struct Estimator {
   OnlineEstimator est;
-  Estimator(const test::AccuracyCase& c, const ModelConfig& truth) {
+  Estimator(const test::AccuracyCase& c, const ModelConfig& truth, const Cell& cell) {
     const ModelConfig start = test::generic_start(truth, c.shear_param);
     const FreeParameters free = FreeParameters::parse(c.free);
-    if (!est.init(start, free, weak_prior(free, start.params), NoiseConfig{}, test::iteration_bounded_settings())) {
+    if (!est.init(start, free, weak_prior(free, start.params), stated_noise(cell), test::iteration_bounded_settings())) {
       std::fprintf(stderr, "init: %s\n", est.error().c_str());
       std::exit(2);
     }
@@ -133,7 +148,7 @@ Tally false_alarm_run(const Cell& cell, double hours, unsigned seed) {
   const ModelConfig truth = test::paper_config(c.file);
   test::SweepDrive d = make_drive(c, cell, seed);
   d.set_truth(truth);
-  Estimator e(c, truth);
+  Estimator e(c, truth, cell);
   Tally t;
   const long n = static_cast<long>(hours * 3600.0 / test::SweepDrive::kDt_s);
   for (long i = 0; i < n; ++i) step_once(&e, &d, c, truth.params, truth.params, &t);
@@ -163,7 +178,7 @@ Tally step_run(const Cell& cell, int kind, unsigned seed) {
   const ModelConfig b = stepped(c, a, kind);
   test::SweepDrive d = make_drive(c, cell, seed);
   d.set_truth(a);
-  Estimator e(c, a);
+  Estimator e(c, a, cell);
   Tally t;
   while (d.time_s() < kWarmup_s) step_once(&e, &d, c, a.params, a.params, &t);
   const std::uint64_t before = e.est.changes_detected();
@@ -215,8 +230,10 @@ int main(int argc, char** argv) {
       hours = std::atof(argv[++i]);
     } else if (a == "--steps" && i + 1 < argc) {
       steps = std::atoi(argv[++i]);
+    } else if (a == "--state-input-noise") {
+      g_state_input_noise = true;
     } else {
-      std::fprintf(stderr, "usage: %s [--list] [--cells A:B] [--hours H] [--steps N]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--list] [--cells A:B] [--hours H] [--steps N] [--state-input-noise]\n", argv[0]);
       return 64;
     }
   }
