@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "accuracy_case.h"
+#include "estimator_cases.h"
 #include "online_stream.h"
 #include "sweep_drive.h"
 #include "wtim/estimator/batch_fit.h"
@@ -105,14 +106,8 @@ Tally batch_run(const Cell& cell, unsigned seed) {
   test::SyntheticSpec spec = test::accuracy_spec(c, seed);
   spec.slip_noise_std = cell.slip_std;
   spec.slip_noise_rho = cell.rho;
-  double mean_load = 0.0;
-  for (double l : c.loads_N) mean_load += l / static_cast<double>(c.loads_N.size());
-  spec.load_noise_std_N = cell.load_fraction * mean_load;
-  FitInput in;
-  in.model = test::generic_start(truth, c.shear_param);
-  in.free = FreeParameters::parse(c.free);
-  in.prior = weak_prior(in.free, in.model.params);
-  in.samples = test::synthetic_run(truth, spec).samples;
+  spec.load_noise_std_N = cell.load_fraction * test::mean_load_N(c);
+  FitInput in = test::accuracy_cell_input(c, truth, spec);
   // The samples are 1 s apart, so rho per sample is exp(-1 / tau).
   if (cell.rho > 0.0 && g_state_correlation) in.noise.input.slip_correlation_time_s = -1.0 / std::log(cell.rho);
   Tally t;
@@ -146,22 +141,15 @@ Tally online_run(const Cell& cell, unsigned seed) {
   const ModelConfig start = test::generic_start(truth, c.shear_param);
   const FreeParameters free = FreeParameters::parse(c.free);
   NoiseConfig stated;
-  // Each wheel's slip error steps once per sample of that wheel, every
-  // 2 kDt_s (the two wheels alternate): rho per step is exp(-2 kDt_s / tau).
   if (cell.rho > 0.0 && g_state_correlation) {
-    stated.input.slip_correlation_time_s = -2.0 * test::SweepDrive::kDt_s / std::log(cell.rho);
+    stated.input.slip_correlation_time_s = test::SweepDrive::correlation_time_s(cell.rho);
   }
   OnlineEstimator est;
   if (!est.init(start, free, weak_prior(free, start.params), stated, test::iteration_bounded_settings())) {
     std::fprintf(stderr, "init: %s\n", est.error().c_str());
     std::exit(2);
   }
-  while (d.time_s() < kOnlineRun_s) {
-    FitSample s;
-    if (!d.next(&s)) continue;
-    est.push(s);
-    if (est.solve_due()) est.update();
-  }
+  d.drive(&est, kOnlineRun_s);
   Tally t;
   t.runs = 1;
   const OnlineEstimate& e = est.estimate();

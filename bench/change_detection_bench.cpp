@@ -78,11 +78,11 @@ test::SweepDrive make_drive(const test::AccuracyCase& c, const Cell& cell, unsig
 }
 
 /// The estimator's noise config: the correlation time of the cell's slip
-/// error when stated (each wheel's error steps every 2 kDt_s).
+/// error when stated.
 NoiseConfig stated_noise(const Cell& cell) {
   NoiseConfig n;
   if (g_state_input_noise && cell.rho > 0.0) {
-    n.input.slip_correlation_time_s = -2.0 * test::SweepDrive::kDt_s / std::log(cell.rho);
+    n.input.slip_correlation_time_s = test::SweepDrive::correlation_time_s(cell.rho);
   }
   return n;
 }

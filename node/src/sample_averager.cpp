@@ -18,6 +18,13 @@ void add_measurement(const drivers::WheelMeasurement& m, drivers::WheelMeasureme
   sum->wheel_torque_Nm += m.wheel_torque_Nm;
 }
 
+/// Counts the distinct messages (by time) the n samples of a block came from.
+void count_message(int n, double message_time_s, double* last_message_s, int* messages) {
+  if (message_time_s == *last_message_s) return;
+  *messages = n == 1 ? 1 : *messages + 1;
+  *last_message_s = message_time_s;
+}
+
 void scale_measurement(double k, drivers::WheelMeasurement* m) {
   m->motor_speed_rad_s *= k;
   m->wheel_speed_rad_s *= k;
@@ -69,16 +76,10 @@ void SampleAverager::accumulate(const WheelSample& s) {
   sum_.load_sigma_N += s.load_sigma_N;
   sum_.pitch_rate_sigma_rad_s += s.pitch_rate_sigma_rad_s;
   sum_.block_samples = n_;
-  // Samples interpolate between ground-speed messages; a new earlier
-  // message is a new, independent speed error.
-  if (s.velocity.message_time_s != last_speed_message_s_) {
-    sum_.block_speed_messages = n_ == 1 ? 1 : sum_.block_speed_messages + 1;
-    last_speed_message_s_ = s.velocity.message_time_s;
-  }
-  if (s.load_message_time_s != last_load_message_s_) {
-    sum_.block_load_messages = n_ == 1 ? 1 : sum_.block_load_messages + 1;
-    last_load_message_s_ = s.load_message_time_s;
-  }
+  // Samples interpolate between ground-speed messages, or hold the last load
+  // message; a new message is a new, independent error.
+  count_message(n_, s.velocity.message_time_s, &last_speed_message_s_, &sum_.block_speed_messages);
+  count_message(n_, s.load_message_time_s, &last_load_message_s_, &sum_.block_load_messages);
   estimator::FitSample& f = sum_.fit;
   f.time_s = s.fit.time_s;
   f.wheel = s.fit.wheel;

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "accuracy_case.h"
+#include "estimator_cases.h"
 #include "online_stream.h"
 #include "sweep_drive.h"
 #include "synthetic_data.h"
@@ -22,16 +23,6 @@ using test::paper_config;
 
 // --- Coverage under slip noise -------------------------------------------
 
-test::SyntheticSpec fjs1_slip_noise_spec(double slip_std, bool state, unsigned seed) {
-  test::SyntheticSpec s;
-  s.loads_N = {50.0, 65.0, 80.0};
-  s.slips = test::slip_range(0.05, 0.8, 0.05);
-  s.slip_noise_std = slip_std;
-  s.state_input_sigma = state;
-  s.seed = seed;
-  return s;
-}
-
 struct Coverage {
   double rms_z = 0.0;         ///< over seeds and over c, phi and K of (estimate - truth) / sigma
   double mean_chi2_per_dof = 0.0;
@@ -45,12 +36,8 @@ Coverage coverage(double slip_std, bool state, int seeds) {
   double sum = 0.0;
   int n = 0;
   for (int seed = 1; seed <= seeds; ++seed) {
-    FitInput in;
-    in.model = truth;
-    in.free = free;
-    in.prior = weak_prior(free, truth.params);
-    in.samples = test::synthetic_run(truth, fjs1_slip_noise_spec(slip_std, state, static_cast<unsigned>(seed))).samples;
-    const FitResult r = fit_batch(in);
+    const FitResult r =
+        fit_batch(test::at_truth_input(truth, test::fjs1_slip_noise_spec(slip_std, state, static_cast<unsigned>(seed))));
     EXPECT_FALSE(r.failed) << r.failure;
     if (state) {
       EXPECT_EQ(r.samples_with_input_noise, r.samples_used);
@@ -111,17 +98,9 @@ TEST(InputNoise, EffectiveVarianceAgreesWithTheErrorsInVariablesReference) {
   const FreeParameters free = FreeParameters::parse("c,phi,K");
   std::array<double, 3> sum_sq{};
   for (int seed = 1; seed <= kEivSeeds; ++seed) {
-    test::SyntheticSpec spec = fjs1_slip_noise_spec(0.02, true, static_cast<unsigned>(seed));
+    test::SyntheticSpec spec = test::fjs1_slip_noise_spec(0.02, true, static_cast<unsigned>(seed));
     spec.load_noise_std_N = 2.0;
-    FitInput in;
-    in.model = truth;
-    in.free = free;
-    in.prior = weak_prior(free, truth.params);
-    in.samples = test::synthetic_run(truth, spec).samples;
-    BatchFitSettings eiv_settings;
-    eiv_settings.input_noise = InputNoiseMethod::kErrorsInVariables;
-    const FitResult ev = fit_batch(in);
-    const FitResult eiv = fit_batch(in, eiv_settings);
+    const auto [ev, eiv] = test::fit_ev_and_eiv(test::at_truth_input(truth, spec));
     ASSERT_FALSE(ev.failed) << ev.failure;
     ASSERT_FALSE(eiv.failed) << eiv.failure;
     EXPECT_EQ(eiv.input_noise_method, InputNoiseMethod::kErrorsInVariables);
@@ -153,16 +132,9 @@ TEST(InputNoise, AStatedLoadNoiseLeavesTheSandFitUnbiasedOverSeeds) {
   std::array<double, 3> sum{}, sum_sq{};
   for (int seed = 1; seed <= kSeeds; ++seed) {
     test::SyntheticSpec spec = test::accuracy_spec(c, 500u + static_cast<unsigned>(seed));
-    double mean_load = 0.0;
-    for (double l : c.loads_N) mean_load += l / static_cast<double>(c.loads_N.size());
-    spec.load_noise_std_N = 0.03 * mean_load;
+    spec.load_noise_std_N = 0.03 * test::mean_load_N(c);
     spec.state_input_sigma = true;
-    FitInput in;
-    in.model = test::generic_start(truth, c.shear_param);
-    in.free = FreeParameters::parse(c.free);
-    in.prior = weak_prior(in.free, in.model.params);
-    in.samples = test::synthetic_run(truth, spec).samples;
-    const FitResult r = fit_batch(in);
+    const FitResult r = fit_batch(test::accuracy_cell_input(c, truth, spec));
     ASSERT_FALSE(r.failed) << "seed " << seed << ": " << r.failure;
     for (int i = 0; i < 3; ++i) {
       const double z = (r.params[r.free.id(i)] - truth.params[r.free.id(i)]) / r.posterior.std_si[i];
@@ -201,12 +173,7 @@ TEST(InputNoise, AStatedLoadNoiseRaisesNoChangeAlarmOnline) {
     OnlineEstimator est;
     ASSERT_TRUE(est.init(start, free, weak_prior(free, start.params), NoiseConfig{}, test::iteration_bounded_settings()))
         << est.error();
-    while (d.time_s() < kRun_s) {
-      FitSample s;
-      if (!d.next(&s)) continue;
-      est.push(s);
-      if (est.solve_due()) est.update();
-    }
+    d.drive(&est, kRun_s);
     alarms += est.changes_detected();
   }
   EXPECT_LE(alarms, static_cast<std::uint64_t>(kMaxAlarms));

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "estimator_cases.h"
 #include "synthetic_data.h"
 #include "wtim/equilibrium.h"
 #include "wtim/estimator/batch_fit.h"
@@ -226,30 +227,18 @@ TEST(InputNoise, CsvColumnsAndNoiseKeysResolvePerRow) {
 // (slow, out of the sanitizer run).
 TEST(InputNoise, ErrorsInVariablesSolvesOneNoisyRun) {
   const ModelConfig truth = paper_config("table4_fjs1_wheel_a.toml");
-  const FreeParameters free = FreeParameters::parse("c,phi,K");
-  test::SyntheticSpec spec;
-  spec.loads_N = {50.0, 65.0, 80.0};
-  spec.slips = test::slip_range(0.05, 0.8, 0.15);
-  spec.slip_noise_std = 0.02;
-  spec.state_input_sigma = true;
+  test::SyntheticSpec spec = test::fjs1_slip_noise_spec(0.02, true, 1, 0.15);
   spec.load_noise_std_N = 2.0;
-  spec.seed = 1;
-  FitInput in;
-  in.model = truth;
-  in.free = free;
-  in.prior = weak_prior(free, truth.params);
-  in.samples = test::synthetic_run(truth, spec).samples;
-  BatchFitSettings eiv_settings;
-  eiv_settings.input_noise = InputNoiseMethod::kErrorsInVariables;
-  const FitResult ev = fit_batch(in);
-  const FitResult eiv = fit_batch(in, eiv_settings);
-  ASSERT_FALSE(ev.failed) << ev.failure;
-  ASSERT_FALSE(eiv.failed) << eiv.failure;
-  EXPECT_EQ(eiv.input_noise_method, InputNoiseMethod::kErrorsInVariables);
+  const FitInput in = test::at_truth_input(truth, spec);
+  const test::EffectiveAndExact r = test::fit_ev_and_eiv(in);
+  ASSERT_FALSE(r.ev.failed) << r.ev.failure;
+  ASSERT_FALSE(r.eiv.failed) << r.eiv.failure;
+  EXPECT_EQ(r.eiv.input_noise_method, InputNoiseMethod::kErrorsInVariables);
   // Two estimators of one dataset: within a sigma of each other (the seed
   // sweep bounds their RMS difference at 0.5 sigma).
-  for (int i = 0; i < free.size(); ++i) {
-    EXPECT_NEAR(ev.params[free.id(i)], eiv.params[free.id(i)], eiv.posterior.std_si[i]) << free.path(i);
+  for (int i = 0; i < in.free.size(); ++i) {
+    EXPECT_NEAR(r.ev.params[in.free.id(i)], r.eiv.params[in.free.id(i)], r.eiv.posterior.std_si[i])
+        << in.free.path(i);
   }
 }
 

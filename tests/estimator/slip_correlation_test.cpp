@@ -73,19 +73,14 @@ OnlineEstimate online_last(double tau_s) {
   stated.input.slip_correlation_time_s = tau_s;
   OnlineEstimator est;
   EXPECT_TRUE(est.init(start, free, weak_prior(free, start.params), stated, test::iteration_bounded_settings()));
-  while (d.time_s() < 30.0) {
-    FitSample s;
-    if (!d.next(&s)) continue;
-    est.push(s);
-    if (est.solve_due()) est.update();
-  }
+  d.drive(&est, 30.0);
   return est.estimate();
 }
 
 // Online, the same covariance replaces the HAC: wider than the independent
 // samples' by about the batch fit's factor, and never narrower.
 TEST(SlipCorrelation, OnlineTheStatedCorrelationWidensTheWindowsSigma) {
-  const OnlineEstimate white = online_last(0.0), stated = online_last(-2.0 * test::SweepDrive::kDt_s / std::log(0.9));
+  const OnlineEstimate white = online_last(0.0), stated = online_last(test::SweepDrive::correlation_time_s(0.9));
   ASSERT_TRUE(white.valid && stated.valid);
   EXPECT_EQ(stated.covariance_kind, CovarianceKind::kStatedNoise);
   for (int i = 0; i < 3; ++i) {

@@ -19,6 +19,7 @@
 #include "accuracy_case.h"
 #include "wtim/equilibrium.h"
 #include "wtim/estimator/fit_sample.h"
+#include "wtim/estimator/online_estimator.h"
 
 namespace wtim::test {
 
@@ -95,6 +96,22 @@ class SweepDrive {
     return true;
   }
   double time_s() const { return static_cast<double>(n_) * kDt_s; }
+
+  /// The correlation time [s] of a slip error with AR(1) coefficient `rho`
+  /// per wheel sample: each wheel's error steps every 2 kDt_s (the two
+  /// wheels alternate), so rho = exp(-2 kDt_s / tau).
+  static double correlation_time_s(double rho) { return -2.0 * kDt_s / std::log(rho); }
+
+  /// Feeds `est` this drive's samples until time_s() reaches `until_s`,
+  /// solving whenever one is due.
+  void drive(estimator::OnlineEstimator* est, double until_s) {
+    while (time_s() < until_s) {
+      estimator::FitSample s;
+      if (!next(&s)) continue;
+      est->push(s);
+      if (est->solve_due()) est->update();
+    }
+  }
 
  private:
   DriveNoise noise_;
