@@ -108,6 +108,7 @@ bool inside(const test::AccuracyCase& c, const Params<double>& truth, const Onli
 struct Tally {
   double hours = 0.0;
   long false_alarms = 0;
+  long score_false_alarms = 0;  ///< of which the score test raised (change_detector.h)
   long steps = 0, detected = 0, detected_in_time = 0;
   double delay_sum_s = 0.0;
   long converged = 0, converged_outside = 0;
@@ -119,6 +120,7 @@ struct Tally {
     exceeded += o.exceeded;
     hours += o.hours;
     false_alarms += o.false_alarms;
+    score_false_alarms += o.score_false_alarms;
     steps += o.steps;
     detected += o.detected;
     detected_in_time += o.detected_in_time;
@@ -154,28 +156,16 @@ Tally false_alarm_run(const Cell& cell, double hours, unsigned seed) {
   for (long i = 0; i < n; ++i) step_once(&e, &d, c, truth.params, truth.params, &t);
   t.hours = hours;
   t.false_alarms = static_cast<long>(e.est.changes_detected());
+  t.score_false_alarms = static_cast<long>(e.est.change_detector().score_alarms());
   t.tested = static_cast<long>(e.est.change_detector().tested());
   t.exceeded = static_cast<long>(e.est.change_detector().exceedances());
   return t;
 }
 
-ModelConfig stepped(const test::AccuracyCase& c, ModelConfig m, int kind) {
-  switch (kind) {
-    case 0: m.params[Param::kFrictionAngle] += test::kPhiBound_deg * kDegToRad; break;
-    case 1: {
-      const double c0 = m.params[Param::kCohesion];
-      m.params[Param::kCohesion] += std::max(test::kCohesionBoundAbs_Pa, test::kCohesionBoundRel * c0);
-      break;
-    }
-    default: m.params[c.shear_param] *= 1.0 + test::kShearModulusBoundRel; break;
-  }
-  return m;
-}
-
 Tally step_run(const Cell& cell, int kind, unsigned seed) {
   const test::AccuracyCase c = test::accuracy_cases()[static_cast<std::size_t>(cell.soil)];
   const ModelConfig a = test::paper_config(c.file);
-  const ModelConfig b = stepped(c, a, kind);
+  const ModelConfig b = test::stepped_at_accuracy_bound(c, a, kind);
   test::SweepDrive d = make_drive(c, cell, seed);
   d.set_truth(a);
   Estimator e(c, a, cell);
@@ -206,8 +196,8 @@ std::string cell_name(const Cell& cell) {
 }
 
 void print_row(const std::string& name, const Tally& t) {
-  std::printf("| %s | %.1f | %ld | %.3f | %ld / %ld | %ld / %ld | %.1f | %ld / %ld |\n", name.c_str(), t.hours,
-              t.false_alarms, t.tested > 0 ? static_cast<double>(t.exceeded) / t.tested : 0.0, t.acquisition_alarms,
+  std::printf("| %s | %.1f | %ld (%ld) | %.3f | %ld / %ld | %ld / %ld | %.1f | %ld / %ld |\n", name.c_str(), t.hours,
+              t.false_alarms, t.score_false_alarms, t.tested > 0 ? static_cast<double>(t.exceeded) / t.tested : 0.0, t.acquisition_alarms,
               t.steps, t.detected_in_time, t.steps,
               t.detected > 0 ? t.delay_sum_s / t.detected : 0.0, t.converged_outside, t.converged);
   std::fflush(stdout);
@@ -238,7 +228,7 @@ int main(int argc, char** argv) {
     }
   }
   if (to < 0 || to > static_cast<int>(cells.size())) to = static_cast<int>(cells.size());
-  std::printf("| soil | slip noise | rho | stated sigma | glitches | hours driven | false alarms | exceedance share "
+  std::printf("| soil | slip noise | rho | stated sigma | glitches | hours driven | false alarms (by the score test) | exceedance share "
               "(p0 0.1) | runs with an alarm in the first 60 s | steps detected in 10 s | mean delay [s] | converged "
               "outside bounds |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   Tally total;

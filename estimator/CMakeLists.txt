@@ -18,6 +18,7 @@ wtim_add_library(estimator
     src/window_solver.cpp
     src/posterior.cpp
     src/sandwich.cpp
+    src/score_test.cpp
     src/slip_correlation.cpp
     src/residual_stats.cpp
     src/fit_preparation.cpp

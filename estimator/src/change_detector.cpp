@@ -14,6 +14,8 @@ namespace {
 /// A scale, in units of the stated sigma, where no resolution is given.
 constexpr double kMinScale = 1e-9;
 constexpr double kSecondsPerHour = 3600.0;
+/// The exceedance count and the score test share the false-alarm rate.
+constexpr int kTests = 2;
 
 int channel_count(const NormalisedResidual& s) {
   int n = 0;
@@ -72,7 +74,10 @@ bool ChangeDetector::allocate(const ChangeSettings& s, int reference_capacity, s
   // The tests' samples, and older ones for the innovations' long-run factor.
   exceeded_.assign(static_cast<std::size_t>(longest) + cap, 0);
   sequence_.assign(static_cast<std::size_t>(longest) + cap, 0);
+  scores_.assign(static_cast<std::size_t>(longest) + cap, SampleScore{});
+  history_.assign(cap * kMaxFreeParams, 0.0);
   references_.assign(static_cast<std::size_t>(s.reference_lag + 1), Reference{});
+  tested_ = exceedances_ = count_alarms_ = score_alarms_ = 0;
   reset();
   return true;
 }
@@ -244,28 +249,45 @@ void ChangeDetector::set_reference(const NormalisedResidual* samples, int n, int
   ref.p0 = share;
   const int lengths = static_cast<int>(std::count_if(settings_.test_lengths.begin(), settings_.test_lengths.end(),
                                                      [](int m) { return m > 0; }));
-  alpha_ = settings_.false_alarms_per_hour * sample_period_s / kSecondsPerHour / lengths;
+  alpha_ = settings_.false_alarms_per_hour * sample_period_s / kSecondsPerHour / lengths / kTests;
   measure_thresholds(n, &ref);
 }
 
-int ChangeDetector::count_last(int m) const {
+void ChangeDetector::set_reference_scores(const ScoreWindow& window) {
+  if (newest_ < 0) return;
+  Reference& ref = references_[static_cast<std::size_t>(newest_)];
+  ref.score = ScoreReference{};
+  if (!ref.ready) return;
+  // The tested samples older than the longest test, oldest first, as for
+  // the exceedances' long-run factor (innovations_long_run).
+  const int k = window.free_count;
+  const int longest = *std::max_element(settings_.test_lengths.begin(), settings_.test_lengths.end());
+  const int older = std::min(size_ - longest, static_cast<int>(history_.size()) / kMaxFreeParams);
+  ScoreHistory history;
+  history.scores = history_.data();
+  for (int i = 0; i < older; ++i) {
+    const SampleScore& s = scores_[ring_at(size_ - i)];
+    if (s.score.head(k).isZero(0.0)) continue;  // no score: the sample could not be evaluated
+    std::copy(s.score.data(), s.score.data() + k, history_.begin() + static_cast<std::ptrdiff_t>(history.n) * k);
+    history.information_sum += s.information;
+    ++history.n;
+  }
+  ref.score = measure_score_reference(window, history, alpha_);
+}
+
+std::size_t ChangeDetector::ring_at(int back) const {
   const int cap = static_cast<int>(exceeded_.size());
+  return static_cast<std::size_t>((head_ - back + 2 * cap) % cap);
+}
+
+int ChangeDetector::count_last(int m) const {
   int count = 0;
-  for (int i = 0; i < m; ++i) count += exceeded_[static_cast<std::size_t>((head_ - 1 - i + 2 * cap) % cap)];
+  for (int i = 1; i <= m; ++i) count += exceeded_[ring_at(i)];
   return count;
 }
 
-bool ChangeDetector::update(double d, std::uint64_t sequence) {
+int ChangeDetector::count_alarm_length() {
   const Reference& ref = active();
-  if (!ref.ready) return false;
-  const int cap = static_cast<int>(exceeded_.size());
-  exceeded_[static_cast<std::size_t>(head_)] = !(d <= ref.tau) ? 1 : 0;  // NaN and infinity exceed
-  ++tested_;
-  exceedances_ += exceeded_[static_cast<std::size_t>(head_)];
-  sequence_[static_cast<std::size_t>(head_)] = sequence;
-  head_ = (head_ + 1) % cap;
-  size_ = std::min(size_ + 1, cap);
-  statistic_ = 0.0;
   int alarm_length = 0;
   for (std::size_t j = 0; j < settings_.test_lengths.size(); ++j) {
     const int m = settings_.test_lengths[j];
@@ -274,9 +296,72 @@ bool ChangeDetector::update(double d, std::uint64_t sequence) {
     statistic_ = std::max(statistic_, ratio);
     if (ratio >= 1.0 && alarm_length == 0) alarm_length = m;
   }
-  if (alarm_length == 0) return false;
-  onset_ = change_point(alarm_length);
+  return alarm_length;
+}
+
+int ChangeDetector::score_alarm_length() {
+  const Reference& ref = active();
+  if (!ref.score.ready) return 0;
+  int alarm_length = 0;
+  for (int m : settings_.test_lengths) {
+    if (m <= 0 || m > size_) continue;
+    ScoreVector g = ScoreVector::Zero();
+    ScoreMatrix h = ScoreMatrix::Zero();
+    for (int i = 1; i <= m; ++i) {
+      g += scores_[ring_at(i)].score;
+      h += scores_[ring_at(i)].information;
+    }
+    const double ratio = score_statistic(ref.score, g, h).ratio;
+    statistic_ = std::max(statistic_, ratio);
+    if (ratio >= 1.0 && alarm_length == 0) alarm_length = m;
+  }
+  return alarm_length;
+}
+
+bool ChangeDetector::update(double d, const SampleScore* score, std::uint64_t sequence) {
+  const Reference& ref = active();
+  if (!ref.ready) return false;
+  const int cap = static_cast<int>(exceeded_.size());
+  exceeded_[static_cast<std::size_t>(head_)] = !(d <= ref.tau) ? 1 : 0;  // NaN and infinity exceed
+  ++tested_;
+  exceedances_ += exceeded_[static_cast<std::size_t>(head_)];
+  sequence_[static_cast<std::size_t>(head_)] = sequence;
+  const bool usable = score != nullptr && score->score.allFinite() && score->information.allFinite();
+  scores_[static_cast<std::size_t>(head_)] = usable ? *score : SampleScore{};
+  head_ = (head_ + 1) % cap;
+  size_ = std::min(size_ + 1, cap);
+  statistic_ = 0.0;
+  const int by_count = count_alarm_length();
+  const int by_score = score_alarm_length();
+  if (by_count > 0) {
+    ++count_alarms_;
+    onset_ = change_point(by_count);
+    return true;
+  }
+  if (by_score == 0) return false;
+  ++score_alarms_;
+  onset_ = score_change_point(by_score);
   return true;
+}
+
+std::uint64_t ChangeDetector::score_change_point(int length) const {
+  // The split of the alarming window whose later part has the largest score
+  // statistic relative to its threshold: where the scores began to drift.
+  const ScoreReference& ref = active().score;
+  ScoreVector g = ScoreVector::Zero();
+  ScoreMatrix h = ScoreMatrix::Zero();
+  double best = -1.0;
+  int best_back = 1;
+  for (int back = 1; back <= length; ++back) {  // [back, 1] are the samples after the split
+    g += scores_[ring_at(back)].score;
+    h += scores_[ring_at(back)].information;
+    const double ratio = score_statistic(ref, g, h).ratio;
+    if (ratio > best) {
+      best = ratio;
+      best_back = back;
+    }
+  }
+  return sequence_[ring_at(best_back)];
 }
 
 std::uint64_t ChangeDetector::change_point(int length) const {

@@ -75,6 +75,7 @@ void OnlineEstimator::reset() {
   estimate_.value_si = theta_;
   estimate_.std_si = prior_.std_si;
   checked_up_to_ = sequence_;
+  acquired_from_ = sequence_;
   since_solve_ = 0;
   robust_sigma_.fill(0.0);
   sum_sq_.fill(0.0);
@@ -152,6 +153,7 @@ void OnlineEstimator::check_innovations() {
   // a new soil entered the window, so that a change missed by the first
   // update was never found (HIL scenario 2 at random).
   const Params<double> p = model_.with(theta_.data());
+  SampleScore score;
   for (int i = 0; i < window_.size(); ++i) {
     WindowSlot& slot = window_.at(i);
     if (slot.sequence < checked_up_to_) continue;
@@ -201,7 +203,11 @@ void OnlineEstimator::check_innovations() {
         s.load_N > estimate_.load_max_N) {
       continue;
     }
-    if (detector_.update(d, slot.sequence)) {
+    // An outlier counts as one exceedance, but stays out of the score test,
+    // as it stays out of the window: clipped by the Huber loss, a glitch's
+    // score is still several sigma's worth, and two in ten samples alarmed.
+    const bool scored = !slot.outlier && score_at_reference(s, slot.whitening, &score);
+    if (detector_.update(d, scored ? &score : nullptr, slot.sequence)) {
       restart_after_change(detector_.onset());
       break;
     }
@@ -209,11 +215,26 @@ void OnlineEstimator::check_innovations() {
   checked_up_to_ = sequence_;
 }
 
+bool OnlineEstimator::score_at_reference(const FitSample& s, const ResidualWhitening& w, SampleScore* out) const {
+  // At the lagged reference's estimate, not the latest one: that reference's
+  // window held none of the samples under test, while the latest estimate
+  // has begun to follow a change and takes the innovations' drift with it.
+  if (!detector_.score_ready()) return false;
+  const int k = model_.free.size();
+  std::array<double, kMaxFreeParams * kMaxFreeParams> information{};
+  if (!sample_score(model_, s, detector_.score_theta().data(), &w, out->score.data(), information.data())) return false;
+  out->score.tail(kMaxFreeParams - k).setZero();
+  out->information.setZero();
+  out->information.topLeftCorner(k, k) = Eigen::Map<const Eigen::MatrixXd>(information.data(), k, k);
+  return true;
+}
+
 void OnlineEstimator::restart_after_change(std::uint64_t onset_sequence) {
   // From the detector's change point: the first exceeding sample of the
   // split that best explains the alarming window (change_detector.cpp), so
   // that the new window holds the new soil's samples and few of the old.
   window_.drop_before(onset_sequence);
+  acquired_from_ = onset_sequence;
   for (int i = 0; i < window_.size(); ++i) {
     window_.at(i).outlier = false;  // they were outliers of the old soil
     window_.at(i).sinkage_m = 0.0;
@@ -383,9 +404,9 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
   const double tau = noise_.input.slip_correlation_time_s;
   const bool correlated =
       tau > 0.0 && std::any_of(whitening_.begin(), whitening_.begin() + n, [](const ResidualWhitening& w) { return w.active; });
-  const MarginalQuadratic q =
-      marginal_quadratic(model_, samples_.data(), n, theta_.data(), sinkage_.data(), memo_of_.data(), whitening_.data(),
-                         settings_.sandwich && !correlated, correlated);
+  // The scores serve the sandwich and the change detector's score test.
+  const MarginalQuadratic q = marginal_quadratic(model_, samples_.data(), n, theta_.data(), sinkage_.data(),
+                                                 memo_of_.data(), whitening_.data(), true, correlated);
   const Posterior post = analyse_posterior(q.information, prior_, model_.free, theta_.data(), settings_.accuracy);
   // What is reported: the sandwich where it exceeds the model-based
   // covariance.  The convergence tests below keep the model-based one: it is
@@ -397,7 +418,7 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
     reported = with_covariance(post, with_correlated_slip(post.covariance_si, meat, 1.0), prior_, model_.free,
                                theta_.data(), settings_.accuracy);
   }
-  if (q.scores.rows() == n) {
+  if (settings_.sandwich && !correlated && q.scores.rows() == n) {
     const Sandwich hac = sandwich_covariance(post.covariance_si, prior_, q.scores.data(), n, model_.free.size());
     if (hac.used) {
       reported = with_covariance(post, hac.covariance_si, prior_, model_.free, theta_.data(), settings_.accuracy);
@@ -418,9 +439,31 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
   // 37.2 to 30 with 30 samples; inside the bounds from about 50), and
   // nothing would notice a change under them.
   set_change_reference(n, res);
+  // The estimate's error, for the score test: the reported covariance when
+  // it is wider than the model-based one (a stated slip correlation or the
+  // sandwich), since the window's own scores miss the slow errors the fit
+  // absorbed (FJS-1, AR(1) slip error rho 0.9: 24 false alarms per hour
+  // before).  Not the model-based one: with sigma stated at twice the truth
+  // it is four times too wide, and the long test lost its power.
+  const bool widened = correlated || estimate_.covariance_kind == CovarianceKind::kSandwich;
   const bool fits = res.chi2_per_dof(k) <= settings_.converged_max_chi2_per_dof;
-  const bool converged =
-      post.well_posed && detector_.ready() && fits && (o.converged || (usable && near_optimum(q, post)));
+  const bool optimal = o.converged || (usable && near_optimum(q, post));
+  const bool converged = post.well_posed && detector_.ready() && fits && optimal;
+  // Only a solve that ended at its window's optimum is a reference for the
+  // score test: new samples' scores at any other point share the gradient's
+  // mean, and while the estimate still walked from its generic start the
+  // test alarmed in 5 of 21 clay runs.  And only once the window has turned
+  // over since the soil was acquired: the first window holds the start of
+  // the drive (the rover's ramp at zero slip), its estimate moved by 3 sigma
+  // within a second as the sweep entered it, and the test alarmed at 8.7 s
+  // on an unchanged soil (RoverAsHilPlant).
+  const bool turned_over =
+      window_.size() > 0 && window_.at(0).sequence >= acquired_from_ + static_cast<std::uint64_t>(settings_.window_capacity);
+  if (post.well_posed && optimal && turned_over) {
+    detector_.set_reference_scores(ScoreWindow{q.scores.data(), n, k, q.information.data(),
+                                               post.covariance_si.data(), theta_.data(),
+                                               widened ? reported.covariance_si.data() : nullptr});
+  }
   estimate_.value_si = theta_;
   estimate_.covariance_si.setZero();
   estimate_.covariance_si.topLeftCorner(k, k) = reported.covariance_si;

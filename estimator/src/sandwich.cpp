@@ -56,31 +56,37 @@ int andrews_bandwidth(const Eigen::Map<const RowMajor>& s) {
 
 }  // namespace
 
+LongRunCovariance long_run_covariance(const double* scores, int n, int k) {
+  LongRunCovariance out;
+  const Eigen::Map<const RowMajor> s(scores, n, k);
+  out.bandwidth = andrews_bandwidth(s);
+  out.omega = s.transpose() * s;
+  for (int l = 1; l <= out.bandwidth; ++l) {
+    const double w = 1.0 - static_cast<double>(l) / (out.bandwidth + 1);
+    const Eigen::MatrixXd gamma = s.bottomRows(n - l).transpose() * s.topRows(n - l);
+    out.omega += w * (gamma + gamma.transpose());
+    out.weight_sq_sum += 2.0 * w * w;
+  }
+  return out;
+}
+
 Sandwich sandwich_covariance(const Eigen::MatrixXd& covariance_si, const Prior& prior, const double* scores, int n,
                              int k, const Eigen::MatrixXd* reference) {
   const Eigen::MatrixXd& against = reference != nullptr ? *reference : covariance_si;
   Sandwich out;
   out.covariance_si = against;
   if (n < 2 * k || k == 0) return out;
-  const Eigen::Map<const RowMajor> s(scores, n, k);
-  out.bandwidth = andrews_bandwidth(s);
-  Eigen::MatrixXd omega = s.transpose() * s;
-  for (int l = 1; l <= out.bandwidth; ++l) {
-    const double w = 1.0 - static_cast<double>(l) / (out.bandwidth + 1);
-    const Eigen::MatrixXd gamma = s.bottomRows(n - l).transpose() * s.topRows(n - l);
-    omega += w * (gamma + gamma.transpose());
-  }
-  omega += prior_information(prior, k);
-  out.covariance_si = covariance_si * omega * covariance_si;
+  LongRunCovariance meat = long_run_covariance(scores, n, k);
+  out.bandwidth = meat.bandwidth;
+  meat.omega += prior_information(prior, k);
+  out.covariance_si = covariance_si * meat.omega * covariance_si;
   out.covariance_si = 0.5 * (out.covariance_si + out.covariance_si.transpose());
   for (int i = 0; i < k; ++i) {
     out.largest_ratio = std::max(out.largest_ratio, out.covariance_si(i, i) / against(i, i));
   }
   // Var(Omega_hat) / Omega^2 = (2 / n) sum_l w_l^2 for Gaussian scores:
   // 2 / n at L = 0, about 4 L / (3 n) for large L (Andrews 1991).
-  double w2 = 1.0;
-  for (int l = 1; l <= out.bandwidth; ++l) w2 += 2.0 * std::pow(1.0 - static_cast<double>(l) / (out.bandwidth + 1), 2);
-  out.threshold = 1.0 + kSandwichZ * std::sqrt(2.0 * w2 / n);
+  out.threshold = 1.0 + kSandwichZ * std::sqrt(2.0 * meat.weight_sq_sum / n);
   out.used = out.covariance_si.allFinite() && out.largest_ratio > out.threshold;
   if (!out.used) out.covariance_si = against;
   return out;

@@ -223,6 +223,20 @@ MarginalQuadratic marginal_quadratic(const FitModel& m, const FitSample* samples
   return q;
 }
 
+bool sample_score(const FitModel& m, const FitSample& sample, const double* theta, const ResidualWhitening* whitening,
+                  double* score, double* information) {
+  EquilibriumResult eq;
+  const Status st = solve_equilibrium(m.with(theta), m.options, sample.load_N, sample.slip, sample.slip_angle_rad, {}, &eq);
+  if (!st.ok()) return false;
+  double sinkage_m = eq.output.sinkage_m;
+  const MarginalQuadratic q = marginal_quadratic(m, &sample, 1, theta, &sinkage_m, nullptr, whitening, true);
+  if (q.failed > 0 || !q.scores.allFinite() || !q.information.allFinite()) return false;
+  const int k = m.free.size();
+  std::copy(q.scores.data(), q.scores.data() + k, score);
+  std::copy(q.information.data(), q.information.data() + k * k, information);
+  return true;
+}
+
 Eigen::MatrixXd marginal_information(const FitModel& m, const FitSample* samples, int n, const double* theta,
                                      const double* sinkage_m, int* failed, JacobianMemo* const* memo,
                                      const ResidualWhitening* whitening) {

@@ -102,7 +102,9 @@ TEST(ChangeDetector, FalseAlarmsStayBelowTheStatedRateWhateverTheNoiseScale) {
     // The union bound makes the stated rate an upper limit; a detector that
     // never alarms at this rate would be far more conservative than stated.
     EXPECT_LE(run.alarms, kPerHour * kHours) << "sigma x " << sigma;
-    EXPECT_GE(run.alarms, kPerHour * kHours / kConservativeAtMost) << "sigma x " << sigma << ": far below the design";
+    // Without scores the count is the only test, with its half of the rate.
+    EXPECT_GE(run.alarms, kPerHour / 2.0 * kHours / kConservativeAtMost)
+        << "sigma x " << sigma << ": far below the design";
   }
 }
 

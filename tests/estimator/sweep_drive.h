@@ -32,6 +32,21 @@ struct DriveNoise {
   bool state_input_sigma = false;
 };
 
+/// A step of the soil at the accuracy bounds (issue 16, item 4): kind 0
+/// phi by 1.5 deg, 1 c by max(0.3 kPa, 30 %), 2 the shear modulus by 15 %.
+inline ModelConfig stepped_at_accuracy_bound(const AccuracyCase& c, ModelConfig m, int kind) {
+  switch (kind) {
+    case 0: m.params[Param::kFrictionAngle] += kPhiBound_deg * kDegToRad; break;
+    case 1: {
+      const double c0 = m.params[Param::kCohesion];
+      m.params[Param::kCohesion] += std::max(kCohesionBoundAbs_Pa, kCohesionBoundRel * c0);
+      break;
+    }
+    default: m.params[c.shear_param] *= 1.0 + kShearModulusBoundRel; break;
+  }
+  return m;
+}
+
 class SweepDrive {
  public:
   static constexpr double kDt_s = 0.1;

@@ -19,8 +19,16 @@
 // tested in units of f_m, with effective sizes m / f_m and n / f_m.  The
 // count needed to alarm at length m is the smallest whose tail probability is
 // below alpha = (false alarms per hour) x (sample period) / 3600 / (number of
-// lengths): a union bound over every test, so the stated rate is an upper
-// bound.  One glitch adds at most one to a count.
+// lengths) / 2: a union bound over every test, so the stated rate is an
+// upper bound.  One glitch adds at most one to a count.
+//
+// The second test, over the same lengths, is the score test of
+// score_test.h: the new samples' parameter scores at the reference's
+// estimate.  It is the more powerful one against a step of the soil (a
+// shift of about 1 sigma per innovation at the accuracy bounds, which an
+// exceedance count of 100 samples mostly missed); the count is kept for what
+// moves the innovations away from every parameter direction.  Each test gets
+// half of alpha.
 //
 // The reference in use lags the tests: it is the one set `reference_lag`
 // solves ago, whose window held none of the samples of the longest test.
@@ -29,7 +37,7 @@
 // small change.
 //
 // Everything is sized in allocate(); set_reference() and update() do not
-// allocate.
+// allocate, set_reference_scores() does (once per solve).
 #pragma once
 
 #include <array>
@@ -38,6 +46,7 @@
 #include <vector>
 
 #include "wtim/channels.h"
+#include "wtim/estimator/score_test.h"
 
 namespace wtim::estimator {
 
@@ -70,6 +79,13 @@ struct NormalisedResidual {
   bool has(int c) const { return (present >> c) & 1u; }
 };
 
+/// A new sample's score and information at the reference's estimate
+/// (window_solver.h, sample_score), in SI units.
+struct SampleScore {
+  ScoreVector score = ScoreVector::Zero();
+  ScoreMatrix information = ScoreMatrix::Zero();
+};
+
 class ChangeDetector {
  public:
   /// Scratch for references of up to `reference_capacity` samples.  False
@@ -81,6 +97,13 @@ class ChangeDetector {
   /// units of its sigma: scales never go below it (NaN or <= 0: none).
   void set_reference(const NormalisedResidual* samples, int n, int free_count, double sample_period_s,
                      const std::array<double, kNumChannels>& resolution = {});
+  /// The score test's part of the reference set last (score_test.h): the
+  /// window's in-sample scores, information, covariance and estimate.
+  void set_reference_scores(const ScoreWindow& window);
+  /// Whether the score test can run, and the estimate at which new samples'
+  /// scores are to be taken.
+  bool score_ready() const { return active().score.ready; }
+  const std::array<double, kMaxFreeParams>& score_theta() const { return active().score.theta; }
   /// Whether the detector can run: a reference of at least min_reference
   /// samples, and at least one test length that can alarm at all.
   bool ready() const { return active().ready; }
@@ -92,7 +115,9 @@ class ChangeDetector {
   /// Feeds one new sample's distance (as pushed, increasing sequence).
   /// True on alarm; onset() is then the change point within the alarming
   /// window.
-  bool update(double distance, std::uint64_t sequence);
+  /// `score` (may be null: no score test for this sample) joins the score test.
+  bool update(double distance, const SampleScore* score, std::uint64_t sequence);
+  bool update(double distance, std::uint64_t sequence) { return update(distance, nullptr, sequence); }
   /// Forgets the reference and the tested samples.
   void reset();
 
@@ -109,6 +134,9 @@ class ChangeDetector {
   /// unchanged soil their ratio should be about p0 (exceed_probability).
   std::uint64_t tested() const { return tested_; }
   std::uint64_t exceedances() const { return exceedances_; }
+  /// Alarms since allocate() by the test that raised them.
+  std::uint64_t count_alarms() const { return count_alarms_; }
+  std::uint64_t score_alarms() const { return score_alarms_; }
   double alpha() const { return alpha_; }
 
  private:
@@ -119,6 +147,7 @@ class ChangeDetector {
     double p0 = 0.0;
     std::array<int, 3> needed{};
     std::array<double, 3> long_run{};
+    ScoreReference score;
   };
   const Reference& active() const;
   void measure_scales(const NormalisedResidual* samples, int n, const std::array<double, kNumChannels>& resolution,
@@ -127,6 +156,10 @@ class ChangeDetector {
   void innovations_long_run(std::array<double, 3>* f);
   void measure_thresholds(int n, Reference* r) const;
   std::uint64_t change_point(int length) const;
+  std::uint64_t score_change_point(int length) const;
+  int score_alarm_length();
+  int count_alarm_length();
+  std::size_t ring_at(int back) const;
   int count_last(int m) const;
 
   ChangeSettings settings_;
@@ -134,6 +167,7 @@ class ChangeDetector {
   double statistic_ = 0.0;
   std::uint64_t onset_ = 0;
   std::uint64_t tested_ = 0, exceedances_ = 0;
+  std::uint64_t count_alarms_ = 0, score_alarms_ = 0;
   // The references, a ring of reference_lag + 1.
   std::vector<Reference> references_;
   int newest_ = -1, references_set_ = 0;
@@ -145,6 +179,8 @@ class ChangeDetector {
   // The tested samples: a ring of indicators and sequences.
   std::vector<std::uint8_t> exceeded_;
   std::vector<std::uint64_t> sequence_;
+  std::vector<SampleScore> scores_;
+  std::vector<double> history_;  ///< older scores for the score reference, row-major
   int head_ = 0, size_ = 0;
 };
 

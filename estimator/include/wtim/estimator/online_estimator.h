@@ -159,6 +159,7 @@ class OnlineEstimator {
   /// more than kRewhitenSigmas from the estimate, or with other sigmas.
   void refresh_whitening(int n);
   void check_innovations();
+  bool score_at_reference(const FitSample& s, const ResidualWhitening& w, SampleScore* out) const;
   void restart_after_change(std::uint64_t onset_sequence);
   /// The last solve's window, in-sample, as the detector's reference.
   void set_change_reference(int n, const ResidualTable& res);
@@ -186,6 +187,8 @@ class OnlineEstimator {
   OnlineEstimate estimate_;
   std::uint64_t sequence_ = 0;       ///< accepted samples so far
   std::uint64_t checked_up_to_ = 0;  ///< innovations checked for sequences below this
+  /// The first sample of the current soil: init, reset or a change's onset.
+  std::uint64_t acquired_from_ = 0;
   int since_solve_ = 0;
   double last_time_s_ = -1e300;
   double last_solve_time_s_ = -1e300;

@@ -33,6 +33,17 @@ struct Sandwich {
   bool used = false;           ///< largest_ratio > threshold: C_hac is the covariance to report
 };
 
+/// The scores' long-run covariance Omega (a sum over the n samples, not a
+/// mean), its bandwidth L and sum_l w_l^2 over |l| <= L, from which its
+/// relative variance is (2 / n) sum_l w_l^2.  The sandwich's meat and the
+/// change detector's score test (change_detector.h) use the one estimate.
+struct LongRunCovariance {
+  Eigen::MatrixXd omega;
+  int bandwidth = 0;
+  double weight_sq_sum = 1.0;
+};
+LongRunCovariance long_run_covariance(const double* scores, int n, int k);
+
 /// `scores` is n x k, row-major, in sample (time) order; `covariance_si` the
 /// model-based C at the stated noise, the sandwich's bread.  `reference`, when
 /// given, is the covariance it must exceed to be used, and what it falls back

@@ -74,6 +74,14 @@ MarginalQuadratic marginal_quadratic(const FitModel& m, const FitSample* samples
                                      const ResidualWhitening* whitening = nullptr, bool with_scores = false,
                                      bool with_slip_scores = false);
 
+/// A new sample's score A^T r (k) and information A^T A (k x k,
+/// column-major) at theta: its latent sinkage at the equilibrium of its
+/// measured load, then eliminated as in marginal_quadratic, so that it is
+/// the same kind of score as a window's own (the change detector's score
+/// test, score_test.h).  False when the model cannot be evaluated there.
+bool sample_score(const FitModel& m, const FitSample& sample, const double* theta, const ResidualWhitening* whitening,
+                  double* score, double* information);
+
 /// The data's information about theta with the sinkages marginalised
 /// (Schur complement of each sample's 1-D sinkage block), J^T J in SI units.
 /// Samples whose model evaluation fails are skipped and counted.  With
