@@ -439,13 +439,12 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
   // 37.2 to 30 with 30 samples; inside the bounds from about 50), and
   // nothing would notice a change under them.
   set_change_reference(n, res);
-  // The estimate's error, for the score test: the reported covariance when
-  // it is wider than the model-based one (a stated slip correlation or the
-  // sandwich), since the window's own scores miss the slow errors the fit
-  // absorbed (FJS-1, AR(1) slip error rho 0.9: 24 false alarms per hour
-  // before).  Not the model-based one: with sigma stated at twice the truth
-  // it is four times too wide, and the long test lost its power.
-  const bool widened = correlated || estimate_.covariance_kind == CovarianceKind::kSandwich;
+  // The estimate's error, for the score test (score_test.h): what a stated
+  // slip correlation adds, since the window's own scores miss the slow
+  // errors the fit absorbed (FJS-1, AR(1) slip error rho 0.9: 24 false
+  // alarms per hour without it), and the sandwich where it was used.
+  const Eigen::MatrixXd added = correlated ? Eigen::MatrixXd(reported.covariance_si - post.covariance_si) : Eigen::MatrixXd();
+  const bool sandwich = estimate_.covariance_kind == CovarianceKind::kSandwich;
   const bool fits = res.chi2_per_dof(k) <= settings_.converged_max_chi2_per_dof;
   const bool optimal = o.converged || (usable && near_optimum(q, post));
   const bool converged = post.well_posed && detector_.ready() && fits && optimal;
@@ -462,7 +461,8 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
   if (post.well_posed && optimal && turned_over) {
     detector_.set_reference_scores(ScoreWindow{q.scores.data(), n, k, q.information.data(),
                                                post.covariance_si.data(), theta_.data(),
-                                               widened ? reported.covariance_si.data() : nullptr});
+                                               sandwich ? reported.covariance_si.data() : nullptr,
+                                               correlated ? added.data() : nullptr});
   }
   estimate_.value_si = theta_;
   estimate_.covariance_si.setZero();

@@ -102,10 +102,17 @@ ScoreReference measure_score_reference(const ScoreWindow& w, const ScoreHistory&
   // window's own, and the estimate shares the slow errors the fit absorbed.
   const Small root = psd_power(information, 0.5);
   Small error = c_scaled * (root * m * root) * c_scaled;
+  const auto scaled_back = [&](const double* a) -> Small {
+    const Eigen::Map<const Eigen::MatrixXd> m_si(a, k, k);
+    return scale.cwiseInverse().asDiagonal() * m_si * scale.cwiseInverse().asDiagonal();
+  };
+  if (w.added_covariance != nullptr) {
+    const Small added = scaled_back(w.added_covariance);
+    if (added.allFinite()) error += positive_part(added);
+  }
   if (w.reported_covariance != nullptr) {
-    const Eigen::Map<const Eigen::MatrixXd> reported(w.reported_covariance, k, k);
-    const Small r = scale.cwiseInverse().asDiagonal() * reported * scale.cwiseInverse().asDiagonal();
-    if (r.allFinite()) error += positive_part(r - error);
+    const Small reported = scaled_back(w.reported_covariance);
+    if (reported.allFinite()) error += positive_part(reported - error);
   }
   out.estimate_covariance.topLeftCorner(k, k) = error;
   out.long_run.topLeftCorner(k, k) = m;

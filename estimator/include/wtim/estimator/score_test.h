@@ -65,10 +65,16 @@ struct ScoreWindow {
   const double* information = nullptr;  ///< k x k, column-major: the window's data information H
   const double* covariance = nullptr;   ///< k x k, column-major: the model-based C = (H + P)^-1
   const double* theta = nullptr;        ///< the window's estimate
-  /// k x k, column-major, optional: the estimate's reported covariance (a
-  /// stated slip correlation's, slip_correlation.h), when it knows more of
-  /// the estimate's error than the window's own scores do.
+  /// k x k, column-major, optional: a scale-free reported covariance (the
+  /// sandwich), a lower bound on the estimate's error.
   const double* reported_covariance = nullptr;
+  /// k x k, column-major, optional: what a stated slip correlation adds to
+  /// the covariance (C meat C, slip_correlation.h), added to the error.  It
+  /// knows the slow errors the fit absorbed, which the window's own scores
+  /// miss; its white part, C, is left out, because it holds the stated sigma
+  /// (four times too wide at sigma stated x 2, and the long test lost its
+  /// power on sand with rho 0.9).
+  const double* added_covariance = nullptr;
 };
 
 /// Older out-of-sample scores of the same detector (time order), whose
