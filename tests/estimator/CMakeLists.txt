@@ -10,7 +10,7 @@ wtim_add_gtest(NAME estimator_accuracy_test SOURCES accuracy_test.cpp LIBS wtim:
 target_include_directories(estimator_accuracy_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support
                                                            ${CMAKE_CURRENT_SOURCE_DIR})
 # Seed sweeps of the estimator's probabilities (tens of fits each).
-wtim_add_gtest(NAME estimator_statistics_test SOURCES seed_statistics_test.cpp input_noise_coverage_test.cpp change_power_test.cpp LIBS wtim::estimator LABELS slow)
+wtim_add_gtest(NAME estimator_statistics_test SOURCES seed_statistics_test.cpp input_noise_coverage_test.cpp change_power_test.cpp score_test_statistics_test.cpp LIBS wtim::estimator LABELS slow)
 target_include_directories(estimator_statistics_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support
                                                              ${CMAKE_CURRENT_SOURCE_DIR})
 

@@ -1,218 +1,25 @@
-// The change detector's score test (score_test.h) on a linear model of known
-// noise, driven as the online estimator drives it: a least-squares fit of
-// the last 200 samples every 10 samples gives the reference, and each new
-// sample's score is taken at the lagged reference's estimate.  Its
-// false-alarm rate against the stated one, whatever the noise's scale, with
-// correlated errors and with glitches; and its power against a parameter
-// step too small for the exceedance count.
+// The change detector's score test (score_test.h) on the linear model of
+// linear_score_drive.h: the cases a unit test can settle.  The seed sweeps
+// (rates over hours, power over seeds) are score_test_statistics_test.cpp.
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <cstdio>
-#include <deque>
-#include <random>
-
-#include <Eigen/Dense>
-
-#include "wtim/estimator/change_detector.h"
+#include "linear_score_drive.h"
 
 namespace wtim::estimator {
 namespace {
 
-constexpr double kDt_s = 0.1;
-constexpr int kWindow = 200, kSolveEvery = 10, kK = 3, kChannels = 2;
-/// The fit's Huber threshold, in stated sigmas (sample_cost.h).
-constexpr double kHuber = 3.0;
+using namespace test_score;
 
-using Design = Eigen::Matrix<double, kChannels, kK>;
-using Theta = Eigen::Matrix<double, kK, 1>;
-
-/// Two channels whose sensitivity to the three parameters varies with a slip
-/// swept 0.05 -> 0.6 -> 0.05 every 20 s, as the estimator's drive
-/// (sweep_drive.h): no single sample informs every parameter.
-Design design_at(long i) {
-  const double phase = std::fmod(static_cast<double>(i) / 200.0, 1.0);
-  const double s = 0.05 + 0.55 * (phase < 0.5 ? 2.0 * phase : 2.0 - 2.0 * phase);
-  Design a;
-  a << 1.0, s, s * s, 0.5 * s, 1.0 - s, 1.0;
-  return a;
-}
-
-struct Sample {
-  Design a;
-  Eigen::Matrix<double, kChannels, 1> y;
-};
-
-/// y = A theta + noise: white or AR(1) Gaussian of scale `sigma` (in stated
-/// sigmas), glitches of 10-50 sigma, and theta = step from `step_from` on.
-struct Plant {
-  double sigma = 1.0, rho = 0.0, glitch_rate = 0.0;
-  Theta step = Theta::Zero();
-  long step_from = -1;
-  std::mt19937_64 rng;
-  std::normal_distribution<double> gauss{0.0, 1.0};
-  std::uniform_real_distribution<double> unit{0.0, 1.0};
-  Eigen::Matrix<double, kChannels, 1> state = Eigen::Matrix<double, kChannels, 1>::Zero();
-  long n = 0;
-  explicit Plant(unsigned seed) : rng(seed) {}
-  Sample next() {
-    Sample s;
-    s.a = design_at(n);
-    const Theta theta = step_from >= 0 && n >= step_from ? step : Theta::Zero();
-    s.y = s.a * theta;
-    for (int c = 0; c < kChannels; ++c) {
-      state(c) = rho * state(c) + std::sqrt(1.0 - rho * rho) * gauss(rng);
-      s.y(c) += sigma * state(c);
-      if (unit(rng) < glitch_rate) s.y(c) += (unit(rng) < 0.5 ? -1 : 1) * sigma * (10.0 + 40.0 * unit(rng));
-    }
-    ++n;
-    return s;
-  }
-};
-
-/// The residual prediction - measurement, Huber-clipped as the fit's.
-Eigen::Matrix<double, kChannels, 1> residual(const Sample& s, const Theta& theta) {
-  return (s.a * theta - s.y).cwiseMax(-kHuber).cwiseMin(kHuber);
-}
-
-struct DriveRun {
-  long alarms = 0, score_alarms = 0, first_alarm = -1;
-  std::uint64_t first_onset = 0;
-};
-
-/// Sets a reference from the window: the least-squares estimate, its
-/// residuals for the exceedance count and its scores for the score test.
-void set_reference(const std::deque<Sample>& window, ChangeDetector* d) {
-  Eigen::Matrix<double, kK, kK> h = Eigen::Matrix<double, kK, kK>::Zero();
-  Theta b = Theta::Zero();
-  for (const Sample& s : window) {
-    h += s.a.transpose() * s.a;
-    b += s.a.transpose() * s.y;
-  }
-  const Theta theta = h.ldlt().solve(b);
-  const Eigen::Matrix<double, kK, kK> c = h.inverse();
-  std::vector<NormalisedResidual> r(window.size());
-  std::vector<double> scores(window.size() * kK);
-  for (std::size_t i = 0; i < window.size(); ++i) {
-    const auto e = residual(window[i], theta);
-    r[i].present = 0b11;
-    for (int ch = 0; ch < kChannels; ++ch) r[i].r[static_cast<std::size_t>(ch)] = e(ch);
-    Theta::Map(scores.data() + i * kK) = window[i].a.transpose() * e;
-  }
-  d->set_reference(r.data(), static_cast<int>(r.size()), kK, kDt_s);
-  d->set_reference_scores(ScoreWindow{scores.data(), static_cast<int>(window.size()), kK, h.data(), c.data(), theta.data()});
-}
-
-DriveRun drive(Plant* plant, long samples, const ChangeSettings& settings, bool stop_at_first = false) {
-  ChangeDetector d;
-  std::string error;
-  EXPECT_TRUE(d.allocate(settings, kWindow, &error)) << error;
-  std::deque<Sample> window;
-  DriveRun run;
-  for (long i = 0; i < samples; ++i) {
-    const Sample s = plant->next();
-    bool outlier = false;
-    if (d.ready()) {
-      NormalisedResidual nr;
-      SampleScore score;
-      nr.present = 0b11;
-      const bool scored = d.score_ready();
-      if (scored) {
-        const Theta theta = Theta::Map(d.score_theta().data());
-        const Eigen::Matrix<double, kChannels, 1> raw = s.a * theta - s.y;
-        for (int ch = 0; ch < kChannels; ++ch) nr.r[static_cast<std::size_t>(ch)] = raw(ch);
-        score.score.head<kK>() = s.a.transpose() * residual(s, theta);
-        score.information.topLeftCorner<kK, kK>() = s.a.transpose() * s.a;
-      }
-      const std::uint64_t before = d.score_alarms();
-      outlier = scored && d.outlier(nr);  // out of the score test and the window, as in the estimator
-      if (scored && d.update(d.distance(nr), outlier ? nullptr : &score, static_cast<std::uint64_t>(i))) {
-        ++run.alarms;
-        run.score_alarms += static_cast<long>(d.score_alarms() - before);
-        if (run.first_alarm < 0) {
-          run.first_alarm = i;
-          run.first_onset = d.onset();
-        }
-        if (stop_at_first) return run;
-        d.reset();
-        window.clear();
-      }
-    }
-    if (!outlier) window.push_back(s);
-    if (window.size() > static_cast<std::size_t>(kWindow)) window.pop_front();
-    if (window.size() >= static_cast<std::size_t>(settings.min_reference) && i % kSolveEvery == 0) set_reference(window, &d);
-  }
-  return run;
-}
-
-ChangeSettings at_rate(double per_hour) {
-  ChangeSettings s;
-  s.false_alarms_per_hour = per_hour;
-  return s;
-}
-
-TEST(ScoreTest, FalseAlarmsStayBelowTheStatedRateWhateverTheNoiseScale) {
-  constexpr double kPerHour = 360.0, kHours = 2.0;
-  constexpr double kConservativeAtMost = 50.0;  // the union bound over lengths and overlapping windows
-  for (double sigma : {0.5, 1.0, 2.0}) {
-    Plant p(7);
-    p.sigma = sigma;
-    const DriveRun run = drive(&p, static_cast<long>(kHours * 3600.0 / kDt_s), at_rate(kPerHour));
-    std::printf("noise = stated sigma x %.1f: %ld alarms, %ld by the score test, in %.0f h at %.0f per hour\n", sigma,
-                run.alarms, run.score_alarms, kHours, kPerHour);
-    // Each test has half of the stated rate.
-    EXPECT_LE(run.score_alarms, kPerHour / 2.0 * kHours) << "sigma x " << sigma;
-    EXPECT_GE(run.score_alarms, kPerHour / 2.0 * kHours / kConservativeAtMost) << "sigma x " << sigma;
-    EXPECT_LE(run.alarms, kPerHour * kHours) << "sigma x " << sigma;
-  }
-}
-
-TEST(ScoreTest, CorrelatedErrorsWidenTheTestInsteadOfAlarming) {
-  constexpr double kPerHour = 360.0, kHours = 2.0;
-  Plant p(11);
-  p.rho = 0.9;
-  const DriveRun run = drive(&p, static_cast<long>(kHours * 3600.0 / kDt_s), at_rate(kPerHour));
-  std::printf("AR(1) 0.9: %ld alarms, %ld by the score test, in %.0f h at %.0f per hour\n", run.alarms,
-              run.score_alarms, kHours, kPerHour);
-  EXPECT_LE(run.score_alarms, kPerHour / 2.0 * kHours);
-}
-
-TEST(ScoreTest, GlitchesAloneDoNotAlarm) {
-  Plant p(13);
-  p.glitch_rate = 0.005;
-  const DriveRun run = drive(&p, static_cast<long>(10.0 * 3600.0 / kDt_s), ChangeSettings{});
-  std::printf("glitches: %ld alarms (%ld by the score test) in 10 h at the default rate\n", run.alarms,
-              run.score_alarms);
-  EXPECT_LE(run.alarms, 2);
-}
-
-TEST(ScoreTest, FindsAParameterStepTheExceedanceCountMisses) {
-  // A step along one parameter that moves the innovations by 0.02-1 sigma
-  // with the sweep: the count of 100 samples needs about 35 % of them
-  // beyond its 90 % quantile, and mostly misses it.
+TEST(ScoreTest, AParameterStepIsFoundByTheScoreTestAfterItsOnset) {
   constexpr long kStepAt = 3000;
-  constexpr int kSeeds = 20;
-  int found = 0, by_score = 0, onset_near = 0;
-  for (int seed = 0; seed < kSeeds; ++seed) {
-    Plant p(200 + static_cast<unsigned>(seed));
-    p.step << 0.0, 0.0, 1.0;
-    p.step_from = kStepAt;
-    const DriveRun run = drive(&p, kStepAt + 100, ChangeSettings{}, true);
-    ASSERT_TRUE(run.first_alarm < 0 || run.first_alarm >= kStepAt) << "seed " << seed << ": an alarm before the step";
-    if (run.first_alarm < 0) continue;
-    ++found;
-    std::printf("  seed %d: alarm at +%ld, onset at %+lld\n", seed, run.first_alarm - kStepAt,
-                static_cast<long long>(run.first_onset) - kStepAt);
-    by_score += static_cast<int>(run.score_alarms);
-    // Not before the step by more than a few samples (the new window would
-    // mix the soils); late is only samples lost.
-    onset_near += run.first_onset + 10 >= kStepAt && run.first_onset <= static_cast<std::uint64_t>(run.first_alarm) ? 1 : 0;
-  }
-  std::printf("step: found in %d of %d runs within 100 samples, %d by the score test, %d with the onset from 10 samples before the step to the alarm\n",
-              found, kSeeds, by_score, onset_near);
-  EXPECT_GE(found, 19);
-  EXPECT_GE(by_score, found - 1);
-  EXPECT_EQ(onset_near, found);
+  Plant p(201);
+  p.step << 0.0, 0.0, 1.0;
+  p.step_from = kStepAt;
+  const DriveRun run = drive(&p, kStepAt + 100, ChangeSettings{}, true);
+  ASSERT_GE(run.first_alarm, kStepAt) << "no alarm, or one before the step";
+  EXPECT_EQ(run.score_alarms, 1) << "the exceedance count alone misses this step";
+  EXPECT_GE(run.first_onset + 10, static_cast<std::uint64_t>(kStepAt));
+  EXPECT_LE(run.first_onset, static_cast<std::uint64_t>(run.first_alarm));
 }
 
 TEST(ScoreTest, NoScoresLeaveTheScoreTestOff) {
