@@ -110,6 +110,8 @@ struct Tally {
   long false_alarms = 0;
   long score_false_alarms = 0;  ///< of which the score test raised (change_detector.h)
   long steps = 0, detected = 0, detected_in_time = 0;
+  /// By the step's kind (phi, c, K): runs and those found within 10 s.
+  std::array<long, 3> kind_steps{}, kind_in_time{};
   double delay_sum_s = 0.0;
   long converged = 0, converged_outside = 0;
   long tested = 0, exceeded = 0;  ///< on the unchanged soil: their ratio should be about p0
@@ -124,6 +126,10 @@ struct Tally {
     steps += o.steps;
     detected += o.detected;
     detected_in_time += o.detected_in_time;
+    for (std::size_t k = 0; k < kind_steps.size(); ++k) {
+      kind_steps[k] += o.kind_steps[k];
+      kind_in_time[k] += o.kind_in_time[k];
+    }
     delay_sum_s += o.delay_sum_s;
     converged += o.converged;
     converged_outside += o.converged_outside;
@@ -183,6 +189,8 @@ Tally step_run(const Cell& cell, int kind, unsigned seed) {
   t.steps = 1;
   t.detected = found_s >= 0.0 ? 1 : 0;
   t.detected_in_time = found_s >= 0.0 && found_s <= kDetectWithin_s ? 1 : 0;
+  t.kind_steps[static_cast<std::size_t>(kind)] = 1;
+  t.kind_in_time[static_cast<std::size_t>(kind)] = t.detected_in_time;
   t.delay_sum_s = std::max(found_s, 0.0);
   return t;
 }
@@ -196,10 +204,12 @@ std::string cell_name(const Cell& cell) {
 }
 
 void print_row(const std::string& name, const Tally& t) {
-  std::printf("| %s | %.1f | %ld (%ld) | %.3f | %ld / %ld | %ld / %ld | %.1f | %ld / %ld |\n", name.c_str(), t.hours,
-              t.false_alarms, t.score_false_alarms, t.tested > 0 ? static_cast<double>(t.exceeded) / t.tested : 0.0, t.acquisition_alarms,
-              t.steps, t.detected_in_time, t.steps,
-              t.detected > 0 ? t.delay_sum_s / t.detected : 0.0, t.converged_outside, t.converged);
+  std::printf("| %s | %.1f | %ld (%ld) | %.3f | %ld / %ld | %ld / %ld | %.1f | %ld / %ld | %ld/%ld, %ld/%ld, %ld/%ld |\n",
+              name.c_str(), t.hours, t.false_alarms, t.score_false_alarms,
+              t.tested > 0 ? static_cast<double>(t.exceeded) / t.tested : 0.0, t.acquisition_alarms, t.steps,
+              t.detected_in_time, t.steps, t.detected > 0 ? t.delay_sum_s / t.detected : 0.0, t.converged_outside,
+              t.converged, t.kind_in_time[0], t.kind_steps[0], t.kind_in_time[1], t.kind_steps[1], t.kind_in_time[2],
+              t.kind_steps[2]);
   std::fflush(stdout);
 }
 
@@ -230,7 +240,7 @@ int main(int argc, char** argv) {
   if (to < 0 || to > static_cast<int>(cells.size())) to = static_cast<int>(cells.size());
   std::printf("| soil | slip noise | rho | stated sigma | glitches | hours driven | false alarms (by the score test) | exceedance share "
               "(p0 0.1) | runs with an alarm in the first 60 s | steps detected in 10 s | mean delay [s] | converged "
-              "outside bounds |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+              "outside bounds | found in 10 s by kind (phi, c, K) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   Tally total;
   for (int k = from; k < to; ++k) {
     const Cell& cell = cells[static_cast<std::size_t>(k)];
