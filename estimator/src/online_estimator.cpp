@@ -206,7 +206,7 @@ void OnlineEstimator::check_innovations() {
     // An outlier counts as one exceedance, but stays out of the score test,
     // as it stays out of the window: clipped by the Huber loss, a glitch's
     // score is still several sigma's worth, and two in ten samples alarmed.
-    const bool scored = !slot.outlier && score_at_reference(s, slot.whitening, &score);
+    const bool scored = !slot.outlier && score_at_reference(s, slot.whitening, slot.sinkage_m, &score);
     if (detector_.update(d, scored ? &score : nullptr, slot.sequence)) {
       restart_after_change(detector_.onset());
       break;
@@ -215,14 +215,17 @@ void OnlineEstimator::check_innovations() {
   checked_up_to_ = sequence_;
 }
 
-bool OnlineEstimator::score_at_reference(const FitSample& s, const ResidualWhitening& w, SampleScore* out) const {
+bool OnlineEstimator::score_at_reference(const FitSample& s, const ResidualWhitening& w, double sinkage_m,
+                                         SampleScore* out) const {
   // At the lagged reference's estimate, not the latest one: that reference's
   // window held none of the samples under test, while the latest estimate
   // has begun to follow a change and takes the innovations' drift with it.
   if (!detector_.score_ready()) return false;
   const int k = model_.free.size();
   std::array<double, kMaxFreeParams * kMaxFreeParams> information{};
-  if (!sample_score(model_, s, detector_.score_theta().data(), &w, out->score.data(), information.data())) return false;
+  // Warm-started at the latest estimate's equilibrium, a few evaluations away.
+  if (!sample_score(model_, s, detector_.score_theta().data(), &w, sinkage_m, out->score.data(), information.data()))
+    return false;
   out->score.tail(kMaxFreeParams - k).setZero();
   out->information.setZero();
   out->information.topLeftCorner(k, k) = Eigen::Map<const Eigen::MatrixXd>(information.data(), k, k);

@@ -224,9 +224,11 @@ MarginalQuadratic marginal_quadratic(const FitModel& m, const FitSample* samples
 }
 
 bool sample_score(const FitModel& m, const FitSample& sample, const double* theta, const ResidualWhitening* whitening,
-                  double* score, double* information) {
+                  double initial_sinkage_m, double* score, double* information) {
+  EquilibriumSettings cfg;
+  cfg.initial_sinkage_m = initial_sinkage_m > 0.0 ? initial_sinkage_m : 0.0;
   EquilibriumResult eq;
-  const Status st = solve_equilibrium(m.with(theta), m.options, sample.load_N, sample.slip, sample.slip_angle_rad, {}, &eq);
+  const Status st = solve_equilibrium(m.with(theta), m.options, sample.load_N, sample.slip, sample.slip_angle_rad, cfg, &eq);
   if (!st.ok()) return false;
   double sinkage_m = eq.output.sinkage_m;
   const MarginalQuadratic q = marginal_quadratic(m, &sample, 1, theta, &sinkage_m, nullptr, whitening, true);

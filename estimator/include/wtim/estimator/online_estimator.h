@@ -159,7 +159,7 @@ class OnlineEstimator {
   /// more than kRewhitenSigmas from the estimate, or with other sigmas.
   void refresh_whitening(int n);
   void check_innovations();
-  bool score_at_reference(const FitSample& s, const ResidualWhitening& w, SampleScore* out) const;
+  bool score_at_reference(const FitSample& s, const ResidualWhitening& w, double sinkage_m, SampleScore* out) const;
   void restart_after_change(std::uint64_t onset_sequence);
   /// The last solve's window, in-sample, as the detector's reference.
   void set_change_reference(int n, const ResidualTable& res);

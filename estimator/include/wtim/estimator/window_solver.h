@@ -78,9 +78,10 @@ MarginalQuadratic marginal_quadratic(const FitModel& m, const FitSample* samples
 /// column-major) at theta: its latent sinkage at the equilibrium of its
 /// measured load, then eliminated as in marginal_quadratic, so that it is
 /// the same kind of score as a window's own (the change detector's score
-/// test, score_test.h).  False when the model cannot be evaluated there.
+/// test, score_test.h).  `initial_sinkage_m` warm-starts the equilibrium
+/// (0: none).  False when the model cannot be evaluated there.
 bool sample_score(const FitModel& m, const FitSample& sample, const double* theta, const ResidualWhitening* whitening,
-                  double* score, double* information);
+                  double initial_sinkage_m, double* score, double* information);
 
 /// The data's information about theta with the sinkages marginalised
 /// (Schur complement of each sample's 1-D sinkage block), J^T J in SI units.
