@@ -177,13 +177,12 @@ void ChangeDetector::innovations_long_run(std::array<double, 3>* f_out) {
   // their slow part, the next samples' innovations keep it (AR(1) slip
   // error, rho 0.9: the exceedance share stayed at 0.10, but the alarms came
   // at 28 times the stated rate).
-  const int cap = static_cast<int>(exceeded_.size());
   const int longest = *std::max_element(settings_.test_lengths.begin(), settings_.test_lengths.end());
   const int n = std::min(size_ - longest, static_cast<int>(ref_ind_.size()));
   if (n < settings_.min_reference) return;
   double share = 0.0;
   for (int i = 0; i < n; ++i) {
-    const auto at = static_cast<std::size_t>((head_ - size_ + i + 2 * cap) % cap);
+    const std::size_t at = ring_at(size_ - i);
     ref_ind_[static_cast<std::size_t>(i)] = exceeded_[at];
     share += exceeded_[at];
   }
@@ -370,10 +369,7 @@ std::uint64_t ChangeDetector::change_point(int length) const {
   // (the change-point estimate of Page and Hinkley), moved to the first
   // exceeding sample after it.
   const double p0 = active().p0;
-  const int cap = static_cast<int>(exceeded_.size());
-  const auto at = [&](int i) {  // i = 0: the oldest sample of the window
-    return static_cast<std::size_t>((head_ - length + i + 2 * cap) % cap);
-  };
+  const auto at = [&](int i) { return ring_at(length - i); };  // i = 0: the oldest sample of the window
   double best = -1.0;
   int best_start = length - 1, after = 0;
   for (int start = length - 1; start >= 0; --start) {  // after = exceedances in [start, length)

@@ -442,12 +442,6 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
   // 37.2 to 30 with 30 samples; inside the bounds from about 50), and
   // nothing would notice a change under them.
   set_change_reference(n, res);
-  // The estimate's error, for the score test (score_test.h): what a stated
-  // slip correlation adds, since the window's own scores miss the slow
-  // errors the fit absorbed (FJS-1, AR(1) slip error rho 0.9: 24 false
-  // alarms per hour without it), and the sandwich where it was used.
-  const Eigen::MatrixXd added = correlated ? Eigen::MatrixXd(reported.covariance_si - post.covariance_si) : Eigen::MatrixXd();
-  const bool sandwich = estimate_.covariance_kind == CovarianceKind::kSandwich;
   const bool fits = res.chi2_per_dof(k) <= settings_.converged_max_chi2_per_dof;
   const bool optimal = o.converged || (usable && near_optimum(q, post));
   const bool converged = post.well_posed && detector_.ready() && fits && optimal;
@@ -462,6 +456,13 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
   const bool turned_over =
       window_.size() > 0 && window_.at(0).sequence >= acquired_from_ + static_cast<std::uint64_t>(settings_.window_capacity);
   if (post.well_posed && optimal && turned_over) {
+    // The estimate's error, for the score test (score_test.h): what a stated
+    // slip correlation adds, since the window's own scores miss the slow
+    // errors the fit absorbed (FJS-1, AR(1) slip error rho 0.9: 24 false
+    // alarms per hour without it), and the sandwich where it was used.
+    const Eigen::MatrixXd added =
+        correlated ? Eigen::MatrixXd(reported.covariance_si - post.covariance_si) : Eigen::MatrixXd();
+    const bool sandwich = estimate_.covariance_kind == CovarianceKind::kSandwich;
     detector_.set_reference_scores(ScoreWindow{q.scores.data(), n, k, q.information.data(),
                                                post.covariance_si.data(), theta_.data(),
                                                sandwich ? reported.covariance_si.data() : nullptr,
