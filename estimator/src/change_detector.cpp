@@ -269,6 +269,7 @@ void ChangeDetector::set_reference_scores(const ScoreWindow& window) {
     if (s.score.head(k).isZero(0.0)) continue;  // no score: the sample could not be evaluated
     std::copy(s.score.data(), s.score.data() + k, history_.begin() + static_cast<std::ptrdiff_t>(history.n) * k);
     history.information_sum += s.information;
+    history.output_information_sum += s.output_information;
     ++history.n;
   }
   ref.score = measure_score_reference(window, history, alpha_);
@@ -301,20 +302,32 @@ int ChangeDetector::count_alarm_length() {
 int ChangeDetector::score_alarm_length() {
   const Reference& ref = active();
   if (!ref.score.ready) return 0;
-  int alarm_length = 0;
-  for (int m : settings_.test_lengths) {
+  // One pass back over the ring, the test of each length taken as the sums
+  // reach it; the alarm is the first alarming length in the settings' order.
+  constexpr std::size_t kLengths = std::tuple_size<decltype(settings_.test_lengths)>::value;
+  std::array<double, kLengths> ratio{};
+  std::array<int, kLengths> order{};
+  for (std::size_t j = 0; j < kLengths; ++j) order[j] = static_cast<int>(j);
+  std::sort(order.begin(), order.end(),
+            [this](int a, int b) { return settings_.test_lengths[static_cast<std::size_t>(a)] < settings_.test_lengths[static_cast<std::size_t>(b)]; });
+  ScoreVector g = ScoreVector::Zero();
+  ScoreMatrix h = ScoreMatrix::Zero(), h_out = ScoreMatrix::Zero();
+  int summed = 0;
+  for (int j : order) {
+    const int m = settings_.test_lengths[static_cast<std::size_t>(j)];
     if (m <= 0 || m > size_) continue;
-    ScoreVector g = ScoreVector::Zero();
-    ScoreMatrix h = ScoreMatrix::Zero();
-    for (int i = 1; i <= m; ++i) {
-      g += scores_[ring_at(i)].score;
-      h += scores_[ring_at(i)].information;
+    for (; summed < m; ++summed) {
+      const SampleScore& s = scores_[ring_at(summed + 1)];
+      g += s.score;
+      h += s.information;
+      h_out += s.output_information;
     }
-    const double ratio = score_statistic(ref.score, g, h).ratio;
-    statistic_ = std::max(statistic_, ratio);
-    if (ratio >= 1.0 && alarm_length == 0) alarm_length = m;
+    ratio[static_cast<std::size_t>(j)] = score_statistic(ref.score, g, h, h_out).ratio;
+    statistic_ = std::max(statistic_, ratio[static_cast<std::size_t>(j)]);
   }
-  return alarm_length;
+  for (std::size_t j = 0; j < kLengths; ++j)
+    if (ratio[j] >= 1.0) return settings_.test_lengths[j];
+  return 0;
 }
 
 bool ChangeDetector::update(double d, const SampleScore* score, std::uint64_t sequence) {
@@ -325,8 +338,11 @@ bool ChangeDetector::update(double d, const SampleScore* score, std::uint64_t se
   ++tested_;
   exceedances_ += exceeded_[static_cast<std::size_t>(head_)];
   sequence_[static_cast<std::size_t>(head_)] = sequence;
-  const bool usable = score != nullptr && score->score.allFinite() && score->information.allFinite();
-  scores_[static_cast<std::size_t>(head_)] = usable ? *score : SampleScore{};
+  const bool usable = score != nullptr && score->score.allFinite() && score->information.allFinite() &&
+                      score->output_information.allFinite();
+  SampleScore& slot = scores_[static_cast<std::size_t>(head_)];
+  slot = usable ? *score : SampleScore{};
+  if (usable && slot.output_information.isZero(0.0)) slot.output_information = slot.information;  // no split: all output
   head_ = (head_ + 1) % cap;
   size_ = std::min(size_ + 1, cap);
   statistic_ = 0.0;
@@ -348,13 +364,15 @@ std::uint64_t ChangeDetector::score_change_point(int length) const {
   // statistic relative to its threshold: where the scores began to drift.
   const ScoreReference& ref = active().score;
   ScoreVector g = ScoreVector::Zero();
-  ScoreMatrix h = ScoreMatrix::Zero();
+  ScoreMatrix h = ScoreMatrix::Zero(), h_out = ScoreMatrix::Zero();
   double best = -1.0;
   int best_back = 1;
   for (int back = 1; back <= length; ++back) {  // [back, 1] are the samples after the split
-    g += scores_[ring_at(back)].score;
-    h += scores_[ring_at(back)].information;
-    const double ratio = score_statistic(ref, g, h).ratio;
+    const SampleScore& s = scores_[ring_at(back)];
+    g += s.score;
+    h += s.information;
+    h_out += s.output_information;
+    const double ratio = score_statistic(ref, g, h, h_out).ratio;
     if (ratio > best) {
       best = ratio;
       best_back = back;

@@ -116,7 +116,7 @@ SolveOutcome solve_errors_in_variables(const FitModel& m, const Prior& prior, co
 MarginalQuadratic eiv_marginal_quadratic(const FitModel& m, const FitSample* samples, int n, const double* theta,
                                          const std::vector<LatentInputs>& z) {
   const int k = m.free.size();
-  MarginalQuadratic q{Eigen::MatrixXd::Zero(k, k), Eigen::VectorXd::Zero(k), 0, {}, {}};
+  MarginalQuadratic q{Eigen::MatrixXd::Zero(k, k), Eigen::VectorXd::Zero(k), 0, {}, {}, {}, {}, {}};
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> j_theta(kEivResiduals, k);
   Eigen::Matrix<double, kEivResiduals, kLatent, Eigen::RowMajor> j_z;
   Eigen::VectorXd residual(kEivResiduals);

@@ -266,7 +266,7 @@ SolveOutcome solve_joint(std::vector<Part>* parts, const JointPrior& prior, cons
 /// The data's information and gradient over the joint vector: each
 /// dataset's marginal (sinkages eliminated), embedded.
 MarginalQuadratic joint_quadratic(const std::vector<Part>& parts, const std::vector<double>& x, int size) {
-  MarginalQuadratic q{Eigen::MatrixXd::Zero(size, size), Eigen::VectorXd::Zero(size), 0, {}, {}};
+  MarginalQuadratic q{Eigen::MatrixXd::Zero(size, size), Eigen::VectorXd::Zero(size), 0, {}, {}, {}, {}, {}};
   for (const Part& p : parts) {
     const std::array<double, kMaxFreeParams> theta = p.theta(x);
     const MarginalQuadratic d = marginal_quadratic(p.model, p.prep.samples.data(), p.prep.size(), theta.data(),

@@ -222,13 +222,16 @@ bool OnlineEstimator::score_at_reference(const FitSample& s, const ResidualWhite
   // has begun to follow a change and takes the innovations' drift with it.
   if (!detector_.score_ready()) return false;
   const int k = model_.free.size();
-  std::array<double, kMaxFreeParams * kMaxFreeParams> information{};
+  std::array<double, kMaxFreeParams * kMaxFreeParams> information{}, output{};
   // Warm-started at the latest estimate's equilibrium, a few evaluations away.
-  if (!sample_score(model_, s, detector_.score_theta().data(), &w, sinkage_m, out->score.data(), information.data()))
+  if (!sample_score(model_, s, detector_.score_theta().data(), &w, sinkage_m, out->score.data(), information.data(),
+                    output.data()))
     return false;
   out->score.tail(kMaxFreeParams - k).setZero();
   out->information.setZero();
   out->information.topLeftCorner(k, k) = Eigen::Map<const Eigen::MatrixXd>(information.data(), k, k);
+  out->output_information.setZero();
+  out->output_information.topLeftCorner(k, k) = Eigen::Map<const Eigen::MatrixXd>(output.data(), k, k);
   return true;
 }
 
@@ -466,7 +469,8 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
     detector_.set_reference_scores(ScoreWindow{q.scores.data(), n, k, q.information.data(),
                                                post.covariance_si.data(), theta_.data(),
                                                sandwich ? reported.covariance_si.data() : nullptr,
-                                               correlated ? added.data() : nullptr});
+                                               correlated ? added.data() : nullptr, q.output_information.data(),
+                                               q.information_diagonals.data(), q.output_diagonals.data()});
   }
   estimate_.value_si = theta_;
   estimate_.covariance_si.setZero();

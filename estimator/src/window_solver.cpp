@@ -109,6 +109,23 @@ class IterationReporter : public ceres::IterationCallback {
  private:
   const IterationObserver& f_;
 };
+
+/// A^T Q A of one sample (MarginalQuadratic::output_information) from its
+/// channel rows.  Row 0, the load equilibrium, carries the load's error: an
+/// input's.
+template <typename Jacobian>
+Eigen::MatrixXd output_part(const FitSample& s, const ResidualWhitening* w, const Jacobian& a) {
+  const auto channels = a.bottomRows(kNumChannels);
+  if (w == nullptr || !w->active) return channels.transpose() * channels;
+  Eigen::Matrix<double, kNumChannels, 1> variance;
+  for (int c = 0; c < kNumChannels; ++c) {
+    const double sigma = w->sigma[static_cast<std::size_t>(c)];
+    variance(c) = s.has(c) ? sigma * sigma : 1.0;  // absent channels: an identity block (input_noise.cpp)
+  }
+  const Eigen::Matrix<double, kNumChannels, kNumChannels> q =
+      w->inv_chol * variance.asDiagonal() * w->inv_chol.transpose();
+  return channels.transpose() * q * channels;
+}
 }  // namespace
 
 namespace detail {
@@ -187,8 +204,13 @@ MarginalQuadratic marginal_quadratic(const FitModel& m, const FitSample* samples
                                      const double* sinkage_m, JacobianMemo* const* memo,
                                      const ResidualWhitening* whitening, bool with_scores, bool with_slip_scores) {
   const int k = m.free.size();
-  MarginalQuadratic q{Eigen::MatrixXd::Zero(k, k), Eigen::VectorXd::Zero(k), 0, {}, {}};
-  if (with_scores) q.scores.setZero(n, k);
+  MarginalQuadratic q{Eigen::MatrixXd::Zero(k, k), Eigen::VectorXd::Zero(k), 0, {}, {}, {}, {}, {}};
+  if (with_scores) {
+    q.scores.setZero(n, k);
+    q.output_information.setZero(k, k);
+    q.information_diagonals.setZero(n, k);
+    q.output_diagonals.setZero(n, k);
+  }
   with_slip_scores = with_slip_scores && whitening != nullptr;
   if (with_slip_scores) q.slip_scores.setZero(n, k);
   Eigen::VectorXd slip_shift = Eigen::VectorXd::Zero(kSampleResiduals);
@@ -214,7 +236,13 @@ MarginalQuadratic marginal_quadratic(const FitModel& m, const FitSample* samples
     if (hh > 0.0) j_theta -= j_h * (j_h.transpose() * j_theta) / hh;
     q.information += j_theta.transpose() * j_theta;
     q.gradient += j_theta.transpose() * residual;
-    if (with_scores) q.scores.row(i) = (j_theta.transpose() * residual).transpose();
+    if (with_scores) {
+      q.scores.row(i) = (j_theta.transpose() * residual).transpose();
+      const Eigen::MatrixXd output = output_part(samples[i], whitening != nullptr ? &whitening[i] : nullptr, j_theta);
+      q.output_information += output;
+      q.information_diagonals.row(i) = j_theta.colwise().squaredNorm();
+      q.output_diagonals.row(i) = output.diagonal().transpose();
+    }
     if (with_slip_scores && whitening[i].active) {
       slip_shift.tail<kNumChannels>() = whitening[i].slip_response;  // row 0, the equilibrium, does not move
       q.slip_scores.row(i) = (j_theta.transpose() * slip_shift).transpose();
@@ -224,7 +252,7 @@ MarginalQuadratic marginal_quadratic(const FitModel& m, const FitSample* samples
 }
 
 bool sample_score(const FitModel& m, const FitSample& sample, const double* theta, const ResidualWhitening* whitening,
-                  double initial_sinkage_m, double* score, double* information) {
+                  double initial_sinkage_m, double* score, double* information, double* output_information) {
   EquilibriumSettings cfg;
   cfg.initial_sinkage_m = initial_sinkage_m > 0.0 ? initial_sinkage_m : 0.0;
   EquilibriumResult eq;
@@ -236,6 +264,8 @@ bool sample_score(const FitModel& m, const FitSample& sample, const double* thet
   const int k = m.free.size();
   std::copy(q.scores.data(), q.scores.data() + k, score);
   std::copy(q.information.data(), q.information.data() + k * k, information);
+  if (output_information != nullptr)
+    std::copy(q.output_information.data(), q.output_information.data() + k * k, output_information);
   return true;
 }
 

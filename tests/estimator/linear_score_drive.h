@@ -38,15 +38,31 @@ inline Design design_at(long i) {
   return a;
 }
 
+using Channels = Eigen::Matrix<double, kChannels, 1>;
+
+/// How y moves with a one-sigma input error (a slip error, input_noise.h):
+/// little at low slip, where the output noise dominates, and more than it
+/// at high slip.  Whitened, an input error stays a smaller part of a
+/// sample's score than of its residual: the whitening down-weights the
+/// direction it moves (at most a quarter of that direction's information).
+inline Channels input_response_at(long i) {
+  const double s = design_at(i)(0, 1);
+  return Channels(3.0 * s, 2.0 * s);
+}
+
 struct Sample {
   Design a;
-  Eigen::Matrix<double, kChannels, 1> y;
+  Channels y;
+  Channels input_response = Channels::Zero();  ///< stated: zero without input noise
 };
 
 /// y = A theta + noise: white or AR(1) Gaussian of scale `sigma` (in stated
 /// sigmas), glitches of 10-50 sigma, and theta = step from `step_from` on.
+/// With `input_noise`, a white input error of stated sigma enters through
+/// input_response_at as well (the output's sigma still `sigma`).
 struct Plant {
   double sigma = 1.0, rho = 0.0, glitch_rate = 0.0;
+  bool input_noise = false;
   Theta step = Theta::Zero();
   long step_from = -1;
   std::mt19937_64 rng;
@@ -65,13 +81,32 @@ struct Plant {
       s.y(c) += sigma * state(c);
       if (unit(rng) < glitch_rate) s.y(c) += (unit(rng) < 0.5 ? -1 : 1) * sigma * (10.0 + 40.0 * unit(rng));
     }
+    if (input_noise) {
+      s.input_response = input_response_at(n);
+      s.y += s.input_response * gauss(rng);
+    }
     ++n;
     return s;
   }
 };
 
-/// The residual prediction - measurement, Huber-clipped as the fit's.
-inline Eigen::Matrix<double, kChannels, 1> residual(const Sample& s, const Theta& theta) {
+/// A sample whitened by its stated covariance I + b b^T (b its input
+/// response), as the estimator's (input_noise.h), and q, the whitened
+/// output covariance L^-1 L^-T.
+struct Whitened {
+  Design a;
+  Channels y;
+  Eigen::Matrix<double, kChannels, kChannels> q;
+};
+inline Whitened whiten(const Sample& s) {
+  using Square = Eigen::Matrix<double, kChannels, kChannels>;
+  const Square sigma = Square::Identity() + s.input_response * s.input_response.transpose();
+  const Square inv_l = sigma.llt().matrixL().solve(Square::Identity());
+  return Whitened{inv_l * s.a, inv_l * s.y, inv_l * inv_l.transpose()};
+}
+
+/// The whitened residual prediction - measurement, Huber-clipped as the fit's.
+inline Channels residual(const Whitened& s, const Theta& theta) {
   return (s.a * theta - s.y).cwiseMax(-kHuber).cwiseMin(kHuber);
 }
 
@@ -80,37 +115,70 @@ struct DriveRun {
   std::uint64_t first_onset = 0;
 };
 
-/// Sets a reference from the window: the least-squares estimate, its
-/// residuals for the exceedance count and its scores for the score test.
-inline void set_reference(const std::deque<Sample>& window, ChangeDetector* d) {
-  Eigen::Matrix<double, kK, kK> h = Eigen::Matrix<double, kK, kK>::Zero();
-  Theta b = Theta::Zero();
-  for (const Sample& s : window) {
-    h += s.a.transpose() * s.a;
-    b += s.a.transpose() * s.y;
+/// A window's least-squares fit and what a reference takes from it: the
+/// residuals for the exceedance count, the scores for the score test, and
+/// the split of their covariance into output and input noise (score_test.h).
+struct ReferenceWindow {
+  using Square = Eigen::Matrix<double, kK, kK>;
+  Square h = Square::Zero(), h_out = Square::Zero(), c = Square::Zero();
+  Theta theta = Theta::Zero();
+  std::vector<NormalisedResidual> residuals;
+  std::vector<double> scores, diagonals, output_diagonals;
+
+  explicit ReferenceWindow(const std::deque<Whitened>& window) {
+    const std::size_t n = window.size();
+    Theta b = Theta::Zero();
+    diagonals.resize(n * kK);
+    output_diagonals.resize(n * kK);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Whitened& s = window[i];
+      const Square output = s.a.transpose() * s.q * s.a;
+      h += s.a.transpose() * s.a;
+      h_out += output;
+      b += s.a.transpose() * s.y;
+      Theta::Map(diagonals.data() + i * kK) = (s.a.transpose() * s.a).diagonal();
+      Theta::Map(output_diagonals.data() + i * kK) = output.diagonal();
+    }
+    theta = h.ldlt().solve(b);
+    c = h.inverse();
+    residuals.resize(n);
+    scores.resize(n * kK);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto e = residual(window[i], theta);
+      residuals[i].present = 0b11;
+      for (int ch = 0; ch < kChannels; ++ch) residuals[i].r[static_cast<std::size_t>(ch)] = e(ch);
+      Theta::Map(scores.data() + i * kK) = window[i].a.transpose() * e;
+    }
   }
-  const Theta theta = h.ldlt().solve(b);
-  const Eigen::Matrix<double, kK, kK> c = h.inverse();
-  std::vector<NormalisedResidual> r(window.size());
-  std::vector<double> scores(window.size() * kK);
-  for (std::size_t i = 0; i < window.size(); ++i) {
-    const auto e = residual(window[i], theta);
-    r[i].present = 0b11;
-    for (int ch = 0; ch < kChannels; ++ch) r[i].r[static_cast<std::size_t>(ch)] = e(ch);
-    Theta::Map(scores.data() + i * kK) = window[i].a.transpose() * e;
+  /// `split` false: as without input noise, one factor for both parts.
+  ScoreWindow view(bool split) const {
+    ScoreWindow w{scores.data(), static_cast<int>(residuals.size()), kK, h.data(), c.data(), theta.data()};
+    if (split) {
+      w.output_information = h_out.data();
+      w.information_diagonals = diagonals.data();
+      w.output_diagonals = output_diagonals.data();
+    }
+    return w;
   }
-  d->set_reference(r.data(), static_cast<int>(r.size()), kK, kDt_s);
-  d->set_reference_scores(ScoreWindow{scores.data(), static_cast<int>(window.size()), kK, h.data(), c.data(), theta.data()});
+};
+
+inline void set_reference(const std::deque<Whitened>& window, bool split, ChangeDetector* d) {
+  const ReferenceWindow r(window);
+  d->set_reference(r.residuals.data(), static_cast<int>(r.residuals.size()), kK, kDt_s);
+  d->set_reference_scores(r.view(split));
 }
 
-inline DriveRun drive(Plant* plant, long samples, const ChangeSettings& settings, bool stop_at_first = false) {
+/// `split`: the score test is told each sample's output and input parts
+/// (false: as without input noise, one factor for both).
+inline DriveRun drive(Plant* plant, long samples, const ChangeSettings& settings, bool stop_at_first = false,
+                      bool split = true) {
   ChangeDetector d;
   std::string error;
   EXPECT_TRUE(d.allocate(settings, kWindow, &error)) << error;
-  std::deque<Sample> window;
+  std::deque<Whitened> window;
   DriveRun run;
   for (long i = 0; i < samples; ++i) {
-    const Sample s = plant->next();
+    const Whitened s = whiten(plant->next());
     bool outlier = false;
     if (d.ready()) {
       NormalisedResidual nr;
@@ -119,10 +187,11 @@ inline DriveRun drive(Plant* plant, long samples, const ChangeSettings& settings
       const bool scored = d.score_ready();
       if (scored) {
         const Theta theta = Theta::Map(d.score_theta().data());
-        const Eigen::Matrix<double, kChannels, 1> raw = s.a * theta - s.y;
+        const Channels raw = s.a * theta - s.y;
         for (int ch = 0; ch < kChannels; ++ch) nr.r[static_cast<std::size_t>(ch)] = raw(ch);
         score.score.head<kK>() = s.a.transpose() * residual(s, theta);
         score.information.topLeftCorner<kK, kK>() = s.a.transpose() * s.a;
+        if (split) score.output_information.topLeftCorner<kK, kK>() = s.a.transpose() * s.q * s.a;
       }
       const std::uint64_t before = d.score_alarms();
       outlier = scored && d.outlier(nr);  // out of the score test and the window, as in the estimator
@@ -140,7 +209,8 @@ inline DriveRun drive(Plant* plant, long samples, const ChangeSettings& settings
     }
     if (!outlier) window.push_back(s);
     if (window.size() > static_cast<std::size_t>(kWindow)) window.pop_front();
-    if (window.size() >= static_cast<std::size_t>(settings.min_reference) && i % kSolveEvery == 0) set_reference(window, &d);
+    if (window.size() >= static_cast<std::size_t>(settings.min_reference) && i % kSolveEvery == 0)
+      set_reference(window, split, &d);
   }
   return run;
 }

@@ -31,6 +31,29 @@ TEST(ScoreTestStatistics, FalseAlarmsStayBelowTheStatedRateWhateverTheNoiseScale
   }
 }
 
+TEST(ScoreTestStatistics, OutputAndInputNoiseMisstatedApartKeepTheRate) {
+  // The output sigma stated at twice or half the truth, the input's right:
+  // the whitened noise's misstatement follows the sweep, and the test uses
+  // each part's measured factor (score_test.h).  On this model a
+  // window-wide M follows most of it too (the input's part lies along the
+  // parameters it moves); through the estimator it did not (clay, slip
+  // noise 0.02, sigma stated x 2: 11 false alarms in 1 h before the split,
+  // 0 after; bench_change_detection --cells 54:56).
+  constexpr double kPerHour = 360.0, kHours = 2.0;
+  constexpr double kConservativeAtMost = 50.0;
+  for (double sigma : {0.5, 2.0}) {
+    Plant p(17);
+    p.sigma = sigma;
+    p.input_noise = true;
+    const DriveRun run = drive(&p, static_cast<long>(kHours * 3600.0 / kDt_s), at_rate(kPerHour));
+    std::printf("output noise = stated x %.1f, input noise as stated: %ld alarms, %ld by the score test, in %.0f h at %.0f per hour\n",
+                sigma, run.alarms, run.score_alarms, kHours, kPerHour);
+    EXPECT_LE(run.score_alarms, kPerHour / 2.0 * kHours) << "sigma x " << sigma;
+    EXPECT_GE(run.score_alarms, kPerHour / 2.0 * kHours / kConservativeAtMost) << "sigma x " << sigma;
+    EXPECT_LE(run.alarms, kPerHour * kHours) << "sigma x " << sigma;
+  }
+}
+
 TEST(ScoreTestStatistics, CorrelatedErrorsWidenTheTestInsteadOfAlarming) {
   constexpr double kPerHour = 360.0, kHours = 2.0;
   Plant p(11);

@@ -80,10 +80,12 @@ struct NormalisedResidual {
 };
 
 /// A new sample's score and information at the reference's estimate
-/// (window_solver.h, sample_score), in SI units.
+/// (window_solver.h, sample_score), in SI units, and the information's
+/// output-noise part (score_test.h; all zero: all of it).
 struct SampleScore {
   ScoreVector score = ScoreVector::Zero();
   ScoreMatrix information = ScoreMatrix::Zero();
+  ScoreMatrix output_information = ScoreMatrix::Zero();
 };
 
 class ChangeDetector {

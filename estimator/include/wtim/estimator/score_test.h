@@ -27,6 +27,25 @@
 // exceedance count throws away (a step at the accuracy bounds moved each
 // innovation by about 1 sigma, and the count found 63 % of them in 10 s).
 //
+// Where a sample's stated noise has an input part (a slip error, through
+// the model's total derivative, input_noise.h) as well as its output part,
+// the two can be misstated by different factors: clay with the output sigma
+// stated at twice the truth and the slip sigma right had 11 false alarms in
+// 1 h, all from the short tests.  The whitened noise is then about the truth
+// where the slip error dominates the sample and a quarter of it where the
+// output noise does, so one window-wide M is right on average and wrong for
+// ten samples of one part of the sweep.  Each sample's score covariance
+// splits, H_t = H_out,t + H_in,t (window_solver.h), and the reference
+// measures each part's factor from its own scores,
+//
+//   E |g_t|^2 = kappa tr H_out,t + lambda tr H_in,t
+//
+// (a regression of |g_t|^2 / tr H_t on the output fraction).  Everywhere the
+// test used H it then uses W = kappa H_out + lambda H_in: M = W^(-1/2) Omega
+// W^(-1/2), and the noise of m new samples is W_m^(1/2) M W_m^(1/2).  Without
+// input noise, or when the window's samples hardly differ in their output
+// fraction, kappa = lambda = 1 and W = H: the test is the one above.
+//
 // Robustness: the scores come from the same Huber residuals as the fit's
 // (sample_cost.h), so one glitch moves G by at most about 3 sigma's worth.
 // Everything here works in units of the reference's posterior sigmas
@@ -52,6 +71,9 @@ struct ScoreReference {
   ScoreVector scale = ScoreVector::Ones();     ///< posterior sigma of each parameter
   ScoreMatrix long_run = ScoreMatrix::Zero();  ///< M
   ScoreMatrix estimate_covariance = ScoreMatrix::Zero();  ///< C_hac
+  /// kappa and lambda: the measured factors of the stated output and input
+  /// noise (1 and 1 when not measured).
+  double output_factor = 1.0, input_factor = 1.0;
   double dof = 0.0;                                       ///< nu
   /// T above which a test of rank p alarms, by p (index 0 unused).
   std::array<double, kMaxFreeParams + 1> threshold{};
@@ -75,6 +97,13 @@ struct ScoreWindow {
   /// (four times too wide at sigma stated x 2, and the long test lost its
   /// power on sand with rho 0.9).
   const double* added_covariance = nullptr;
+  /// Optional, for the noise's split (all three or none): the part of
+  /// `information` that the output noise gives, sum of A^T Q A (k x k,
+  /// column-major; Q the whitened output covariance), and each sample's
+  /// diagonal of A^T A and of A^T Q A (n x k, row-major).
+  const double* output_information = nullptr;
+  const double* information_diagonals = nullptr;
+  const double* output_diagonals = nullptr;
 };
 
 /// Older out-of-sample scores of the same detector (time order), whose
@@ -84,6 +113,7 @@ struct ScoreHistory {
   const double* scores = nullptr;  ///< n x k, row-major
   int n = 0;
   ScoreMatrix information_sum = ScoreMatrix::Zero();
+  ScoreMatrix output_information_sum = ScoreMatrix::Zero();  ///< its output part
 };
 
 /// Not ready when there are fewer than 2k + 2 scores, the information is
@@ -96,7 +126,9 @@ struct ScoreStatistic {
   int rank = 0;
   double ratio = 0.0;  ///< t / threshold: >= 1 alarms
 };
-/// T of a sum of new scores and informations (SI units, as pushed).
-ScoreStatistic score_statistic(const ScoreReference& r, const ScoreVector& score_sum, const ScoreMatrix& information_sum);
+/// T of a sum of new scores, informations and their output parts (SI
+/// units, as pushed).
+ScoreStatistic score_statistic(const ScoreReference& r, const ScoreVector& score_sum, const ScoreMatrix& information_sum,
+                               const ScoreMatrix& output_information_sum);
 
 }  // namespace wtim::estimator

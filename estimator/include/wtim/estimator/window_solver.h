@@ -68,6 +68,14 @@ struct MarginalQuadratic {
   /// (0, slip_response), the score's response to a one-sigma slip error of
   /// its own (0 without active whitening), for slip_correlation.h.
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> slip_scores;
+  /// With `with_scores`, the split of the score covariance into the part of
+  /// the output noise and the rest (the inputs', input_noise.h), for the
+  /// change detector's score test (score_test.h): the sum of A^T Q A, with
+  /// Q = L^-1 diag(sigma_c^2) L^-T the whitened output covariance (I without
+  /// input noise), and each sample's diagonal of A^T A and of A^T Q A.
+  Eigen::MatrixXd output_information;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> information_diagonals;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> output_diagonals;
 };
 MarginalQuadratic marginal_quadratic(const FitModel& m, const FitSample* samples, int n, const double* theta,
                                      const double* sinkage_m, JacobianMemo* const* memo = nullptr,
@@ -79,9 +87,11 @@ MarginalQuadratic marginal_quadratic(const FitModel& m, const FitSample* samples
 /// measured load, then eliminated as in marginal_quadratic, so that it is
 /// the same kind of score as a window's own (the change detector's score
 /// test, score_test.h).  `initial_sinkage_m` warm-starts the equilibrium
-/// (0: none).  False when the model cannot be evaluated there.
+/// (0: none).  `output_information` (k x k, may be null) gets the output
+/// noise's part of the information (MarginalQuadratic).  False when the
+/// model cannot be evaluated there.
 bool sample_score(const FitModel& m, const FitSample& sample, const double* theta, const ResidualWhitening* whitening,
-                  double initial_sinkage_m, double* score, double* information);
+                  double initial_sinkage_m, double* score, double* information, double* output_information = nullptr);
 
 /// The data's information about theta with the sinkages marginalised
 /// (Schur complement of each sample's 1-D sinkage block), J^T J in SI units.
