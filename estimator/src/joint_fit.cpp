@@ -477,6 +477,10 @@ JointFitResult fit_joint(JointFitInput in, const BatchFitSettings& settings) {
   r.failed = !r.failure.empty();
   if (r.failed) {
     for (JointParam& p : r.params) p.identifiable = false;
+    // The agreement test compares the joint optimum with the alone ones: a
+    // failed joint solve is at no optimum, so it has no verdict to give.
+    r.agreement = JointAgreement{};
+    r.agreement.untested_reason = "the joint fit failed (" + r.failure + ")";
   }
   return r;
 }

@@ -60,6 +60,26 @@ TEST(JointFit, TwoWheelsOnOneSoilGiveTheSoilWithTheirInformationsAdded) {
   for (const JointDataset& d : r.datasets) EXPECT_EQ(d.samples_used, 48);
 }
 
+// A joint solve stopped at its start is failed, and gives no agreement
+// verdict: "the datasets agree" from a failed fit would read as a result.
+TEST(JointFit, AFailedJointFitGivesNoAgreementVerdict) {
+  BatchFitSettings settings;
+  settings.budget.max_iterations = 0;  // the solves stop at their start
+  settings.robust_noise_passes = 0;
+  settings.input_noise_passes = 0;
+  settings.multi_start = false;  // its own solves would find the optimum
+  const JointFitResult r = fit_joint(two_wheels(1), settings);
+  for (const JointDataset& d : r.datasets) EXPECT_TRUE(d.alone.failed) << "stopped at its start";
+  ASSERT_TRUE(r.failed) << "stopped at a start away from the optimum";
+  EXPECT_FALSE(r.agreement.tested);
+  EXPECT_NE(agreement_verdict(r.agreement).find("the joint fit failed"), std::string::npos)
+      << agreement_verdict(r.agreement);
+  const nlohmann::json report = joint_fit_report_json(r, std::vector<FitReportInputs>(r.datasets.size()));
+  EXPECT_TRUE(report["failed"].get<bool>());
+  EXPECT_FALSE(report["agreement"]["tested"].get<bool>());
+  EXPECT_FALSE(report["agreement"].contains("agree"));
+}
+
 // One dataset split in two, both halves with the same model and every
 // parameter shared: the joint fit is the fit of the whole, and its sigma too.
 TEST(JointFit, ADatasetSplitInTwoGivesTheFitOfTheWhole) {
