@@ -457,7 +457,6 @@ JointFitResult fit_joint(JointFitInput in, const BatchFitSettings& settings) {
     r.posterior = joint_posterior(q.information / r.covariance_scale, prior, parts, x, settings.accuracy);
   }
   fill_params(parts, prior, x, &r);
-  r.agreement = agreement_test(parts, in, alone, prior, x, r.solve, settings.budget);
 
   r.failure = detail::solve_failure(r.solve);
   const Eigen::VectorXd offset = Eigen::Map<const Eigen::VectorXd>(x.data(), size) - prior.mean_si;
@@ -479,8 +478,9 @@ JointFitResult fit_joint(JointFitInput in, const BatchFitSettings& settings) {
     for (JointParam& p : r.params) p.identifiable = false;
     // The agreement test compares the joint optimum with the alone ones: a
     // failed joint solve is at no optimum, so it has no verdict to give.
-    r.agreement = JointAgreement{};
     r.agreement.untested_reason = "the joint fit failed (" + r.failure + ")";
+  } else {
+    r.agreement = agreement_test(parts, in, alone, prior, x, r.solve, settings.budget);
   }
   return r;
 }

@@ -80,6 +80,11 @@ struct NoiseFactors {
   double output = 1.0, input = 1.0;
 };
 
+/// W = kappa H_out + lambda H_in, from the total H and its output part.
+Small noise_information(double kappa, double lambda, const Small& total, const Small& output) {
+  return kappa * output + lambda * (total - output);
+}
+
 /// kappa and lambda from E |g_t|^2 = kappa tr H_out,t + lambda tr H_in,t
 /// (scaled units): the least-squares line of r_t = |g_t|^2 / tr H_t against
 /// the output fraction f_t = tr H_out,t / tr H_t, r = lambda + (kappa -
@@ -167,8 +172,8 @@ ScoreReference measure_score_reference(const ScoreWindow& w, const ScoreHistory&
   const Small omega = to_scaled(lr.omega) * leverage;
   const NoiseFactors factors = measure_noise_factors(w, rows, index, scale, leverage);
   // W = kappa H_out + lambda H_in; H itself where the split is not measured.
-  const auto weighted = [&factors](const Small& total, const Small& output) -> Small {
-    return factors.output * output + factors.input * (total - output);
+  const auto weighted = [&factors](const Small& total, const Small& output) {
+    return noise_information(factors.output, factors.input, total, output);
   };
   const Small information = to_scaled(h);
   const Small noise = w.output_information != nullptr
@@ -230,7 +235,7 @@ ScoreStatistic score_statistic(const ScoreReference& r, const ScoreVector& score
   const SmallVector g = scale.asDiagonal() * score_sum.head(k);
   const Small h = scale.asDiagonal() * information_sum.topLeftCorner(k, k) * scale.asDiagonal();
   const Small h_out = scale.asDiagonal() * output_information_sum.topLeftCorner(k, k) * scale.asDiagonal();
-  const Small root = psd_power(r.output_factor * h_out + r.input_factor * (h - h_out), 0.5);
+  const Small root = psd_power(noise_information(r.output_factor, r.input_factor, h, h_out), 0.5);
   const Small v =
       root * r.long_run.topLeftCorner(k, k) * root + h * r.estimate_covariance.topLeftCorner(k, k) * h;
   const Eigen::SelfAdjointEigenSolver<Small> es(0.5 * (v + v.transpose()));

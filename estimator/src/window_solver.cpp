@@ -8,6 +8,7 @@
 #include <ceres/ceres.h>
 #include <ceres/normal_prior.h>
 
+#include "wtim/estimator/free_parameters.h"
 #include "wtim/estimator/row_group_cost.h"
 #include "solver_setup.h"
 #include "wtim/equilibrium.h"
@@ -113,8 +114,10 @@ class IterationReporter : public ceres::IterationCallback {
 /// A^T Q A of one sample (MarginalQuadratic::output_information) from its
 /// channel rows.  Row 0, the load equilibrium, carries the load's error: an
 /// input's.
+/// k x k, on the stack: it is built for every sample of every window.
+using OutputPart = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxFreeParams, kMaxFreeParams>;
 template <typename Jacobian>
-Eigen::MatrixXd output_part(const FitSample& s, const ResidualWhitening* w, const Jacobian& a) {
+OutputPart output_part(const FitSample& s, const ResidualWhitening* w, const Jacobian& a) {
   const auto channels = a.bottomRows(kNumChannels);
   if (w == nullptr || !w->active) return channels.transpose() * channels;
   Eigen::Matrix<double, kNumChannels, 1> variance;
@@ -238,7 +241,7 @@ MarginalQuadratic marginal_quadratic(const FitModel& m, const FitSample* samples
     q.gradient += j_theta.transpose() * residual;
     if (with_scores) {
       q.scores.row(i) = (j_theta.transpose() * residual).transpose();
-      const Eigen::MatrixXd output = output_part(samples[i], whitening != nullptr ? &whitening[i] : nullptr, j_theta);
+      const OutputPart output = output_part(samples[i], whitening != nullptr ? &whitening[i] : nullptr, j_theta);
       q.output_information += output;
       q.information_diagonals.row(i) = j_theta.colwise().squaredNorm();
       q.output_diagonals.row(i) = output.diagonal().transpose();
