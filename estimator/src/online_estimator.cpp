@@ -465,12 +465,21 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
     // alarms per hour without it), and the sandwich where it was used.
     const Eigen::MatrixXd added =
         correlated ? Eigen::MatrixXd(reported.covariance_si - post.covariance_si) : Eigen::MatrixXd();
+    // The output/input split of the noise (score_test.h) only where the
+    // slip errors are white: under a stated correlation the window's scores
+    // hold the slow input errors only in part (the fit absorbed the rest), so
+    // the input factor measured from them is low and the new samples' input
+    // noise exceeds it (rho 0.9 at sigma x 0.5: 9 false alarms with the
+    // split against 2 without, in 6 h).
+    const bool split = !correlated;
     const bool sandwich = estimate_.covariance_kind == CovarianceKind::kSandwich;
     detector_.set_reference_scores(ScoreWindow{q.scores.data(), n, k, q.information.data(),
                                                post.covariance_si.data(), theta_.data(),
                                                sandwich ? reported.covariance_si.data() : nullptr,
-                                               correlated ? added.data() : nullptr, q.output_information.data(),
-                                               q.information_diagonals.data(), q.output_diagonals.data()});
+                                               correlated ? added.data() : nullptr,
+                                               split ? q.output_information.data() : nullptr,
+                                               split ? q.information_diagonals.data() : nullptr,
+                                               split ? q.output_diagonals.data() : nullptr});
   }
   estimate_.value_si = theta_;
   estimate_.covariance_si.setZero();

@@ -58,7 +58,7 @@ TEST(SlipCorrelation, AVanishingCorrelationTimeLeavesTheCovariance) {
 
 /// The last estimate of 30 s of the calibration bench's online drive (two
 /// wheels alternating, slip sigma 0.02, rho 0.9 per wheel sample).
-OnlineEstimate online_last(double tau_s) {
+void drive_online(double tau_s, OnlineEstimator* est, double until_s = 30.0) {
   const test::AccuracyCase c = test::accuracy_cases()[0];
   const ModelConfig truth = test::paper_config(c.file);
   test::DriveNoise noise;
@@ -71,9 +71,13 @@ OnlineEstimate online_last(double tau_s) {
   const FreeParameters free = FreeParameters::parse(c.free);
   NoiseConfig stated;
   stated.input.slip_correlation_time_s = tau_s;
+  EXPECT_TRUE(est->init(start, free, weak_prior(free, start.params), stated, test::iteration_bounded_settings()));
+  d.drive(est, until_s);
+}
+
+OnlineEstimate online_last(double tau_s) {
   OnlineEstimator est;
-  EXPECT_TRUE(est.init(start, free, weak_prior(free, start.params), stated, test::iteration_bounded_settings()));
-  d.drive(&est, 30.0);
+  drive_online(tau_s, &est);
   return est.estimate();
 }
 
@@ -89,6 +93,23 @@ TEST(SlipCorrelation, OnlineTheStatedCorrelationWidensTheWindowsSigma) {
     EXPECT_NEAR(stated.value_si[k], white.value_si[k], 0.1 * white.std_si[k]) << i;
   }
   EXPECT_GT(stated.std_si[2], 1.3 * white.std_si[2]) << "K";
+}
+
+// Under a stated correlation the score test does not split its noise into
+// output and input parts (score_test.h): the window's scores hold a slow slip
+// error only in part, so the input factor they measure is short.  The
+// factors stay exactly one; with white slip errors they are measured.
+TEST(SlipCorrelation, OnlineTheStatedCorrelationLeavesTheScoreTestsNoiseUnsplit) {
+  OnlineEstimator white, stated;
+  const double until_s = 120.0;  // the lagged reference is ready after about two window turnovers
+  drive_online(0.0, &white, until_s);
+  drive_online(test::SweepDrive::correlation_time_s(0.9), &stated, until_s);
+  ASSERT_TRUE(white.change_detector().score_ready() && stated.change_detector().score_ready());
+  const ScoreReference& s = stated.change_detector().score_reference();
+  EXPECT_EQ(s.output_factor, 1.0);
+  EXPECT_EQ(s.input_factor, 1.0);
+  const ScoreReference& w = white.change_detector().score_reference();
+  EXPECT_TRUE(w.output_factor != 1.0 || w.input_factor != 1.0) << "the white run's factors were not measured";
 }
 
 }  // namespace

@@ -106,6 +106,8 @@ class ChangeDetector {
   /// scores are to be taken.
   bool score_ready() const { return active().score.ready; }
   const std::array<double, kMaxFreeParams>& score_theta() const { return active().score.theta; }
+  /// The score test's reference in use (its noise factors, for tests and traces).
+  const ScoreReference& score_reference() const { return active().score; }
   /// Whether the detector can run: a reference of at least min_reference
   /// samples, and at least one test length that can alarm at all.
   bool ready() const { return active().ready; }

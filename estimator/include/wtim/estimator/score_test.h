@@ -100,7 +100,9 @@ struct ScoreWindow {
   /// Optional, for the noise's split (all three or none): the part of
   /// `information` that the output noise gives, sum of A^T Q A (k x k,
   /// column-major; Q the whitened output covariance), and each sample's
-  /// diagonal of A^T A and of A^T Q A (n x k, row-major).
+  /// diagonal of A^T A and of A^T Q A (n x k, row-major).  None: one noise
+  /// factor of one (the online estimator's choice under a stated slip
+  /// correlation, whose variance is not a per-sample moment).
   const double* output_information = nullptr;
   const double* information_diagonals = nullptr;
   const double* output_diagonals = nullptr;
