@@ -9,7 +9,8 @@
 //     phi by 1.5 deg, c by its accuracy bound or K by 15 %, with the delay to
 //     the first alarm (goal: >= 95 % within 10 s);
 //   - over both, estimates flagged converged outside the bounds of every soil
-//     of the run (goal: none).
+//     of the run (goal: none), and of those the ones also flagged
+//     identifiable (their sigma within the accuracy targets).
 //   build/bin/bench_change_detection --list                 the cells
 //   build/bin/bench_change_detection --cells 0:36 --hours 2 --steps 20 [--state-input-noise]
 // prints one markdown row per cell as it finishes, then the totals of its
@@ -114,6 +115,7 @@ struct Tally {
   std::array<long, 3> kind_steps{}, kind_in_time{};
   double delay_sum_s = 0.0;
   long converged = 0, converged_outside = 0;
+  long identifiable_outside = 0;  ///< of those, flagged identifiable (excitation_sufficient) too
   long tested = 0, exceeded = 0;  ///< on the unchanged soil: their ratio should be about p0
   long acquisition_alarms = 0;    ///< in the first 60 s of a step run, from the generic start
   void add(const Tally& o) {
@@ -133,6 +135,7 @@ struct Tally {
     delay_sum_s += o.delay_sum_s;
     converged += o.converged;
     converged_outside += o.converged_outside;
+    identifiable_outside += o.identifiable_outside;
   }
 };
 
@@ -148,7 +151,9 @@ void step_once(Estimator* e, test::SweepDrive* d, const test::AccuracyCase& c, c
   const OnlineEstimate& x = e->est.estimate();
   if (!x.converged) return;
   ++t->converged;
-  if (!inside(c, a, x) && !inside(c, b, x)) ++t->converged_outside;
+  if (inside(c, a, x) || inside(c, b, x)) return;
+  ++t->converged_outside;
+  t->identifiable_outside += x.excitation_sufficient;
 }
 
 Tally false_alarm_run(const Cell& cell, double hours, unsigned seed) {
@@ -204,11 +209,11 @@ std::string cell_name(const Cell& cell) {
 }
 
 void print_row(const std::string& name, const Tally& t) {
-  std::printf("| %s | %.1f | %ld (%ld) | %.3f | %ld / %ld | %ld / %ld | %.1f | %ld / %ld | %ld/%ld, %ld/%ld, %ld/%ld |\n",
+  std::printf("| %s | %.1f | %ld (%ld) | %.3f | %ld / %ld | %ld / %ld | %.1f | %ld / %ld (%ld identifiable) | %ld/%ld, %ld/%ld, %ld/%ld |\n",
               name.c_str(), t.hours, t.false_alarms, t.score_false_alarms,
               t.tested > 0 ? static_cast<double>(t.exceeded) / t.tested : 0.0, t.acquisition_alarms, t.steps,
               t.detected_in_time, t.steps, t.detected > 0 ? t.delay_sum_s / t.detected : 0.0, t.converged_outside,
-              t.converged, t.kind_in_time[0], t.kind_steps[0], t.kind_in_time[1], t.kind_steps[1], t.kind_in_time[2],
+              t.converged, t.identifiable_outside, t.kind_in_time[0], t.kind_steps[0], t.kind_in_time[1], t.kind_steps[1], t.kind_in_time[2],
               t.kind_steps[2]);
   std::fflush(stdout);
 }
