@@ -98,7 +98,10 @@ struct OnlineEstimate {
   Eigen::Matrix<double, kMaxFreeParams, kMaxFreeParams> covariance_si =
       Eigen::Matrix<double, kMaxFreeParams, kMaxFreeParams>::Zero();
   bool valid = false;                  ///< at least one solve since init, reset or change
-  bool converged = false;              ///< the last solve converged, or ended near the window's optimum
+  /// The last solve converged, or ended near the window's optimum, with a fit
+  /// that matches the noise to a factor, the change detector running and every
+  /// free parameter identifiable (excitation_sufficient).
+  bool converged = false;
   bool excitation_sufficient = false;  ///< every free parameter identifiable from the window
   bool residual_consistent = false;    ///< chi-square of the window matches the noise
   CovarianceKind covariance_kind = CovarianceKind::kStatedNoise;  ///< what covariance_si rests on
