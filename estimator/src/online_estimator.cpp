@@ -419,10 +419,32 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
   // the Gauss-Newton model of this window's cost.
   Posterior reported = post;
   estimate_.covariance_kind = CovarianceKind::kStatedNoise;
+  const int k = model_.free.size();
+  const ResidualTable res =
+      residual_table(model_, theta_.data(), samples_.data(), n, sinkage_.data(), memo_of_.data(), whitening_.data());
+  // What the stated correlation adds at the stated noise: the change
+  // detector's error term (below) takes this part only.
+  Eigen::MatrixXd correlation_added;
   if (correlated) {
-    const Eigen::MatrixXd meat = correlated_slip_meat(samples_.data(), n, q.slip_scores.data(), model_.free.size(), tau);
-    reported = with_covariance(post, with_correlated_slip(post.covariance_si, meat, 1.0), prior_, model_.free,
-                               theta_.data(), settings_.accuracy);
+    const Eigen::MatrixXd meat = correlated_slip_meat(samples_.data(), n, q.slip_scores.data(), k, tau);
+    const Eigen::MatrixXd widened = with_correlated_slip(post.covariance_si, meat, 1.0);
+    correlation_added = widened - post.covariance_si;
+    // Without the sandwich nothing else looks at the residuals' size.  As in
+    // the batch fit: residuals wider than the stated noise allows weigh the
+    // data less, by chi2/dof; narrower ones leave the sigma conservative.
+    // (FJS-1, rho 0.9, sigma stated x 0.5: 334 estimates outside the bounds
+    // were flagged identifiable on the stated sigma.)
+    const double chi2_per_dof = res.chi2_per_dof(k);
+    const bool too_wide = chi2_per_dof > 1.0 && !chi2_consistent(res.chi2, res.measurements - k);
+    if (too_wide) {
+      const Posterior scaled = analyse_posterior(q.information / chi2_per_dof, prior_, model_.free, theta_.data(),
+                                                 settings_.accuracy);
+      reported = with_covariance(post, with_correlated_slip(scaled.covariance_si, meat, chi2_per_dof), prior_,
+                                 model_.free, theta_.data(), settings_.accuracy);
+      estimate_.covariance_kind = CovarianceKind::kResidualScaled;
+    } else {
+      reported = with_covariance(post, widened, prior_, model_.free, theta_.data(), settings_.accuracy);
+    }
   }
   if (settings_.sandwich && !correlated && q.scores.rows() == n) {
     const Sandwich hac = sandwich_covariance(post.covariance_si, prior_, q.scores.data(), n, model_.free.size());
@@ -432,9 +454,6 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
     }
   }
   const int iterations = o.iterations;
-  const ResidualTable res =
-      residual_table(model_, theta_.data(), samples_.data(), n, sinkage_.data(), memo_of_.data(), whitening_.data());
-  const int k = model_.free.size();
   // Optimal for its window is not enough to be called converged.  A fit that
   // misses the data by more than converged_max_chi2_per_dof times the noise
   // is a wrong fit (a window that mixed two soils: 45-80).  And no estimate
@@ -470,8 +489,6 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
     // slip correlation adds, since the window's own scores miss the slow
     // errors the fit absorbed (FJS-1, AR(1) slip error rho 0.9: 24 false
     // alarms per hour without it), and the sandwich where it was used.
-    const Eigen::MatrixXd added =
-        correlated ? Eigen::MatrixXd(reported.covariance_si - post.covariance_si) : Eigen::MatrixXd();
     // The output/input split of the noise (score_test.h) only where the
     // slip errors are white: under a stated correlation the window's scores
     // hold the slow input errors only in part (the fit absorbed the rest), so
@@ -483,7 +500,7 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
     detector_.set_reference_scores(ScoreWindow{q.scores.data(), n, k, q.information.data(),
                                                post.covariance_si.data(), theta_.data(),
                                                sandwich ? reported.covariance_si.data() : nullptr,
-                                               correlated ? added.data() : nullptr,
+                                               correlated ? correlation_added.data() : nullptr,
                                                split ? q.output_information.data() : nullptr,
                                                split ? q.information_diagonals.data() : nullptr,
                                                split ? q.output_diagonals.data() : nullptr});

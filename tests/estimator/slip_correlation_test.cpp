@@ -58,13 +58,14 @@ TEST(SlipCorrelation, AVanishingCorrelationTimeLeavesTheCovariance) {
 
 /// The last estimate of 30 s of the calibration bench's online drive (two
 /// wheels alternating, slip sigma 0.02, rho 0.9 per wheel sample).
-void drive_online(double tau_s, OnlineEstimator* est, double until_s = 30.0) {
+void drive_online(double tau_s, OnlineEstimator* est, double until_s = 30.0, double sigma_factor = 1.0) {
   const test::AccuracyCase c = test::accuracy_cases()[0];
   const ModelConfig truth = test::paper_config(c.file);
   test::DriveNoise noise;
   noise.slip_std = 0.02;
   noise.rho = 0.9;
   noise.state_input_sigma = true;
+  noise.sigma_factor = sigma_factor;
   test::SweepDrive d(c, noise, 11);
   d.set_truth(truth);
   const ModelConfig start = test::generic_start(truth, c.shear_param);
@@ -93,6 +94,33 @@ TEST(SlipCorrelation, OnlineTheStatedCorrelationWidensTheWindowsSigma) {
     EXPECT_NEAR(stated.value_si[k], white.value_si[k], 0.1 * white.std_si[k]) << i;
   }
   EXPECT_GT(stated.std_si[2], 1.3 * white.std_si[2]) << "K";
+}
+
+// Under a stated correlation (no sandwich) residuals wider than the stated
+// output sigma allow scale the covariance by chi2/dof, as in the batch fit:
+// at sigma stated x 0.5 the reported sigma is not half the one at the true
+// sigma, and says it rests on the residuals.
+TEST(SlipCorrelation, OnlineResidualsWiderThanStatedScaleTheCorrelatedCovariance) {
+  const double tau_s = test::SweepDrive::correlation_time_s(0.9);
+  OnlineEstimator right, half;
+  drive_online(tau_s, &right);
+  drive_online(tau_s, &half, 30.0, 0.5);
+  const OnlineEstimate& r = right.estimate();
+  const OnlineEstimate& h = half.estimate();
+  ASSERT_TRUE(r.valid && h.valid);
+  EXPECT_EQ(r.covariance_kind, CovarianceKind::kStatedNoise);
+  EXPECT_EQ(h.covariance_kind, CovarianceKind::kResidualScaled);
+  // Unscaled, sigma would be between half the right one (all output noise)
+  // and the right one (all slip error).  chi2/dof scales the slip error's
+  // share too, which was stated right, so the result is conservative: at
+  // least about the right sigma, at most sqrt(chi2/dof) times it.
+  constexpr double kNotHalf = 0.8, kRelativeTolerance = 0.05;
+  ASSERT_GT(h.chi2_per_dof, 1.0);
+  for (int i = 0; i < 3; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    EXPECT_GT(h.std_si[k] / r.std_si[k], kNotHalf) << i;
+    EXPECT_LT(h.std_si[k] / r.std_si[k], std::sqrt(h.chi2_per_dof) * (1.0 + kRelativeTolerance)) << i;
+  }
 }
 
 // Under a stated correlation the score test does not split its noise into
