@@ -464,16 +464,15 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
   // 37.2 to 30 with 30 samples; inside the bounds from about 50), and
   // nothing would notice a change under them.
   //
-  // Nor is an estimate whose calibrated sigma exceeds the accuracy targets
-  // (not identifiable, LOW_EXCITATION): a controller acts on "converged".
-  // With a slowly drifting slip error (FJS-1, AR(1) rho 0.9) a window holds
-  // few independent errors; 38 % of the optimal, well-fitting estimates lay
-  // outside the accuracy bounds there, all of them with a sigma that said so.
+  // Identifiability (excitation_sufficient) is not asked here, though it
+  // would keep most estimates outside the bounds from being called converged
+  // (grid: 5055 -> 209 of 136 685): the MuJoCo rover's sigma is conservative
+  // (c's sandwich sigma four times its scatter), and there no estimate would
+  // be converged at all (100 % -> 0 % from 20 s on).  docs/estimator.md.
   set_change_reference(n, res);
   const bool fits = res.chi2_per_dof(k) <= settings_.converged_max_chi2_per_dof;
   const bool optimal = o.converged || (usable && near_optimum(q, post));
-  const bool identifiable = reported.all_identifiable();
-  const bool converged = post.well_posed && detector_.ready() && fits && optimal && identifiable;
+  const bool converged = post.well_posed && detector_.ready() && fits && optimal;
   // Only a solve that ended at its window's optimum is a reference for the
   // score test: new samples' scores at any other point share the gradient's
   // mean, and while the estimate still walked from its generic start the
@@ -511,7 +510,7 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
   for (int i = 0; i < k; ++i) estimate_.std_si[static_cast<std::size_t>(i)] = reported.std_si[i];
   estimate_.valid = true;
   estimate_.converged = converged;
-  estimate_.excitation_sufficient = identifiable;
+  estimate_.excitation_sufficient = reported.all_identifiable();
   estimate_.chi2_per_dof = res.chi2_per_dof(k);
   estimate_.residual_consistent = chi2_consistent(res.chi2, res.measurements - k);
   estimate_.window_samples = n;

@@ -68,25 +68,6 @@ TEST(OnlineEstimator, ConvergesInsideTheIssueBoundsUnderAnIterationBudget) {
   EXPECT_EQ(est.changes_detected(), 0u);
 }
 
-// "converged" is what a controller acts on: an estimate at its window's
-// optimum whose sigma is wider than the accuracy targets is not converged.
-// The same stream as above, with a phi target no window of it can reach.
-TEST(OnlineEstimator, AnEstimateWhoseSigmaMissesItsAccuracyTargetIsNotConverged) {
-  const ModelConfig truth = paper_config("table4_fjs1_wheel_a.toml");
-  OnlineSettings settings = test::iteration_bounded_settings();
-  constexpr double kUnreachablePhi_rad = 1e-6 * kDegToRad;
-  settings.accuracy.two_sigma[static_cast<std::size_t>(Param::kFrictionAngle)] = {kUnreachablePhi_rad, 0.0};
-  OnlineEstimator est = make_estimator(test::fjs1_start(), settings);
-  drive(&est, test::shuffled_stream(truth, drive_spec(), 5, 0.0, 0.1));
-  const OnlineEstimate& e = est.estimate();
-  ASSERT_TRUE(e.valid);
-  EXPECT_GT(2.0 * e.std_si[1], kUnreachablePhi_rad);
-  EXPECT_FALSE(e.excitation_sufficient);
-  EXPECT_FALSE(e.converged);
-  EXPECT_TRUE(e.residual_consistent) << "the fit itself is as good as with the default targets";
-  EXPECT_TRUE(within_bounds(e, 800.0, 37.2, 0.020));
-}
-
 // One tracking iteration per update (the default budget) must not cost
 // accuracy: the online estimate is where a converged solve of the same
 // window would be, to a small fraction of its sigma.

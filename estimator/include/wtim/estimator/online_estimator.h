@@ -99,8 +99,8 @@ struct OnlineEstimate {
       Eigen::Matrix<double, kMaxFreeParams, kMaxFreeParams>::Zero();
   bool valid = false;                  ///< at least one solve since init, reset or change
   /// The last solve converged, or ended near the window's optimum, with a fit
-  /// that matches the noise to a factor, the change detector running and every
-  /// free parameter identifiable (excitation_sufficient).
+  /// that matches the noise to a factor and the change detector running.
+  /// Not that 2 sigma is within the accuracy targets: trusted() adds that.
   bool converged = false;
   bool excitation_sufficient = false;  ///< every free parameter identifiable from the window
   bool residual_consistent = false;    ///< chi-square of the window matches the noise
