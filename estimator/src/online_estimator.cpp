@@ -404,6 +404,28 @@ bool OnlineEstimator::near_optimum(const MarginalQuadratic& q, const Posterior& 
       .near_optimum(settings_.converged_step_sigmas, settings_.converged_cost_change);
 }
 
+Posterior OnlineEstimator::correlated_posterior(const MarginalQuadratic& q, const Posterior& post,
+                                                const ResidualTable& res, int n, Eigen::MatrixXd* added) {
+  const int k = model_.free.size();
+  const Eigen::MatrixXd meat =
+      correlated_slip_meat(samples_.data(), n, q.slip_scores.data(), k, noise_.input.slip_correlation_time_s);
+  const Eigen::MatrixXd widened = with_correlated_slip(post.covariance_si, meat, 1.0);
+  *added = widened - post.covariance_si;
+  // Without the sandwich nothing else looks at the residuals' size.  As in
+  // the batch fit: residuals wider than the stated noise allows weigh the
+  // data less, by chi2/dof; narrower ones leave the sigma conservative.
+  // (FJS-1, rho 0.9, sigma stated x 0.5: 334 estimates outside the bounds
+  // were flagged identifiable on the stated sigma.)
+  const double chi2_per_dof = res.chi2_per_dof(k);
+  const bool too_wide = chi2_per_dof > 1.0 && !chi2_consistent(res.chi2, res.measurements - k);
+  if (!too_wide) return with_covariance(post, widened, prior_, model_.free, theta_.data(), settings_.accuracy);
+  const Posterior scaled =
+      analyse_posterior(q.information / chi2_per_dof, prior_, model_.free, theta_.data(), settings_.accuracy);
+  estimate_.covariance_kind = CovarianceKind::kResidualScaled;
+  return with_covariance(post, with_correlated_slip(scaled.covariance_si, meat, chi2_per_dof), prior_, model_.free,
+                         theta_.data(), settings_.accuracy);
+}
+
 void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable) {
   // A stated slip correlation (slip_correlation.h) widens the covariance in
   // place of the HAC sandwich, as in the batch fit.
@@ -422,30 +444,8 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
   const int k = model_.free.size();
   const ResidualTable res =
       residual_table(model_, theta_.data(), samples_.data(), n, sinkage_.data(), memo_of_.data(), whitening_.data());
-  // What the stated correlation adds at the stated noise: the change
-  // detector's error term (below) takes this part only.
   Eigen::MatrixXd correlation_added;
-  if (correlated) {
-    const Eigen::MatrixXd meat = correlated_slip_meat(samples_.data(), n, q.slip_scores.data(), k, tau);
-    const Eigen::MatrixXd widened = with_correlated_slip(post.covariance_si, meat, 1.0);
-    correlation_added = widened - post.covariance_si;
-    // Without the sandwich nothing else looks at the residuals' size.  As in
-    // the batch fit: residuals wider than the stated noise allows weigh the
-    // data less, by chi2/dof; narrower ones leave the sigma conservative.
-    // (FJS-1, rho 0.9, sigma stated x 0.5: 334 estimates outside the bounds
-    // were flagged identifiable on the stated sigma.)
-    const double chi2_per_dof = res.chi2_per_dof(k);
-    const bool too_wide = chi2_per_dof > 1.0 && !chi2_consistent(res.chi2, res.measurements - k);
-    if (too_wide) {
-      const Posterior scaled = analyse_posterior(q.information / chi2_per_dof, prior_, model_.free, theta_.data(),
-                                                 settings_.accuracy);
-      reported = with_covariance(post, with_correlated_slip(scaled.covariance_si, meat, chi2_per_dof), prior_,
-                                 model_.free, theta_.data(), settings_.accuracy);
-      estimate_.covariance_kind = CovarianceKind::kResidualScaled;
-    } else {
-      reported = with_covariance(post, widened, prior_, model_.free, theta_.data(), settings_.accuracy);
-    }
-  }
+  if (correlated) reported = correlated_posterior(q, post, res, n, &correlation_added);
   if (settings_.sandwich && !correlated && q.scores.rows() == n) {
     const Sandwich hac = sandwich_covariance(post.covariance_si, prior_, q.scores.data(), n, model_.free.size());
     if (hac.used) {

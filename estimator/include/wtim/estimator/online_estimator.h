@@ -176,6 +176,11 @@ class OnlineEstimator {
   /// Whether one more Gauss-Newton step would move theta by at most
   /// converged_step_sigmas, or lower the cost by at most converged_cost_change.
   bool near_optimum(const MarginalQuadratic& q, const Posterior& post) const;
+  /// The covariance to report under a stated slip correlation (no sandwich),
+  /// and in `added` what the correlation adds at the stated noise, for the
+  /// change detector's error term.  Sets covariance_kind when it scales.
+  Posterior correlated_posterior(const MarginalQuadratic& q, const Posterior& post, const ResidualTable& res, int n,
+                                 Eigen::MatrixXd* added);
 
   FitModel model_;
   Prior prior_;
