@@ -209,12 +209,13 @@ std::string cell_name(const Cell& cell) {
 }
 
 void print_row(const std::string& name, const Tally& t) {
-  std::printf("| %s | %.1f | %ld (%ld) | %.3f | %ld / %ld | %ld / %ld | %.1f | %ld / %ld (%ld identifiable) | %ld/%ld, %ld/%ld, %ld/%ld |\n",
+  std::printf("| %s | %.1f | %ld (%ld) | %.3f | %ld / %ld | %ld / %ld | %.1f | %ld / %ld (%ld identifiable) "
+              "| %ld/%ld, %ld/%ld, %ld/%ld |\n",
               name.c_str(), t.hours, t.false_alarms, t.score_false_alarms,
               t.tested > 0 ? static_cast<double>(t.exceeded) / t.tested : 0.0, t.acquisition_alarms, t.steps,
               t.detected_in_time, t.steps, t.detected > 0 ? t.delay_sum_s / t.detected : 0.0, t.converged_outside,
-              t.converged, t.identifiable_outside, t.kind_in_time[0], t.kind_steps[0], t.kind_in_time[1], t.kind_steps[1], t.kind_in_time[2],
-              t.kind_steps[2]);
+              t.converged, t.identifiable_outside, t.kind_in_time[0], t.kind_steps[0], t.kind_in_time[1],
+              t.kind_steps[1], t.kind_in_time[2], t.kind_steps[2]);
   std::fflush(stdout);
 }
 

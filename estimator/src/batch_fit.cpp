@@ -167,7 +167,7 @@ FitResult fit_batch(FitInput input, const BatchFitSettings& settings) {
   const bool estimated = std::any_of(source.begin(), source.end(),
                                      [](NoiseSource s) { return s == NoiseSource::kRobustEstimate; });
   if (estimated) r.covariance_kind = CovarianceKind::kResidualScaled;
-  if (r.chi2_per_dof > 1.0 && !chi2_consistent(r.chi2_per_dof * r.dof, r.dof)) {
+  if (chi2_above_noise(r.chi2_per_dof * r.dof, r.dof)) {
     r.covariance_kind = CovarianceKind::kResidualScaled;
     r.covariance_scale = r.chi2_per_dof;
     r.posterior =

@@ -356,7 +356,7 @@ JointAgreement agreement_test(const std::vector<Part>& parts, const JointFitInpu
   // The joint solution is the alone ones constrained, so delta >= 0 up to
   // the solvers' tolerance.
   a.delta_chi2 = std::max(0.0, a.joint_chi2 - a.alone_chi2);
-  if (dof_alone > 0 && a.alone_chi2 > dof_alone && !chi2_consistent(a.alone_chi2, dof_alone)) {
+  if (chi2_above_noise(a.alone_chi2, dof_alone)) {
     a.scale = a.alone_chi2 / dof_alone;
   }
   a.p_value = chi2_survival(a.delta_chi2 / a.scale, a.dof);
@@ -451,7 +451,7 @@ JointFitResult fit_joint(JointFitInput in, const BatchFitSettings& settings) {
                        [](NoiseSource s) { return s == NoiseSource::kRobustEstimate; });
   });
   if (estimated) r.covariance_kind = CovarianceKind::kResidualScaled;
-  if (r.chi2_per_dof > 1.0 && !chi2_consistent(r.chi2_per_dof * r.dof, r.dof)) {  // as fit_batch
+  if (chi2_above_noise(r.chi2_per_dof * r.dof, r.dof)) {  // as fit_batch
     r.covariance_kind = CovarianceKind::kResidualScaled;
     r.covariance_scale = r.chi2_per_dof;
     r.posterior = joint_posterior(q.information / r.covariance_scale, prior, parts, x, settings.accuracy);

@@ -416,9 +416,9 @@ Posterior OnlineEstimator::correlated_posterior(const MarginalQuadratic& q, cons
   // data less, by chi2/dof; narrower ones leave the sigma conservative.
   // (FJS-1, rho 0.9, sigma stated x 0.5: 334 estimates outside the bounds
   // were flagged identifiable on the stated sigma.)
+  if (!chi2_above_noise(res.chi2, res.measurements - k))
+    return with_covariance(post, widened, prior_, model_.free, theta_.data(), settings_.accuracy);
   const double chi2_per_dof = res.chi2_per_dof(k);
-  const bool too_wide = chi2_per_dof > 1.0 && !chi2_consistent(res.chi2, res.measurements - k);
-  if (!too_wide) return with_covariance(post, widened, prior_, model_.free, theta_.data(), settings_.accuracy);
   const Posterior scaled =
       analyse_posterior(q.information / chi2_per_dof, prior_, model_.free, theta_.data(), settings_.accuracy);
   estimate_.covariance_kind = CovarianceKind::kResidualScaled;

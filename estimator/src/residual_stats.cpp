@@ -125,4 +125,6 @@ bool chi2_consistent(double chi2, int dof) {
   return std::abs(z) <= kZ999;
 }
 
+bool chi2_above_noise(double chi2, int dof) { return dof > 0 && chi2 > dof && !chi2_consistent(chi2, dof); }
+
 }  // namespace wtim::estimator

@@ -56,8 +56,9 @@ TEST(SlipCorrelation, AVanishingCorrelationTimeLeavesTheCovariance) {
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(tiny.posterior.std_si[i] / white.posterior.std_si[i], 1.0, 1e-9);
 }
 
-/// The last estimate of 30 s of the calibration bench's online drive (two
-/// wheels alternating, slip sigma 0.02, rho 0.9 per wheel sample).
+/// The calibration bench's online drive (two wheels alternating, slip sigma
+/// 0.02, rho 0.9 per wheel sample, output sigma stated x sigma_factor) for
+/// until_s through `est`.
 void drive_online(double tau_s, OnlineEstimator* est, double until_s = 30.0, double sigma_factor = 1.0) {
   const test::AccuracyCase c = test::accuracy_cases()[0];
   const ModelConfig truth = test::paper_config(c.file);
@@ -76,6 +77,7 @@ void drive_online(double tau_s, OnlineEstimator* est, double until_s = 30.0, dou
   d.drive(est, until_s);
 }
 
+/// The last estimate of 30 s of that drive.
 OnlineEstimate online_last(double tau_s) {
   OnlineEstimator est;
   drive_online(tau_s, &est);

@@ -43,5 +43,9 @@ std::array<ChannelReport, kNumChannels> channel_reports(const ResidualTable& res
 /// Whether chi2 over dof degrees of freedom is inside the central 99.8 % of
 /// its distribution (Wilson-Hilferty), i.e. the residuals match the noise.
 bool chi2_consistent(double chi2, int dof);
+/// Whether chi2 over dof lies above that central 99.8 %: residuals wider than
+/// the stated noise allows, which weigh the data less by chi2/dof (the batch,
+/// joint and online fits' one rule).
+bool chi2_above_noise(double chi2, int dof);
 
 }  // namespace wtim::estimator
