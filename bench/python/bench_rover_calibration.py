@@ -64,6 +64,7 @@ def one_seed(task):
     row = {"seed": seed, "cell": cell, "estimates": len(df),
            "converged_from_20s": float(((df.quality_flags & 1) != 0)[df.time_s - EPOCH_S >= 20.0].mean())}
     for p, (value, std) in COLUMNS.items():
+        row[p], row[f"std_{p}"] = last[value], last[std]
         row[f"z_{p}"] = (last[value] - TRUTH[p]) / last[std] if last[std] > 0 else math.nan
     return row
 
@@ -91,6 +92,11 @@ def report(rows):
         mean = ", ".join(f"{g[f'z_{p}'].mean():+.2f}" for p in COLUMNS)
         print(f"| {cell} | {n} | {' | '.join(cov)} | {rms} | {mean} | {100 * g.converged_from_20s.mean():.0f} % |")
     print(f"\n✗: outside the 99.9 % binomial interval of 68.3 % / 95.4 % at that many seeds.")
+    # A sigma that covers too much or too little: the seeds' own scatter against the mean reported sigma.
+    if all(p in rows for p in COLUMNS):
+        for cell, g in rows.groupby("cell"):
+            ratio = ", ".join(f"{p} {g[p].std() / g[f'std_{p}'].mean():.2f}" for p in COLUMNS)
+            print(f"{cell}: scatter of the last estimate over the seeds / mean sigma: {ratio}")
 
 
 def main():

@@ -1,5 +1,7 @@
 // The emulated drives of scenario 3 make no heap allocation per step: they
 // stand for motor controllers, whose cyclic messages come from fixed state.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "allocation_hook.h"
@@ -18,6 +20,8 @@ TEST(HilDrivesAllocation, StepIsAllocationFree) {
   Simulation sim(spec);
   DriveEmulator drives(spec.hil, spec.wheels.size());
   CountingSink sink;
+  constexpr double kDurationS = 3.0;
+  const long steps = std::lround(kDurationS / spec.timestep_s);
   for (int k = 0; k < 200; ++k) {  // warm-up, and the schedules' start
     sim.step();
     drives.step(sim, spec.hil.epoch_s + sim.time_s(), sink);
@@ -26,14 +30,16 @@ TEST(HilDrivesAllocation, StepIsAllocationFree) {
   const long before = sink.frames;
   {
     test::CountAllocations guard;
-    for (int k = 0; k < 3000; ++k) {
+    for (long k = 0; k < steps; ++k) {
       sim.step();
       drives.step(sim, spec.hil.epoch_s + sim.time_s(), sink);
     }
     allocations = guard.count();
   }
   EXPECT_EQ(allocations, 0);
-  EXPECT_GT(sink.frames - before, 3000 / 10 * static_cast<long>(spec.wheels.size())) << "frames went out";
+  // Two 100 Hz streams per wheel (encoder, Iq): more than one frame per 10 ms each.
+  EXPECT_GT(sink.frames - before, std::lround(kDurationS * spec.hil.encoder_hz) * static_cast<long>(spec.wheels.size()))
+      << "frames went out";
 }
 
 }  // namespace

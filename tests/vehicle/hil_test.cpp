@@ -173,7 +173,8 @@ TEST(HilInputs, MessagesGoOutAtTheirRateOnTheLogsClock) {
   {
     lcm::LogFile log(path, "w");
     ASSERT_TRUE(log.good());
-    for (int k = 0; k < 1000; ++k) {
+    const long steps = std::lround(1.0 / spec.timestep_s);  // 1 s
+    for (long k = 0; k < steps; ++k) {
       sim.step();
       inputs.step(sim, spec.hil.epoch_s + sim.time_s(), &log);
     }
