@@ -261,6 +261,10 @@ void OnlineEstimator::restart_after_change(std::uint64_t onset_sequence) {
 }
 
 void OnlineEstimator::set_change_reference(int n, const ResidualTable& res) {
+  if (n == 0) {  // no reference from this solve
+    detector_.set_reference(reference_.data(), 0, model_.free.size(), 0.0);
+    return;
+  }
   for (int i = 0; i < n; ++i) reference_[static_cast<std::size_t>(i)] = NormalisedResidual{};
   for (int c = 0; c < kNumChannels; ++c) {
     const auto k = static_cast<std::size_t>(c);
@@ -469,9 +473,18 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
   // (grid: 5055 -> 209 of 136 685): the MuJoCo rover's sigma is conservative
   // (c's sandwich sigma four times its scatter), and there no estimate would
   // be converged at all (100 % -> 0 % from 20 s on).  docs/estimator.md.
-  set_change_reference(n, res);
   const bool fits = res.chi2_per_dof(k) <= settings_.converged_max_chi2_per_dof;
   const bool optimal = o.converged || (usable && near_optimum(q, post));
+  // Only a solve that ended at its window's optimum is a reference for the
+  // exceedance count, as for the score test below: the count's tau is the
+  // quantile of in-sample residuals at the optimum.  Short of it the
+  // residuals carry the estimate's walk from its start, not the noise, and
+  // new samples that the walk had not reached exceed it.  On the MuJoCo
+  // rover the first 14 solves (to 4.4 s) stopped short, walking from c 0,
+  // phi 4 deg, K 0.7 mm, and the count alarmed on the axle split's first
+  // samples at 4.7-6.6 s on an unchanged soil (10 of 10 exceeding).  An
+  // empty reference keeps the lag in step (the detector does not run on it).
+  set_change_reference(post.well_posed && optimal ? n : 0, res);
   const bool converged = post.well_posed && detector_.ready() && fits && optimal;
   // Only a solve that ended at its window's optimum is a reference for the
   // score test: new samples' scores at any other point share the gradient's
