@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Where the MuJoCo rover's remaining misfit and bias come from (docs/vehicle.md,
 "What is left"; issue 16).  Runs rover4-hil for 60 s with its sensor noise off
-and the plant logged every step (1 ms), replays it through wtim-node, and
+and the plant logged every step, replays it through wtim-node, and
 compares what the node saw with the plant's own state at the same CAN frames:
 
  1. the two-step limit cycle near zero slip: the slip's second difference
@@ -16,7 +16,7 @@ compares what the node saw with the plant's own state at the same CAN frames:
 
     PYTHONPATH=build/python /usr/bin/python3 examples/rover_misfit_sources.py [--out DIR]
 
-Takes about 30 s.
+Takes about 20 s (the plant's log of every step is 0.1 GB).
 """
 import argparse
 import json
@@ -56,8 +56,9 @@ def run(out):
         assert n == 1, key
     out.mkdir(parents=True, exist_ok=True)
     (out / "rover.toml").write_text(text)
+    step_s = re.search(r"^timestep = ([^\s#]+)", text, flags=re.M).group(1)  # log every step: the cycle is two
     subprocess.run([_paths.binary("wtim-vehicle"), "--scenario", "rover4-hil", "--config", str(out / "rover.toml"),
-                    "--duration", "60", "--out", str(out), "--no-plots", "--log-interval", "0.001"],
+                    "--duration", "60", "--out", str(out), "--no-plots", "--log-interval", step_s],
                    check=True, capture_output=True)
     subprocess.run([_paths.binary("wtim-node"), "--config", str(NODE_CONFIG), "--replay", str(out / "bus.log"),
                     "--replay-lcm", str(out / "inputs.lcmlog"), "--lcm-url", f"file://{out / 'node.lcmlog'}?mode=w",
