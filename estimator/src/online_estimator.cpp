@@ -471,8 +471,9 @@ void OnlineEstimator::refresh_estimate(int n, const SolveOutcome& o, bool usable
   // Identifiability (excitation_sufficient) is not asked here, though it
   // would keep most estimates outside the bounds from being called converged
   // (grid: 5055 -> 209 of 136 685): the MuJoCo rover's sigma is conservative
-  // (c's sandwich sigma four times its scatter), and there no estimate would
-  // be converged at all (100 % -> 0 % from 20 s on).  docs/estimator.md.
+  // (at its old 1 ms step c's sandwich sigma was four times its scatter), and
+  // there no estimate was converged at all (100 % -> 0 % from 20 s on).
+  // docs/estimator.md.
   const bool fits = res.chi2_per_dof(k) <= settings_.converged_max_chi2_per_dof;
   const bool optimal = o.converged || (usable && near_optimum(q, post));
   // Only a solve that ended at its window's optimum is a reference for the
