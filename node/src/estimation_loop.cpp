@@ -43,6 +43,24 @@ void ResidualTracker::add(std::size_t wheel, double residual_Nm) {
   const double a = 1.0 / std::min(count[wheel], kSamples);
   mean_Nm[wheel] += a * (residual_Nm - mean_Nm[wheel]);
   mean_sq_Nm2[wheel] += a * (residual_Nm * residual_Nm - mean_sq_Nm2[wheel]);
+  if (count[wheel] > 1.0) {
+    const double b = 1.0 / std::min(count[wheel] - 1.0, kSamples);
+    lag_product_Nm2[wheel] += b * (residual_Nm * last_Nm[wheel] - lag_product_Nm2[wheel]);
+  }
+  last_Nm[wheel] = residual_Nm;
+}
+
+double ResidualTracker::long_run_factor(std::size_t wheel) const {
+  const double m = mean_Nm[wheel];
+  const double variance = mean_sq_Nm2[wheel] - m * m;
+  const double n = count[wheel] < kSamples ? count[wheel] : 2.0 * kSamples - 1.0;
+  if (!(variance > 0.0) || n < 4.0) return 1.0;
+  // The lag-1 autocorrelation of n samples about their own mean is biased
+  // low by about (1 + 3 rho) / n (Kendall 1954): undone here, since at rho
+  // 0.9 and n 99 it halves the factor.
+  const double sample_rho = (lag_product_Nm2[wheel] - m * m) / variance;
+  const double rho = std::clamp((sample_rho + 1.0 / n) / (1.0 - 3.0 / n), 0.0, kMaxLagCorrelation);
+  return (1.0 + rho) / (1.0 - rho);
 }
 
 double ResidualTracker::rms_Nm(std::size_t num_wheels) const {
@@ -67,7 +85,10 @@ std::int32_t ResidualTracker::disagreeing_wheels(std::size_t num_wheels) const {
   for (std::size_t w = 0; w < num_wheels; ++w) {
     tested[w] = count[w] >= kMinSamples;
     const double scatter = std::max(mean_sq_Nm2[w] - mean_Nm[w] * mean_Nm[w], 0.0);
-    variance[w] = scatter / (count[w] < kSamples ? count[w] : kSteadySamples);
+    // An AR(1) long-run factor: on the MuJoCo rover the residuals follow the
+    // slip sweep (4 s), and with the white-noise variance one wheel of four
+    // was flagged on 7.5 % of seed 3's estimates on an unchanged soil.
+    variance[w] = long_run_factor(w) * scatter / (count[w] < kSamples ? count[w] : kSteadySamples);
   }
   std::int32_t mask = 0;
   std::array<double, drivers::kMaxWheels> others{};

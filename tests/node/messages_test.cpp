@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "wtim/estimator/free_parameters.h"
@@ -69,6 +71,37 @@ TEST(ResidualTracker, FalseAlarmRateOnAgreeingWheelsWithUnequalNoise) {
     ++tests;
     flagged += t.disagreeing_wheels(kSigma_Nm.size()) != 0 ? 1 : 0;
   }
+  EXPECT_LT(static_cast<double>(flagged) / tests, kMaxFlaggedFraction) << flagged << " of " << tests;
+}
+
+// The same, with residuals correlated from one block mean to the next, as
+// a misfit that follows the slip sweep makes them (AR(1), rho 0.9): the white
+// variance of a running mean is about (1 + rho) / (1 - rho) = 19 times too
+// small, and the gate flagged a wheel on 73 % of the tests (seed 11).
+TEST(ResidualTracker, FalseAlarmRateOnAgreeingWheelsWithCorrelatedResiduals) {
+  constexpr std::array<double, 4> kSigma_Nm = {0.01, 0.01, 0.02, 0.02};
+  constexpr double kRho = 0.9;
+  constexpr int kSeeds = 5;  // one seed's count is a handful: pooled, the rate is measured
+  constexpr int kSamplesPerWheel = 100000;
+  constexpr int kTestEvery = 10;
+  constexpr double kMaxFlaggedFraction = 1e-3;  ///< as for white residuals (measured 5e-4)
+  int tests = 0, flagged = 0;
+  for (int seed = 0; seed < kSeeds; ++seed) {
+    std::mt19937 rng(11 + seed);
+    std::normal_distribution<double> unit(0.0, 1.0);
+    ResidualTracker t;
+    std::array<double, 4> state{};
+    for (int i = 0; i < kSamplesPerWheel; ++i) {
+      for (std::size_t w = 0; w < kSigma_Nm.size(); ++w) {
+        state[w] = kRho * state[w] + std::sqrt(1.0 - kRho * kRho) * kSigma_Nm[w] * unit(rng);
+        t.add(w, state[w]);
+      }
+      if (i % kTestEvery != 0) continue;
+      ++tests;
+      flagged += t.disagreeing_wheels(kSigma_Nm.size()) != 0 ? 1 : 0;
+    }
+  }
+  std::printf("flagged on %d of %d tests\n", flagged, tests);
   EXPECT_LT(static_cast<double>(flagged) / tests, kMaxFlaggedFraction) << flagged << " of " << tests;
 }
 

@@ -51,14 +51,23 @@ struct ResidualTracker {
   static constexpr double kMinSamples = 10.0;
   std::array<double, drivers::kMaxWheels> mean_Nm{};
   std::array<double, drivers::kMaxWheels> mean_sq_Nm2{};
+  /// Running mean of r_t r_(t-1): with the others, the residuals' lag-1
+  /// autocorrelation, which widens the standard error of a running mean.
+  std::array<double, drivers::kMaxWheels> lag_product_Nm2{};
+  std::array<double, drivers::kMaxWheels> last_Nm{};
   std::array<double, drivers::kMaxWheels> count{};
   void add(std::size_t wheel, double residual_Nm);
   bool seen(std::size_t wheel) const { return count[wheel] > 0.0; }
   double rms_Nm(std::size_t num_wheels) const;
   /// Bit w set: wheel w's mean residual stands out from the fleet's by more
   /// than kDisagreeSigmas standard errors of that mean, from the wheel's own
-  /// scatter (the wheels' noise differs with their load).
+  /// scatter (the wheels' noise differs with their load) and its lag-1
+  /// autocorrelation (consecutive block means share their misfit).
   std::int32_t disagreeing_wheels(std::size_t num_wheels) const;
+  /// The long-run variance factor (1 + rho) / (1 - rho) of wheel w's
+  /// residuals, rho their lag-1 autocorrelation clipped to [0, kMaxLagCorrelation].
+  double long_run_factor(std::size_t wheel) const;
+  static constexpr double kMaxLagCorrelation = 0.95;
   bool wheel_disagrees(std::size_t num_wheels) const { return disagreeing_wheels(num_wheels) != 0; }
   void reset() { *this = ResidualTracker{}; }
 };
