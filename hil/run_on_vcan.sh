@@ -73,4 +73,18 @@ if ((prepare)); then
   exit 0
 fi
 [[ -n "$out" ]] || { echo "run_on_vcan: --out DIR is required" >&2; exit 64; }
-exec "$here/vcan_guest.sh" --out "$out" -- "$@"
+# A run whose rig check failed is run once more.  "rig too slow" (the QEMU
+# guest fell behind the bus, tests/hil/support/rig_headroom.cpp) says the
+# scenario's criteria are no verdict on the product, and in a software-emulated
+# guest it comes from the host, not the node: twice in 24 December's full runs,
+# each time passing on the rerun straight after.  The second run's result
+# stands; the first run's console is kept beside it.
+status=0
+"$here/vcan_guest.sh" --out "$out" -- "$@" || status=$?
+if ((status != 0 && status != EXIT_SKIP)) && grep -q "rig too slow:" "$out/console.log" 2>/dev/null; then
+  mv "$out/console.log" "$out/console.rig-too-slow.log"
+  echo "run_on_vcan: the rig fell behind (see $out/console.rig-too-slow.log); running once more"
+  status=0
+  "$here/vcan_guest.sh" --out "$out" -- "$@" || status=$?
+fi
+exit "$status"
