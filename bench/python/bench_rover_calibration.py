@@ -12,7 +12,7 @@ Cells: `plant` (the rover's noise levels of data/vehicle/rover4-hil.toml) and
 `ground_speed_x3` (3 mm/s on every ground-speed component instead of 1).
 Resumable: each seed's row is appended to DIR/<cell>.csv, and seeds already
 there are not run again.  The table is printed from everything in the file.
-Takes about 8 s of CPU per seed.
+Takes about 10 s of CPU per seed (the plant steps at 0.25 ms since 24 December).
 """
 import argparse
 import math
