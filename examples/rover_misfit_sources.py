@@ -118,6 +118,7 @@ def fits(table, out):
     print(f"3. batch fits of the last {WINDOW_S:.0f} s ({len(last)} block means), "
           "true inputs with one replaced by the node's:")
     config = fit_config(out)
+    failed = 0
     for label, swap in [("plant's truth", None), ("node's slip", "slip"), ("node's load", "load_N"),
                         ("node's torque", "torque_Nm"), ("all the node's", "all")]:
         data = pd.DataFrame({"slip": last.true_slip, "load_N": last.true_load_N, "torque_Nm": last.true_torque_Nm,
@@ -128,13 +129,16 @@ def fits(table, out):
         data.to_csv(csv, index=False)
         r = subprocess.run([_paths.binary("wtim"), "fit", "--config", str(config), "--data", str(csv), "--quiet"],
                            capture_output=True, text=True)
-        if r.returncode != 0:
-            print(f"   {label}: the fit failed: {r.stderr.strip()}")
+        result = json.loads(r.stdout) if r.returncode == 0 else {}
+        if r.returncode != 0 or result.get("failed"):  # a failed fit is never printed as a soil
+            print(f"   {label}: the fit failed: {r.stderr.strip() or result.get('failed')}")
+            failed += 1
             continue
-        p = json.loads(r.stdout)["params"]
+        p = result["params"]
         c, phi, K = (p[k] for k in ("soil.cohesion", "soil.friction_angle_deg", "soil.shear_modulus"))
         print(f"   {label:15s} c {c['value']:6.0f} ± {c['std']:3.0f} Pa, phi {phi['value']:5.2f} ± {phi['std']:.2f} deg, "
               f"K {1e3 * K['value']:5.2f} ± {1e3 * K['std']:.2f} mm")
+    return failed
 
 
 def main():
@@ -147,7 +151,7 @@ def main():
     states["t"] = states.sample_utime * 1e-6 - EPOCH_S
     model = wtim.Model.from_toml(TRUTH)
     limit_cycle(forces)
-    fits(blocks(states, forces, model), out)
+    return 1 if fits(blocks(states, forces, model), out) else 0
 
 
 if __name__ == "__main__":

@@ -53,7 +53,7 @@ void ResidualTracker::add(std::size_t wheel, double residual_Nm) {
 double ResidualTracker::long_run_factor(std::size_t wheel) const {
   const double m = mean_Nm[wheel];
   const double variance = mean_sq_Nm2[wheel] - m * m;
-  const double n = count[wheel] < kSamples ? count[wheel] : 2.0 * kSamples - 1.0;
+  const double n = effective_samples(wheel);
   if (!(variance > 0.0) || n < 4.0) return 1.0;
   // The lag-1 autocorrelation of n samples about their own mean is biased
   // low by about (1 + 3 rho) / n (Kendall 1954): undone here, since at rho
@@ -77,9 +77,6 @@ std::int32_t ResidualTracker::disagreeing_wheels(std::size_t num_wheels) const {
   // that stands out does not drag the reference of the rest with it (with a
   // mean over the fleet, a 0.5 N.m offset on one wheel of four flagged all
   // four).  Two wheels cannot say which of them is off: both are flagged.
-  // The samples behind an exponential mean of memory N: (2N - 1), so that
-  // its variance is sigma^2 / that; a plain mean of n < N has n.
-  constexpr double kSteadySamples = 2.0 * kSamples - 1.0;
   std::array<double, drivers::kMaxWheels> variance{};  // of each wheel's mean
   std::array<bool, drivers::kMaxWheels> tested{};
   for (std::size_t w = 0; w < num_wheels; ++w) {
@@ -88,7 +85,7 @@ std::int32_t ResidualTracker::disagreeing_wheels(std::size_t num_wheels) const {
     // An AR(1) long-run factor: on the MuJoCo rover the residuals follow the
     // slip sweep (4 s), and with the white-noise variance one wheel of four
     // was flagged on 7.5 % of seed 3's estimates on an unchanged soil.
-    variance[w] = long_run_factor(w) * scatter / (count[w] < kSamples ? count[w] : kSteadySamples);
+    variance[w] = long_run_factor(w) * scatter / effective_samples(w);
   }
   std::int32_t mask = 0;
   std::array<double, drivers::kMaxWheels> others{};

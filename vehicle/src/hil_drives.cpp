@@ -40,13 +40,8 @@ void DriveEmulator::step(const Simulation& sim, double bus_time_s, plant::FrameS
   }
   for (std::size_t w = 0; w < schedules_.size(); ++w) {
     for (const plant::Cyclic m : kSent) {
-      // A drive is sampled at the physics step: a message goes out at the
-      // step nearest its due time, with that step's state and time.  Nearest,
-      // not next: the bus clock is Unix time (resolution 0.2 us at 1.7e9 s),
-      // and a message due on a step would otherwise go out one step late
-      // whenever rounding put its due time a hair after it (at 4 kHz every
-      // twentieth frame did, so a 10 ms stream jittered by +-0.25 ms).
-      while (schedules_[w].due_s(m) <= bus_time_s + 0.5 * sim.spec().timestep_s) {
+      // A drive is sampled at the physics step (due_at_step).
+      while (due_at_step(schedules_[w].due_s(m), bus_time_s, sim.spec().timestep_s)) {
         sink.send(encode(sim, w, m, bus_time_s));
         schedules_[w].advance(m);
         ++frames_sent_;

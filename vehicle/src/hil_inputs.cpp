@@ -114,9 +114,8 @@ void InputEmulator::step(const Simulation& sim, double bus_time_s, lcm::LogFile*
     started_ = true;
   }
   const double period_s = 1.0 / hil_.inputs_hz;
-  // Counting ticks rather than adding periods keeps a long run free of drift;
-  // a message goes out at the step nearest its due time (see DriveEmulator::step).
-  while (start_s_ + static_cast<double>(ticks_) * period_s <= bus_time_s + 0.5 * sim.spec().timestep_s) {
+  // Counting ticks rather than adding periods keeps a long run free of drift.
+  while (due_at_step(start_s_ + static_cast<double>(ticks_) * period_s, bus_time_s, sim.spec().timestep_s)) {
     ++ticks_;
     const std::int64_t utime = lcm_inputs::s_to_utime(bus_time_s);
     write(log, channel::kGroundSpeed, ground_speed(sim, utime), utime);

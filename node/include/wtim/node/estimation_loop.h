@@ -67,6 +67,11 @@ struct ResidualTracker {
   /// The long-run variance factor (1 + rho) / (1 - rho) of wheel w's
   /// residuals, rho their lag-1 autocorrelation clipped to [0, kMaxLagCorrelation].
   double long_run_factor(std::size_t wheel) const;
+  /// The samples behind wheel w's running mean: its count, then (2N - 1) for
+  /// the exponential mean of memory N, whose variance is sigma^2 / that.
+  double effective_samples(std::size_t wheel) const {
+    return count[wheel] < kSamples ? count[wheel] : 2.0 * kSamples - 1.0;
+  }
   static constexpr double kMaxLagCorrelation = 0.95;
   bool wheel_disagrees(std::size_t num_wheels) const { return disagreeing_wheels(num_wheels) != 0; }
   void reset() { *this = ResidualTracker{}; }

@@ -41,6 +41,17 @@ struct ChassisState {
   double yaw_rate_rad_s() const { return omega_0_rad_s.z(); }
 };
 
+/// Whether a message of a HIL emulator due at due_s goes out at the physics
+/// step whose bus time is bus_time_s: at the step nearest its due time, with
+/// that step's state and time.  Nearest, not next: the bus clock is Unix time
+/// (resolution 0.2 us at 1.7e9 s), and a message due on a step would otherwise
+/// go out one step late whenever rounding put its due time a hair after it
+/// (at 4 kHz every twentieth frame did, so a 10 ms stream jittered by
+/// +-0.25 ms and the node lost one block mean in 40).
+inline bool due_at_step(double due_s, double bus_time_s, double timestep_s) {
+  return due_s <= bus_time_s + 0.5 * timestep_s;
+}
+
 class Simulation {
  public:
   explicit Simulation(const VehicleSpec& spec);
