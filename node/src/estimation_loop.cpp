@@ -299,7 +299,7 @@ void EstimationLoop::solve() {
 
 void EstimationLoop::feed_forward_on_thread() {
   ff_on_thread_ = true;
-  tabulator_ = std::make_unique<FeedForwardTabulator>(ff_inputs_.get(), feed_forward_grid(*config_), config_->real_time);
+  tabulator_ = std::make_unique<FeedForwardTabulator>(ff_inputs_.get(), feed_forward_grid(*config_));
 }
 
 double EstimationLoop::feed_forward_table_build_s() const {

@@ -1,6 +1,10 @@
 #include "wtim/node/feed_forward_tabulator.h"
 
+#include "wtim/node/real_time.h"
+
 #include <pthread.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <utility>
@@ -20,9 +24,8 @@ void build_table(const TableRequest& r, const estimator::FeedForwardGrid& grid,
   table->publish();
 }
 
-FeedForwardTabulator::FeedForwardTabulator(FeedForwardInputs* inputs, estimator::FeedForwardGrid grid,
-                                           RealTimeSettings rt)
-    : inputs_(inputs), grid_(std::move(grid)), rt_(rt), thread_([this] { run(); }) {}
+FeedForwardTabulator::FeedForwardTabulator(FeedForwardInputs* inputs, estimator::FeedForwardGrid grid)
+    : inputs_(inputs), grid_(std::move(grid)), thread_([this] { run(); }) {}
 
 FeedForwardTabulator::~FeedForwardTabulator() {
   {
@@ -49,7 +52,9 @@ void FeedForwardTabulator::wait_idle() {
 
 void FeedForwardTabulator::run() {
   pthread_setname_np(pthread_self(), "wtim-ff-table");
-  (void)lower_estimation_priority(rt_);  // raising a nice value needs no privilege: it does not fail
+  // Raising a nice value needs no privilege: it does not fail.
+  (void)set_calling_thread_nice(kFeedForwardTableNice, "the feed-forward table's nice value");
+  tid_.store(static_cast<long>(::syscall(SYS_gettid)), std::memory_order_relaxed);
   TableRequest r;
   for (;;) {
     {

@@ -42,16 +42,20 @@ std::vector<std::string> apply_thread_real_time(const RealTimeSettings& rt, pthr
   return lines;
 }
 
-std::vector<std::string> lower_estimation_priority(const RealTimeSettings& rt) {
+std::vector<std::string> set_calling_thread_nice(int nice, const std::string& what) {
   std::vector<std::string> lines;
-  if (rt.estimation_nice <= 0) return lines;
   // On Linux a nice value belongs to a thread (its tid), not the process.
   const auto tid = static_cast<id_t>(::syscall(SYS_gettid));
-  if (::setpriority(PRIO_PROCESS, tid, rt.estimation_nice) != 0) {
-    lines.push_back("[node] estimation_nice = " + std::to_string(rt.estimation_nice) + ": " + std::strerror(errno) +
-                    "; the estimation thread runs at the default priority");
+  if (::setpriority(PRIO_PROCESS, tid, nice) != 0) {
+    lines.push_back(what + " = " + std::to_string(nice) + ": " + std::strerror(errno) +
+                    "; the thread runs at the default priority");
   }
   return lines;
+}
+
+std::vector<std::string> lower_estimation_priority(const RealTimeSettings& rt) {
+  if (rt.estimation_nice <= 0) return {};
+  return set_calling_thread_nice(rt.estimation_nice, "[node] estimation_nice");
 }
 
 }  // namespace wtim::node

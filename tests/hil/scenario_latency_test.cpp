@@ -7,17 +7,22 @@
 //
 // Two halves, each a test of its own:
 //   HilScenario.LatencyFourWheels100Hz  on vcan0 (in the QEMU guest under
-//     TCG: not representative of hardware, and labelled so).  Criteria: p99
-//     <= kGuestP99Limit_ms of guest time, every frame accounted for, no
-//     allocation on the reader thread.  A sample dropped by the node's queue
-//     there is the rig falling behind (support/rig_headroom.hpp).
+//     TCG: not representative of hardware, and labelled so).  Its p50/p99 are
+//     figures of the report, not criteria: under TCG the node needs most of
+//     an emulated CPU, and a guest that near saturation has a tail set by the
+//     emulator (p99 14 ms to 1.2 s, p50 12-304 ms, over the 17 HIL runs on
+//     record, 13-24 December; CI failed once at 1206 ms).  Criteria: at least
+//     kMinEstimates estimates, every frame accounted for, no allocation on the
+//     reader thread.  A sample dropped by the node's queue there is the rig
+//     falling behind (support/rig_headroom.hpp).
 //   HostTransport.LatencyFourWheels100Hz  on the host, the same config with
 //     wtim-node --sim (the same plant over an in-process socketpair of real
-//     struct can_frame), so that the report has the figure without emulation.
-//     Criteria: p99 <= kHostP99Limit_ms, no sample dropped by the node's queue.
-// The limits bound the solve behind an estimate (an acquisition solve of up
-// to 20 iterations) plus one 100 ms block of samples; they are not wall-clock
-// assertions on a noisy machine but the budget a control loop would be given.
+//     struct can_frame): the product's figure, without emulation.  Criteria:
+//     p99 <= kHostP99Limit_ms, no sample dropped by the node's queue.
+// The host limit bounds the solve behind an estimate (an acquisition solve of
+// up to 20 iterations) plus one 100 ms block of samples: the budget a control
+// loop would be given, 8x what the host measures (bench/python/
+// bench_node_latency.py is the benchmark).
 #include <gtest/gtest.h>
 
 #include "support/child_process.hpp"
@@ -33,7 +38,6 @@ namespace {
 
 constexpr double kRunSeconds = 30.0;
 constexpr std::size_t kMinEstimates = 20;
-constexpr double kGuestP99Limit_ms = 1000.0;  ///< under TCG, with the guest's raised solver budgets
 constexpr double kHostP99Limit_ms = 250.0;
 constexpr int kHostGuardMs = 120000;          ///< hang guard only
 constexpr double kGuestContactPeriod_s = 0.02;  ///< wtim-plant --contact-period in the guest
@@ -71,7 +75,13 @@ TEST(HilScenario, LatencyFourWheels100Hz) {
   ScenarioReport report;
   report.scenario = spec.name;
   report.description = std::string(kDescription) + ", on vcan0; " + fixed(kRunSeconds, 0) + " s. The host-transport figure is scenario latency_host.";
-  add_latency(report, node_latency(run.node_out), kGuestP99Limit_ms);
+  // Written (issue 5: "p99 ... written to the test's report"), and the node
+  // must have printed it; under TCG it is no verdict (see the top).
+  const std::optional<NodeLatency> latency = node_latency(run.node_out);
+  report.add("latency, CAN frame -> LCM estimate, printed by the node (TCG: a figure, not a verdict)", "printed",
+             latency ? "p50 " + fixed(latency->p50_ms, 1) + " ms, p99 " + fixed(latency->p99_ms, 1) + " ms"
+                     : "no summary",
+             latency.has_value());  // its figures: finish_scenario
   // A p99 of a handful of estimates says nothing: the plant must keep up
   // (ground speed on time) for the node to use its samples and solve.
   report.add("estimates behind the percentiles", ">= " + std::to_string(kMinEstimates), std::to_string(log.estimates.size()),

@@ -4,8 +4,12 @@
 // target slip, and the real-time settings fail soft.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <random>
 #include <thread>
 #include <vector>
@@ -152,6 +156,22 @@ TEST(FeedForwardTabulator, BuildsOnItsOwnThreadAndTheNewestRequestWins) {
   ASSERT_TRUE(a.valid && b.valid);
   EXPECT_EQ(a.torque_Nm.value, b.torque_Nm.value);
   EXPECT_EQ(a.max_drawbar_N.value, b.max_drawbar_N.value);
+}
+
+TEST(FeedForwardTabulator, RunsBelowTheEstimationThread) {
+  // A table is a refresh the fast path can wait for: its thread takes only
+  // the CPU that the estimator leaves (real_time.h, kFeedForwardTableNice).
+  const NodeConfig c = test::sim_config();
+  FeedForwardInputs inputs(c);
+  FeedForwardTabulator tabulator(&inputs, feed_forward_grid(c));
+  tabulator.request(request_at_config(c, 1));
+  tabulator.wait_idle();
+  ASSERT_NE(tabulator.thread_id(), 0);
+  errno = 0;
+  const int nice = ::getpriority(PRIO_PROCESS, static_cast<id_t>(tabulator.thread_id()));
+  ASSERT_EQ(errno, 0) << std::strerror(errno);
+  EXPECT_EQ(nice, kFeedForwardTableNice);
+  EXPECT_GT(kFeedForwardTableNice, c.real_time.estimation_nice);
 }
 
 TEST(RealTime, ASettingTheProcessMayNotUseIsALineNotAFailure) {

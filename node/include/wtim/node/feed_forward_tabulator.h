@@ -21,7 +21,6 @@
 
 #include "wtim/estimator/feed_forward.h"
 #include "wtim/node/fast_path.h"
-#include "wtim/node/real_time.h"
 
 namespace wtim::node {
 
@@ -36,10 +35,11 @@ struct TableRequest {
 
 class FeedForwardTabulator {
  public:
-  /// `rt`: its estimation_nice applies to this thread too, which must yield
-  /// to the fast path as the estimation thread does (at the default
-  /// priority the fast path's p99 on the 2-core host rose from 0.1 to 0.2-0.8 ms).
-  FeedForwardTabulator(FeedForwardInputs* inputs, estimator::FeedForwardGrid grid, RealTimeSettings rt = {});
+  /// The thread runs at kFeedForwardTableNice (real_time.h), below the
+  /// estimation thread: it must yield to the fast path as that thread does
+  /// (at the default priority the fast path's p99 on the 2-core host rose
+  /// from 0.1 to 0.2-0.8 ms), and to the estimator too.
+  FeedForwardTabulator(FeedForwardInputs* inputs, estimator::FeedForwardGrid grid);
   ~FeedForwardTabulator();
   FeedForwardTabulator(const FeedForwardTabulator&) = delete;
   FeedForwardTabulator& operator=(const FeedForwardTabulator&) = delete;
@@ -49,6 +49,8 @@ class FeedForwardTabulator {
   /// Waits until every request so far is built (tests, shutdown).
   void wait_idle();
   double last_build_s() const { return last_build_s_.load(std::memory_order_relaxed); }
+  /// The worker thread's Linux thread id (0 until it has started).
+  long thread_id() const { return tid_.load(std::memory_order_relaxed); }
   std::uint64_t built() const { return built_.load(std::memory_order_relaxed); }
 
  private:
@@ -56,13 +58,13 @@ class FeedForwardTabulator {
 
   FeedForwardInputs* inputs_;
   estimator::FeedForwardGrid grid_;
-  RealTimeSettings rt_;
   std::mutex mutex_;
   std::condition_variable wake_, idle_;
   TableRequest pending_;
   bool has_pending_ = false, busy_ = false, stop_ = false;
   std::atomic<double> last_build_s_{0.0};
   std::atomic<std::uint64_t> built_{0};
+  std::atomic<long> tid_{0};
   std::thread thread_;  ///< last: started once the rest is set up
 };
 

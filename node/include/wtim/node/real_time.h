@@ -23,4 +23,18 @@ std::vector<std::string> apply_thread_real_time(const RealTimeSettings& rt, pthr
 /// The calling thread's nice value: rt.estimation_nice, for the estimation thread.
 std::vector<std::string> lower_estimation_priority(const RealTimeSettings& rt);
 
+/// The nice value of the feed-forward table's thread: the lowest.  A table is
+/// a refresh the fast path can do without for a while (each message names the
+/// estimate behind it, traction_ff_t.soil_estimate_sequence), so it takes only
+/// the CPU that the estimator, the CAN reader and the plant leave.  At the
+/// estimator's nice (5) it took half of the estimator's share whenever both
+/// were busy: under TCG a table costs 0.3-0.9 s, a new one was asked for at
+/// every estimate, and the estimator fell 4-12 s behind the bus (HIL
+/// scenarios 4 and 6, 25 December).
+constexpr int kFeedForwardTableNice = 19;
+
+/// The calling thread's nice value (Linux: per thread).  Raising it needs no
+/// privilege; a failure comes back as one line naming `what`.
+std::vector<std::string> set_calling_thread_nice(int nice, const std::string& what);
+
 }  // namespace wtim::node
