@@ -239,13 +239,17 @@ void OnlineEstimator::restart_after_change(std::uint64_t onset_sequence) {
   // From the detector's change point: the first exceeding sample of the
   // split that best explains the alarming window (change_detector.cpp), so
   // that the new window holds the new soil's samples and few of the old.
-  window_.drop_before(onset_sequence);
-  acquired_from_ = onset_sequence;
+  ++changes_;
+  restart_window(onset_sequence);
+}
+
+void OnlineEstimator::restart_window(std::uint64_t first_sequence) {
+  window_.drop_before(first_sequence);
+  acquired_from_ = first_sequence;
   for (int i = 0; i < window_.size(); ++i) {
     window_.at(i).outlier = false;  // they were outliers of the old soil
     window_.at(i).sinkage_m = 0.0;
   }
-  ++changes_;
   detector_.reset();
   multi_start_interval_ = settings_.multi_start_every;
   robust_sigma_.fill(0.0);
@@ -258,6 +262,17 @@ void OnlineEstimator::restart_after_change(std::uint64_t onset_sequence) {
   estimate_.std_si = prior_.std_si;
   estimate_.solves = before.solves;
   estimate_.tracking_fallbacks = before.tracking_fallbacks;
+}
+
+void OnlineEstimator::restart_from(double time_s) {
+  std::uint64_t first = sequence_;  // none: an empty window
+  for (int i = 0; i < window_.size(); ++i) {
+    if (window_.at(i).sample.time_s >= time_s) {
+      first = window_.at(i).sequence;
+      break;
+    }
+  }
+  restart_window(first);
 }
 
 void OnlineEstimator::set_change_reference(int n, const ResidualTable& res) {

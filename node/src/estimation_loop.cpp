@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <utility>
 
 #include "wtim/constants.h"
@@ -196,6 +197,7 @@ void EstimationLoop::process(const drivers::WheelMeasurement& m) {
   WheelSample block;
   if (!averagers_[w].add(s, &block)) return;
   set_input_noise(*config_, &block);  // the block's own: its errors average as their sources do
+  restart_behind_trailing_axle(block.fit.time_s);
   if (estimator_.push(block.fit) == estimator::PushResult::kAccepted) {
     ++counters_.samples_used;
     wheel_fused_[w] = true;
@@ -283,6 +285,8 @@ void EstimationLoop::solve() {
     wheel_fused_.fill(false);
     reset_flag_ = true;
     change_at_distance_m_ = inputs_->distance_travelled_m();
+    trailing_restart_at_m_ = wheelbase_m_ > 0.0 ? change_at_distance_m_ + wheelbase_m_
+                                                : std::numeric_limits<double>::infinity();
   }
   if (!solved) return;
   ++counters_.estimator_solves;
@@ -295,6 +299,16 @@ void EstimationLoop::solve() {
   }
   estimate_pending_ = e.valid;
   table_due_ = e.valid;
+}
+
+void EstimationLoop::restart_behind_trailing_axle(double time_s) {
+  if (inputs_->distance_travelled_m() < trailing_restart_at_m_) return;
+  trailing_restart_at_m_ = std::numeric_limits<double>::infinity();
+  estimator_.restart_from(time_s);
+  residuals_.reset();
+  wheel_fused_.fill(false);
+  reset_flag_ = true;
+  ++counters_.trailing_restarts;
 }
 
 void EstimationLoop::feed_forward_on_thread() {
@@ -457,6 +471,7 @@ void EstimationLoop::on_command(const command_t& c) {
   }
   residuals_.reset();
   wheel_fused_.fill(false);
+  trailing_restart_at_m_ = std::numeric_limits<double>::infinity();  // the window is empty
   for (SampleAverager& a : averagers_) a.clear();
   terrain_ = estimator::Classification{};
   reset_flag_ = true;

@@ -286,6 +286,32 @@ TEST(OnlineEstimator, ResetReturnsToThePriorAndEmptiesTheWindow) {
   EXPECT_FALSE(est.solve_due());
 }
 
+TEST(OnlineEstimator, RestartFromATimeKeepsTheLaterSamplesAndCountsNoChange) {
+  // What the node does once its last axle has reached a detected change.
+  const ModelConfig truth = paper_config("table4_fjs1_wheel_a.toml");
+  const ModelConfig start = test::fjs1_start();
+  OnlineEstimator est = make_estimator(start, test::iteration_bounded_settings());
+  std::vector<FitSample> stream = test::shuffled_stream(truth, drive_spec(), 1, 0.0, 0.1);
+  drive(&est, stream);
+  ASSERT_TRUE(est.estimate().valid);
+  const int before = est.window_size();
+  const std::uint64_t changes = est.changes_detected();
+  // The window's samples are the stream's last `before`, in time order.
+  const double from_s = stream[stream.size() - static_cast<std::size_t>(before) / 4].time_s;
+  int later = 0;
+  for (std::size_t i = stream.size() - static_cast<std::size_t>(before); i < stream.size(); ++i) {
+    later += stream[i].time_s >= from_s ? 1 : 0;
+  }
+  est.restart_from(from_s);
+  EXPECT_EQ(est.window_size(), later);
+  EXPECT_FALSE(est.estimate().valid) << "back to the prior";
+  EXPECT_EQ(est.estimate().value_si[1], start.params[Param::kFrictionAngle]);
+  EXPECT_FALSE(est.change_detector().ready()) << "re-armed";
+  EXPECT_EQ(est.changes_detected(), changes) << "no change detected";
+  est.restart_from(1e300);
+  EXPECT_EQ(est.window_size(), 0);
+}
+
 TEST(OnlineEstimator, IsDeterministic) {
   const ModelConfig truth = paper_config("table4_fjs1_wheel_a.toml");
   const std::vector<FitSample> stream = test::shuffled_stream(truth, drive_spec(), 1, 0.0, 0.1);

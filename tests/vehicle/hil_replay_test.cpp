@@ -187,9 +187,12 @@ TEST(RoverAsHilPlant, ASoilStepOnItsCourseIsDetectedAndFollowed) {
   // 30 deg, K 12 mm (FJS-1: 0.8 kPa, 37.2 deg, 20 mm).  The front axle
   // reaches it ~3.6 s before the rear one.  The change must be detected
   // after the front axle is on B and not before (QUALITY_RESET: the window
-  // restarted), and the estimate must end inside B's bounds.  Printed, not
-  // yet asserted (docs/vehicle.md): the estimates flagged converged outside
-  // both soils' bounds while the front axle is on B and the rear on FJS-1.
+  // restarted), and the estimate must end inside B's bounds.  After the
+  // alarm no estimate may be flagged converged outside both soils' bounds:
+  // the node holds the rear axle's samples for what they are (on FJS-1 until
+  // it has travelled the wheelbase, then the window restarts) instead of
+  // calling the mix of two soils under two axles converged.  Before the
+  // alarm the node cannot know: those are printed.
   const std::string dir = testing::TempDir() + "/rover4_hil_step";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
@@ -226,19 +229,22 @@ TEST(RoverAsHilPlant, ASoilStepOnItsCourseIsDetectedAndFollowed) {
   constexpr double kDetectWithin_s = 10.0;   // of the front axle's entry (issue 16, item 4)
   const Params<double> a = load_model_config(spec.soil_file).params;  // FJS-1, before the step
   std::vector<double> alarms_s;
-  int converged_outside = 0;
+  int converged_outside = 0, converged_outside_after_alarm = 0;
   for (const Estimate& e : estimates) {
     const double t = e.time_s - spec.hil.epoch_s;
     if ((e.flags & kReset) && t > kStartUp_s) alarms_s.push_back(t);
     if ((e.flags & kConverged) && !inside(e, a[Param::kCohesion], a[Param::kFrictionAngle] * 180.0 / kPi, a[Param::kShearModulus]) &&
         !inside(e, kSoilB_c_Pa, kSoilB_phi_deg, kSoilB_K_m)) {
       ++converged_outside;
+      if (!alarms_s.empty()) ++converged_outside_after_alarm;
     }
   }
-  std::printf("front axle on B at %.1f s, rear at %.1f s; alarms at", front_on_b_s, rear_on_b_s);
+  std::printf("front axle on B at %.1f s, rear at %.1f s; resets at", front_on_b_s, rear_on_b_s);
   for (double t : alarms_s) std::printf(" %.1f", t);
-  std::printf(" s; %d converged estimates outside both soils' bounds\n", converged_outside);
+  std::printf(" s; %d converged estimates outside both soils' bounds, %d of them after the alarm\n", converged_outside,
+              converged_outside_after_alarm);
   ASSERT_FALSE(alarms_s.empty()) << "the change was never detected";
+  EXPECT_EQ(converged_outside_after_alarm, 0);
   EXPECT_GT(alarms_s.front(), front_on_b_s) << "a false alarm on FJS-1";
   EXPECT_LT(alarms_s.front(), front_on_b_s + kDetectWithin_s);
   const Estimate& last = estimates.back();

@@ -135,6 +135,13 @@ class OnlineEstimator {
   bool update();
   /// Back to the prior; the window is emptied.  Gate counts are kept.
   void reset();
+  /// Restarts as after a detected change (back to the prior, the detector
+  /// re-armed), with the window from the first sample at or after `time_s`,
+  /// but counts no change.  After a change of the ground, the axles behind
+  /// the leading one stay on the old soil until they reach its place: the
+  /// caller, which knows the geometry and the distance travelled, restarts
+  /// when the last one has.  Allocation-free.
+  void restart_from(double time_s);
 
   const OnlineEstimate& estimate() const { return estimate_; }
   const GateCounts& gate_counts() const { return gate_counts_; }
@@ -164,6 +171,7 @@ class OnlineEstimator {
   void check_innovations();
   bool score_at_reference(const FitSample& s, const ResidualWhitening& w, double sinkage_m, SampleScore* out) const;
   void restart_after_change(std::uint64_t onset_sequence);
+  void restart_window(std::uint64_t first_sequence);
   /// The last solve's window, in-sample, as the detector's reference.
   void set_change_reference(int n, const ResidualTable& res);
   int gather();

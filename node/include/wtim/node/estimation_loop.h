@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -176,6 +177,19 @@ class EstimationLoop {
   /// 0.8 kPa / 37.2 deg), so no estimate is called converged.
   double change_at_distance_m_ = -1e300;
   double wheelbase_m_ = 0.0;
+  /// The same boundary, for the window: after a detected change it holds
+  /// the axles behind the leading one on the old soil, until the vehicle has
+  /// travelled the wheelbase.  Then the window restarts from that moment
+  /// (OnlineEstimator::restart_from, published as QUALITY_RESET), so that it
+  /// holds one soil under every axle.  Without it the mix stayed until its
+  /// samples aged out, and the rear axle's own crossing came while the
+  /// detector was still re-arming: 9 estimates of the rover's soil-step
+  /// replay were called converged outside both soils' bounds.  Keeping the
+  /// front axle's samples and dropping only the rear's was tried: one load
+  /// level leaves c and phi to trade off, and that window was called
+  /// converged 3 sigma off in phi.  Infinite: nothing due.
+  double trailing_restart_at_m_ = std::numeric_limits<double>::infinity();
+  void restart_behind_trailing_axle(double time_s);
   std::int32_t last_error_ = 0;
   double step_time_s_ = 0.0;
   double cpu_load_ = 0.0;

@@ -59,6 +59,9 @@ struct NodeCounters {
   std::uint64_t samples_used = 0;        ///< pushed into the estimator
   std::uint64_t estimator_solves = 0;
   std::uint64_t changes_detected = 0;
+  /// Window restarts once the last axle reached a detected change
+  /// (estimation_loop.h); not in health_t, each is a QUALITY_RESET.
+  std::uint64_t trailing_restarts = 0;
   // --replay only: what the logs held that could not be used, so far.
   std::uint64_t replay_malformed_lines = 0;
   std::uint64_t replay_frames_time_backwards = 0;
