@@ -95,7 +95,14 @@ const estimator::FeedForwardTable* FeedForwardPath::newest_table() {
 }
 
 double FeedForwardPath::next_due_s() const {
-  return period_s_ > 0.0 ? last_s_ + period_s_ : std::numeric_limits<double>::infinity();
+  // Before the first message there is no table to send, and last_s_ + period
+  // lies in the past: the thread's ppoll then had a zero timeout and spun
+  // until the first table.  On the host that was the fast path's whole CPU
+  // (0.9 s in 18 s); in the QEMU guest, with the first table seconds away,
+  // it took an emulated CPU from the plant and the estimator.  The first
+  // message goes out with the next sample, or after the poll's timeout.
+  if (!(period_s_ > 0.0) || sequence_ == 0) return std::numeric_limits<double>::infinity();
+  return last_s_ + period_s_;
 }
 
 void FeedForwardPath::make(const estimator::FeedForwardTable& table, double now_s, traction_ff_t* out) {

@@ -10,6 +10,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <limits>
 #include <random>
 #include <thread>
 #include <vector>
@@ -132,6 +133,22 @@ TableRequest request_at_config(const NodeConfig& c, std::int64_t sequence) {
   r.covariance_si = Eigen::MatrixXd::Identity(c.free.size(), c.free.size()) * 1e-6;
   r.estimate_sequence = sequence;
   return r;
+}
+
+TEST(FastPath, AClockedPathIsNotDueBeforeItsFirstMessage) {
+  // Its thread waits until next_due_s(): one in the past before the first
+  // table made it spin (ppoll with a zero timeout) until the first estimate.
+  NodeConfig c = test::sim_config();
+  c.rates.traction_ff_hz = 2.0;
+  FeedForwardInputs inputs(c);
+  FeedForwardPath path(c, &inputs);
+  EXPECT_EQ(path.next_due_s(), std::numeric_limits<double>::infinity()) << "no table yet";
+  traction_ff_t out;
+  EXPECT_FALSE(path.on_clock(100.0, &out));
+  EXPECT_EQ(path.next_due_s(), std::numeric_limits<double>::infinity());
+  build_table(request_at_config(c, 1), feed_forward_grid(c), &inputs.table());
+  ASSERT_TRUE(path.on_clock(100.0, &out));
+  EXPECT_EQ(path.next_due_s(), 100.0 + 1.0 / c.rates.traction_ff_hz);
 }
 
 TEST(FeedForwardTabulator, BuildsOnItsOwnThreadAndTheNewestRequestWins) {

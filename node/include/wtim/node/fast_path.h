@@ -66,7 +66,8 @@ class FeedForwardPath {
   bool on_sample(const drivers::WheelMeasurement& m, double now_s, traction_ff_t* out);
   /// With node.traction_ff_hz: a message when its period has passed at `now_s`.
   bool on_clock(double now_s, traction_ff_t* out);
-  /// When the next clocked message is due [s]; +inf on every sample.
+  /// When the next clocked message is due [s]; +inf on every sample, and
+  /// before the first message (nothing to send until a table exists).
   double next_due_s() const;
   /// The message went out at `after_s`: its latency from the triggering frame.
   void published(const traction_ff_t& m, double after_s);
