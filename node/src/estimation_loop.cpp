@@ -281,9 +281,7 @@ void EstimationLoop::solve() {
   counters_.changes_detected = estimator_.changes_detected();
   if (estimator_.changes_detected() != changes_before) {
     // The window restarted at the change: subscribers see it as a reset.
-    residuals_.reset();
-    wheel_fused_.fill(false);
-    reset_flag_ = true;
+    window_restarted();
     change_at_distance_m_ = inputs_->distance_travelled_m();
     trailing_restart_at_m_ = wheelbase_m_ > 0.0 ? change_at_distance_m_ + wheelbase_m_
                                                 : std::numeric_limits<double>::infinity();
@@ -305,10 +303,14 @@ void EstimationLoop::restart_behind_trailing_axle(double time_s) {
   if (inputs_->distance_travelled_m() < trailing_restart_at_m_) return;
   trailing_restart_at_m_ = std::numeric_limits<double>::infinity();
   estimator_.restart_from(time_s);
+  window_restarted();
+  ++counters_.trailing_restarts;
+}
+
+void EstimationLoop::window_restarted() {
   residuals_.reset();
   wheel_fused_.fill(false);
-  reset_flag_ = true;
-  ++counters_.trailing_restarts;
+  reset_flag_ = true;  // the next estimate carries QUALITY_RESET
 }
 
 void EstimationLoop::feed_forward_on_thread() {
@@ -469,12 +471,10 @@ void EstimationLoop::on_command(const command_t& c) {
     ++refused_inputs_;
     return;
   }
-  residuals_.reset();
-  wheel_fused_.fill(false);
+  window_restarted();
   trailing_restart_at_m_ = std::numeric_limits<double>::infinity();  // the window is empty
   for (SampleAverager& a : averagers_) a.clear();
   terrain_ = estimator::Classification{};
-  reset_flag_ = true;
 }
 
 }  // namespace wtim::node

@@ -190,6 +190,9 @@ class EstimationLoop {
   /// converged 3 sigma off in phi.  Infinite: nothing due.
   double trailing_restart_at_m_ = std::numeric_limits<double>::infinity();
   void restart_behind_trailing_axle(double time_s);
+  /// What every restart of the window resets here: the residual means, the
+  /// wheels used, and the next estimate's QUALITY_RESET.
+  void window_restarted();
   std::int32_t last_error_ = 0;
   double step_time_s_ = 0.0;
   double cpu_load_ = 0.0;
