@@ -315,7 +315,7 @@ void EstimationLoop::window_restarted() {
 
 void EstimationLoop::feed_forward_on_thread() {
   ff_on_thread_ = true;
-  tabulator_ = std::make_unique<FeedForwardTabulator>(ff_inputs_.get(), feed_forward_grid(*config_));
+  tabulator_ = std::make_unique<FeedForwardTabulator>(ff_inputs_.get(), feed_forward_grid(*config_), config_->real_time);
 }
 
 double EstimationLoop::feed_forward_table_build_s() const {

@@ -24,8 +24,9 @@ void build_table(const TableRequest& r, const estimator::FeedForwardGrid& grid,
   table->publish();
 }
 
-FeedForwardTabulator::FeedForwardTabulator(FeedForwardInputs* inputs, estimator::FeedForwardGrid grid)
-    : inputs_(inputs), grid_(std::move(grid)), thread_([this] { run(); }) {}
+FeedForwardTabulator::FeedForwardTabulator(FeedForwardInputs* inputs, estimator::FeedForwardGrid grid,
+                                           RealTimeSettings rt)
+    : inputs_(inputs), grid_(std::move(grid)), rt_(rt), thread_([this] { run(); }) {}
 
 FeedForwardTabulator::~FeedForwardTabulator() {
   {
@@ -52,8 +53,9 @@ void FeedForwardTabulator::wait_idle() {
 
 void FeedForwardTabulator::run() {
   pthread_setname_np(pthread_self(), "wtim-ff-table");
-  // Raising a nice value needs no privilege: it does not fail.
-  (void)set_calling_thread_nice(kFeedForwardTableNice, "the feed-forward table's nice value");
+  // Raising a nice value needs no privilege: neither call fails, and the
+  // second (after the first table) cannot be undone, which is the point.
+  (void)lower_estimation_priority(rt_);
   tid_.store(static_cast<long>(::syscall(SYS_gettid)), std::memory_order_relaxed);
   TableRequest r;
   for (;;) {
@@ -69,7 +71,9 @@ void FeedForwardTabulator::run() {
     build_table(r, grid_, &inputs_->table());
     last_build_s_.store(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
                         std::memory_order_relaxed);
-    built_.fetch_add(1, std::memory_order_relaxed);
+    if (built_.fetch_add(1, std::memory_order_relaxed) == 0) {
+      (void)set_calling_thread_nice(kFeedForwardTableNice, "the feed-forward table's nice value");
+    }
     {
       const std::lock_guard<std::mutex> lock(mutex_);
       busy_ = false;

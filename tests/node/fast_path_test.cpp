@@ -176,11 +176,12 @@ TEST(FeedForwardTabulator, BuildsOnItsOwnThreadAndTheNewestRequestWins) {
 }
 
 TEST(FeedForwardTabulator, RunsBelowTheEstimationThread) {
-  // A table is a refresh the fast path can wait for: its thread takes only
-  // the CPU that the estimator leaves (real_time.h, kFeedForwardTableNice).
+  // After the first table, a table is a refresh the fast path can wait for:
+  // its thread takes only the CPU that the estimator leaves (real_time.h,
+  // kFeedForwardTableNice).
   const NodeConfig c = test::sim_config();
   FeedForwardInputs inputs(c);
-  FeedForwardTabulator tabulator(&inputs, feed_forward_grid(c));
+  FeedForwardTabulator tabulator(&inputs, feed_forward_grid(c), c.real_time);
   tabulator.request(request_at_config(c, 1));
   tabulator.wait_idle();
   ASSERT_NE(tabulator.thread_id(), 0);

@@ -17,6 +17,7 @@ namespace {
 
 constexpr int kWarmupRounds = 50;
 constexpr int kMeasuredRounds = 500;
+constexpr std::chrono::seconds kHangGuard{60};
 
 /// Writes `f`, waiting while the socket's buffer is full (the reader
 /// drains it on its own thread).
@@ -50,8 +51,12 @@ std::uint64_t run(const NodeConfig& c, drivers::FdTransport* bus, CanReader* rea
     send_round(c, bus, r);
     while (reader->pop(m)) ++popped;
   }
+  // The reader thread may be slow to be scheduled on a loaded machine (it
+  // once missed a 2 s limit in a full ctest -j2 beside two benchmarks): the
+  // guard only bounds a hang.
   const std::uint64_t expected = static_cast<std::uint64_t>(rounds) * c.wheels.num_wheels;
-  for (int spin = 0; spin < 2000 && popped < expected; ++spin) {
+  const auto give_up = std::chrono::steady_clock::now() + kHangGuard;
+  while (popped < expected && std::chrono::steady_clock::now() < give_up) {
     while (reader->pop(m)) ++popped;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }

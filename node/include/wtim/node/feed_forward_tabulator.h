@@ -21,6 +21,7 @@
 
 #include "wtim/estimator/feed_forward.h"
 #include "wtim/node/fast_path.h"
+#include "wtim/node/node_config.h"
 
 namespace wtim::node {
 
@@ -35,11 +36,12 @@ struct TableRequest {
 
 class FeedForwardTabulator {
  public:
-  /// The thread runs at kFeedForwardTableNice (real_time.h), below the
-  /// estimation thread: it must yield to the fast path as that thread does
-  /// (at the default priority the fast path's p99 on the 2-core host rose
-  /// from 0.1 to 0.2-0.8 ms), and to the estimator too.
-  FeedForwardTabulator(FeedForwardInputs* inputs, estimator::FeedForwardGrid grid);
+  /// The thread builds the first table at rt's estimation_nice: until then
+  /// the fast path has nothing to send.  Every later table, a refresh, is
+  /// built at kFeedForwardTableNice (real_time.h), below the estimation
+  /// thread.  Both yield to the fast path (at the default priority its p99
+  /// on the 2-core host rose from 0.1 to 0.2-0.8 ms).
+  FeedForwardTabulator(FeedForwardInputs* inputs, estimator::FeedForwardGrid grid, RealTimeSettings rt = {});
   ~FeedForwardTabulator();
   FeedForwardTabulator(const FeedForwardTabulator&) = delete;
   FeedForwardTabulator& operator=(const FeedForwardTabulator&) = delete;
@@ -58,6 +60,7 @@ class FeedForwardTabulator {
 
   FeedForwardInputs* inputs_;
   estimator::FeedForwardGrid grid_;
+  RealTimeSettings rt_;
   std::mutex mutex_;
   std::condition_variable wake_, idle_;
   TableRequest pending_;

@@ -23,10 +23,12 @@ std::vector<std::string> apply_thread_real_time(const RealTimeSettings& rt, pthr
 /// The calling thread's nice value: rt.estimation_nice, for the estimation thread.
 std::vector<std::string> lower_estimation_priority(const RealTimeSettings& rt);
 
-/// The nice value of the feed-forward table's thread: the lowest.  A table is
-/// a refresh the fast path can do without for a while (each message names the
-/// estimate behind it, traction_ff_t.soil_estimate_sequence), so it takes only
-/// the CPU that the estimator, the CAN reader and the plant leave.  At the
+/// The nice value of the feed-forward table's thread once it has built the
+/// first table: the lowest.  A later table is a refresh the fast path can do
+/// without for a while (each message names the estimate behind it,
+/// traction_ff_t.soil_estimate_sequence), so it takes only the CPU that the
+/// estimator, the CAN reader and the plant leave.  The first is built at the
+/// estimator's nice: before it the fast path sends nothing.  At the
 /// estimator's nice (5) it took half of the estimator's share whenever both
 /// were busy: under TCG a table costs 0.3-0.9 s, a new one was asked for at
 /// every estimate, and the estimator fell 4-12 s behind the bus (HIL
